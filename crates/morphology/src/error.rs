@@ -1,0 +1,67 @@
+//! The morphology crate's error type.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Everything that can go wrong while reading a robot description or a symmetry file.
+///
+/// Each variant names the file or element it is about, so the binary can print it as it is.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum MorphologyError {
+    /// A file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// The URDF is not well-formed XML or does not follow the URDF schema.
+    #[error("{path}: malformed URDF: {message}")]
+    UrdfSyntax {
+        /// The file (or `<string>`).
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// A URDF element is invalid (missing link, two parents, cycle, non-finite number, ...).
+    #[error("{path}: {element}: {problem}")]
+    Urdf {
+        /// The file (or `<string>`).
+        path: PathBuf,
+        /// The element, e.g. `joint "FL_hip_joint"`.
+        element: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// The symmetry file is not valid TOML or does not follow the format.
+    #[error("{path}: malformed symmetry file: {message}")]
+    SymmetrySyntax {
+        /// The symmetry file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The symmetry file is well-formed but inconsistent with itself or with the robot.
+    #[error("{path}: {element}: {problem}")]
+    Symmetry {
+        /// The symmetry file.
+        path: PathBuf,
+        /// The entry, e.g. `generator "gs"`.
+        element: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A state vector has the wrong length for the robot.
+    #[error("state has {got} entries, the robot has {expected} joints")]
+    StateLength {
+        /// The number of joints.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+}
+
+/// Shorthand for results of this crate.
+pub type Result<T> = std::result::Result<T, MorphologyError>;

@@ -1,0 +1,124 @@
+//! The `symmetry.toml` format: robot file, base, branches, generators and named groups.
+//!
+//! ```toml
+//! urdf = "robot.urdf"            # relative to this file
+//! base = "trunk"                 # link whose body is the base
+//! branches = [ { name = "FL", foot = "FL_foot" }, ... ]   # order used by everything below
+//!
+//! [[generators]]
+//! name = "gs"
+//! permutation = ["FR", "FL", "RR", "RL"]   # branch i is carried onto branch permutation[i]
+//! rotation = [[1, 0, 0], [0, -1, 0], [0, 0, 1]]   # R_g on base-frame vectors, rows
+//! joint_signs = [[-1, 1, 1], ...]  # per branch, base to foot: q'[perm(i)][k] = s[i][k] q[i][k]
+//!
+//! [groups]
+//! c2 = ["gs"]
+//! ```
+
+use crate::error::{MorphologyError, Result};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One branch entry of the symmetry file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BranchEntry {
+    /// Branch name (used by permutations).
+    pub name: String,
+    /// The link that is this branch's foot frame.
+    pub foot: String,
+}
+
+/// One generator of the symmetry group, as written in the file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratorEntry {
+    /// Generator name, e.g. `gs`.
+    pub name: String,
+    /// `permutation[i]`: the branch that branch `i` is carried onto.
+    pub permutation: Vec<String>,
+    /// Orthogonal matrix on base-frame vectors, as rows.
+    pub rotation: [[f64; 3]; 3],
+    /// Per-branch, per-DOF signs of the joint representation.
+    pub joint_signs: Vec<Vec<f64>>,
+}
+
+/// A parsed symmetry file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetryFile {
+    /// Robot description, relative to the symmetry file.
+    pub urdf: PathBuf,
+    /// The base link.
+    pub base: Option<String>,
+    /// Branches in order; when absent, detected from the URDF.
+    pub branches: Option<Vec<BranchEntry>>,
+    /// Generators, in order.
+    #[serde(default)]
+    pub generators: Vec<GeneratorEntry>,
+    /// Named groups: lists of generator names.
+    #[serde(default)]
+    pub groups: BTreeMap<String, Vec<String>>,
+    /// Where the file was read from (set after parsing).
+    #[serde(skip)]
+    pub path: PathBuf,
+}
+
+impl SymmetryFile {
+    /// Reads a symmetry file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| MorphologyError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_str_at(&text, path)
+    }
+
+    /// Parses symmetry-file text; `path` names it in messages and anchors the relative URDF path.
+    pub fn from_str_at(text: &str, path: &Path) -> Result<Self> {
+        let mut file: SymmetryFile =
+            toml::from_str(text).map_err(|e| MorphologyError::SymmetrySyntax {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
+        file.path = path.to_path_buf();
+        Ok(file)
+    }
+
+    /// The URDF path resolved against the symmetry file's folder.
+    pub fn urdf_path(&self) -> PathBuf {
+        match self.path.parent() {
+            Some(dir) => dir.join(&self.urdf),
+            None => self.urdf.clone(),
+        }
+    }
+
+    /// The generators of a named group, in file order.
+    pub fn group_generators(&self, group: &str) -> Result<Vec<&GeneratorEntry>> {
+        let names = self
+            .groups
+            .get(group)
+            .ok_or_else(|| MorphologyError::Symmetry {
+                path: self.path.clone(),
+                element: format!("group \"{group}\""),
+                problem: format!(
+                    "is not defined (groups here: {})",
+                    self.groups.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            })?;
+        names
+            .iter()
+            .map(|n| {
+                self.generators
+                    .iter()
+                    .find(|g| &g.name == n)
+                    .ok_or_else(|| MorphologyError::Symmetry {
+                        path: self.path.clone(),
+                        element: format!("group \"{group}\""),
+                        problem: format!("names generator \"{n}\", which is not defined"),
+                    })
+            })
+            .collect()
+    }
+}
