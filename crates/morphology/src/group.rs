@@ -252,7 +252,7 @@ fn recognise(cayley: &[Vec<usize>]) -> String {
     if n == 4 && abelian {
         return "K4".into();
     }
-    if !abelian && n % 2 == 0 {
+    if !abelian && n.is_multiple_of(2) {
         if let Some(r) = (0..n).find(|&a| orders[a] == n / 2) {
             let mut rotations = vec![0usize];
             let mut x = r;

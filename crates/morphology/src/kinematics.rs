@@ -5,6 +5,9 @@ use crate::error::{MorphologyError, Result};
 use crate::tree::{KinematicTree, Motion};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
+/// Foot positions and velocities in the base frame, one entry per foot.
+pub type FootStates = (Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+
 /// Poses and velocities of every body for one state.
 #[derive(Debug, Clone)]
 pub struct BodyStates {
@@ -79,11 +82,7 @@ impl KinematicTree {
     }
 
     /// Foot positions in the base frame, `[n_feet]`, and their velocities.
-    pub fn foot_kinematics(
-        &self,
-        q: &[f64],
-        dq: &[f64],
-    ) -> Result<(Vec<Vector3<f64>>, Vec<Vector3<f64>>)> {
+    pub fn foot_kinematics(&self, q: &[f64], dq: &[f64]) -> Result<FootStates> {
         let s = self.body_states(q, dq)?;
         Ok(self
             .feet

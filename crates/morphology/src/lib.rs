@@ -22,7 +22,7 @@ pub use description::{Description, Joint, JointId, JointKind, Limits, Link, Link
 pub use error::{MorphologyError, Result};
 pub use group::{Action, Element, Group, MAX_ORDER};
 pub use inertia::{check_inertia, Inertia, InertiaDefect};
-pub use kinematics::BodyStates;
+pub use kinematics::{BodyStates, FootStates};
 pub use representation::Representation;
 pub use robot::Robot;
 pub use symmetry_file::{BranchEntry, GeneratorEntry, SymmetryFile};
