@@ -10,6 +10,7 @@ mod edges;
 mod error;
 mod hetero;
 mod nodes;
+pub mod render;
 mod types;
 
 pub use automorphism::NodePermutation;
