@@ -1,1 +1,42 @@
-//! placeholder
+//! Neural-network core of MS-HGNN: a morphological-symmetry-equivariant heterogeneous graph
+//! network for legged robots, on Burn.
+//!
+//! - [`topology`]: the fixed graph as dense per-relation aggregation matrices;
+//! - [`conv`]: [`RelationConv`], PyG's `GraphConv` for one relation;
+//! - [`core`](mod@core): [`HgnnCore`], encoder, `L` message-passing layers and decoder, batched and
+//!   dense (the Burn 0.22 API notes are at the top of that module);
+//! - `reference`: a plain `f64` per-edge implementation to test against (not API).
+
+pub mod batch;
+pub mod channels;
+pub mod conv;
+pub mod core;
+pub mod decoder;
+mod dense;
+pub mod encoder;
+pub mod equivariance;
+pub mod error;
+pub mod loss;
+pub mod model;
+pub mod network;
+pub mod normalize;
+#[doc(hidden)]
+pub mod reference;
+pub mod spec;
+pub mod topology;
+
+pub use crate::conv::{RelationConv, RelationConvConfig};
+pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
+pub use crate::error::{ModelError, TopologyError};
+pub use crate::topology::{Relation, Topology};
+
+pub use crate::batch::encode_batch;
+pub use crate::channels::{Channel, ChannelKind};
+pub use crate::decoder::OutputDecoder;
+pub use crate::encoder::{InputEncoder, InputLayout};
+pub use crate::equivariance::{check_equivariance, EquivarianceReport};
+pub use crate::loss::task_loss;
+pub use crate::model::{ModelOutput, MsHgnn};
+pub use crate::network::Network;
+pub use crate::normalize::normalize_window;
+pub use crate::spec::{ModelKind, ModelSpec, Task, WindowNorm};

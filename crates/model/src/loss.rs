@@ -1,0 +1,26 @@
+//! Training losses of the three task heads, on decoded outputs.
+
+use crate::model::ModelOutput;
+use crate::spec::Task;
+use burn::tensor::activation::log_softmax;
+use burn::tensor::Tensor;
+
+/// The loss of one batch.
+///
+/// - contact: cross-entropy of the 2 logits per foot against 0/1 labels `[batch, n_feet]`;
+/// - grf: mean squared error of the prediction `[batch, n_feet * dims]`;
+/// - com: the mean over base nodes of each node's decoded MSE against `[batch, 6]`, as the
+///   reference trains it (DESIGN.md).
+pub fn task_loss(task: Task, output: &ModelOutput, targets: Tensor<2>) -> Tensor<1> {
+    match task {
+        Task::Contact => {
+            let [batch, n_out] = output.prediction.dims();
+            let logits = output.prediction.clone().reshape([batch * n_out / 2, 2]);
+            let y = targets.reshape([batch * n_out / 2, 1]);
+            let onehot = Tensor::cat(vec![y.clone().neg() + 1.0, y], 1);
+            (log_softmax(logits, 1) * onehot).sum().neg() / ((batch * n_out / 2) as f32)
+        }
+        Task::Grf => (output.prediction.clone() - targets).powi_scalar(2).mean(),
+        Task::Com => (output.instances.clone() - targets.unsqueeze_dim::<3>(1)).powi_scalar(2).mean(),
+    }
+}

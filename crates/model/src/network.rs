@@ -1,0 +1,117 @@
+//! A whole model assembled from its spec: graph, topology, morphological encoder and decoder, and
+//! the core configuration. Plain Rust; [`Network::init`] makes the Burn module.
+
+use crate::core::HgnnCoreConfig;
+use crate::decoder::OutputDecoder;
+use crate::encoder::InputEncoder;
+use crate::error::ModelError;
+use crate::model::MsHgnn;
+use crate::spec::{ModelKind, ModelSpec};
+use crate::topology::{Relation, Topology};
+use burn::tensor::Device;
+use mshgnn_graph::HeteroGraph;
+use mshgnn_morphology::{Action, Group, Representation, Robot};
+
+/// Everything fixed about a model before its weights exist.
+#[derive(Debug, Clone)]
+pub struct Network {
+    /// The spec it was built from.
+    pub spec: ModelSpec,
+    /// The heterogeneous graph.
+    pub graph: HeteroGraph,
+    /// Physical windows -> node features.
+    pub encoder: InputEncoder,
+    /// Output nodes -> physical prediction.
+    pub decoder: OutputDecoder,
+    /// Dense relations for the core.
+    pub topology: Topology,
+    /// Core configuration (widths, layers, MS-HGNN or MI-HGNN layer).
+    pub core: HgnnCoreConfig,
+    /// Group elements the model must be equivariant to, with their representations on the robot.
+    /// For MS-HGNN the morphological group; for MI-HGNN the branch permutations of the spec's group
+    /// without reflections (MI-HGNN permutes legs and knows no signs).
+    pub symmetries: Vec<(String, Representation)>,
+}
+
+impl Network {
+    /// Assembles the network of `spec` on `robot`.
+    pub fn new(spec: &ModelSpec, robot: &Robot) -> Result<Self, ModelError> {
+        let tree = &robot.tree;
+        let named_group = match &spec.group {
+            Some(key) => Some(robot.group(key)?),
+            None => None,
+        };
+        let graph = match spec.kind {
+            ModelKind::MsHgnn => {
+                let group = named_group.clone().ok_or_else(|| {
+                    ModelError::Spec(format!(
+                        "an ms-hgnn model needs a group (robot groups: {})",
+                        robot.group_keys().join(", ")
+                    ))
+                })?;
+                HeteroGraph::ms_hgnn(tree, &group)?
+            }
+            ModelKind::MiHgnn => HeteroGraph::mi_hgnn(tree)?,
+        };
+        let symmetries = match (spec.kind, &named_group) {
+            (ModelKind::MsHgnn, Some(g)) => reps(g, tree, |a| a.clone()),
+            (ModelKind::MiHgnn, Some(g)) => reps(g, tree, |a| {
+                let mut plain = Action::identity(&tree.branches.iter().map(|b| b.joints.len()).collect::<Vec<_>>());
+                plain.perm = a.perm.clone();
+                plain
+            }),
+            _ => reps(&Group::trivial(tree), tree, |a| a.clone()),
+        };
+        let encoder = InputEncoder::new(&graph, tree, spec)?;
+        let decoder = OutputDecoder::new(&graph, tree, spec)?;
+        let counts = graph.counts();
+        let relations = graph
+            .edge_types
+            .iter()
+            .map(|e| {
+                Relation::from_edges(
+                    e.name.clone(),
+                    (e.src, counts[e.src.index()]),
+                    (e.dst, counts[e.dst.index()]),
+                    &e.edges,
+                    e.aggregation,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let topology = Topology { counts, relations };
+        let ms = spec.kind == ModelKind::MsHgnn;
+        let core = HgnnCoreConfig::new(encoder.in_widths(), decoder.out_node, decoder.node_width)
+            .with_hidden(spec.hidden)
+            .with_layers(spec.layers)
+            .with_base_mlp(ms)
+            .with_residual(ms);
+        core.expected_num_params(&topology)?;
+        Ok(Self {
+            spec: spec.clone(),
+            graph,
+            encoder,
+            decoder,
+            topology,
+            core,
+            symmetries,
+        })
+    }
+
+    /// Number of trainable parameters.
+    pub fn num_params(&self) -> Result<usize, ModelError> {
+        self.core.expected_num_params(&self.topology)
+    }
+
+    /// A freshly initialised model on `device` (seed the device first for reproducible weights).
+    pub fn init(&self, device: &Device) -> Result<MsHgnn, ModelError> {
+        MsHgnn::new(self.core.init(&self.topology, device)?, &self.decoder, device)
+    }
+}
+
+fn reps(group: &Group, tree: &mshgnn_morphology::KinematicTree, map: impl Fn(&Action) -> Action) -> Vec<(String, Representation)> {
+    group
+        .elements
+        .iter()
+        .map(|e| (e.name.clone(), Representation::new(&map(&e.action), tree)))
+        .collect()
+}

@@ -1,0 +1,106 @@
+//! What a model is: task, robot, graph kind, group, sizes and inputs. The `[model]` part of an
+//! experiment TOML; the trainer embeds it in its run config and saves it beside checkpoints.
+
+use crate::channels::Channel;
+use serde::{Deserialize, Serialize};
+
+/// The learning task, which fixes the output head (paper, Experiments).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    /// Contact detection: 2 logits per foot.
+    Contact,
+    /// Ground reaction force per foot: 1 (vertical) or 3 components.
+    Grf,
+    /// Centroidal momentum `[linear, angular]` on the base nodes.
+    Com,
+}
+
+impl Task {
+    /// Name as in configs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Task::Contact => "contact",
+            Task::Grf => "grf",
+            Task::Com => "com",
+        }
+    }
+}
+
+/// Graph construction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ModelKind {
+    /// Morphological-symmetry-equivariant HGNN (|G| base nodes, Cayley edges, encoder/decoder).
+    #[serde(rename = "ms-hgnn")]
+    MsHgnn,
+    /// Morphology-informed HGNN (one base node, legs in one class, ReLU layers, no residual).
+    #[serde(rename = "mi-hgnn")]
+    MiHgnn,
+}
+
+/// Per-window input normalisation (DESIGN.md: it must commute with the group).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindowNorm {
+    /// No per-window normalisation (history-1 tasks standardise over the data set instead).
+    None,
+    /// Subtract each channel's window mean; scale joint scalars by their std and each 3-vector by
+    /// the window RMS of its centred norm (one factor for its three components). Commutes with
+    /// every orthogonal `R_g`.
+    PerVector,
+    /// The paper's per-channel std (FACTS.md); commutes only when every `R_g` is diagonal.
+    PerChannel,
+}
+
+fn default_hidden() -> usize {
+    128
+}
+fn default_layers() -> usize {
+    8
+}
+fn default_history() -> usize {
+    150
+}
+fn default_grf_dims() -> usize {
+    3
+}
+fn default_norm() -> WindowNorm {
+    WindowNorm::PerVector
+}
+
+/// A model's complete description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// Task (output head).
+    pub task: Task,
+    /// Robot: a folder name under `configs/robots/` or a path to a `symmetry.toml`.
+    pub robot: String,
+    /// Graph construction.
+    pub kind: ModelKind,
+    /// Group key of the symmetry file (MS-HGNN); for MI-HGNN the group whose branch permutations
+    /// the equivariance check uses (optional).
+    #[serde(default)]
+    pub group: Option<String>,
+    /// Input channels.
+    pub inputs: Vec<Channel>,
+    /// Time steps per sample window.
+    #[serde(default = "default_history")]
+    pub history: usize,
+    /// Hidden width.
+    #[serde(default = "default_hidden")]
+    pub hidden: usize,
+    /// Message-passing layers.
+    #[serde(default = "default_layers")]
+    pub layers: usize,
+    /// GRF components per foot (1: vertical, 3: full), for the `grf` task.
+    #[serde(default = "default_grf_dims")]
+    pub grf_dims: usize,
+    /// Per-window normalisation.
+    #[serde(default = "default_norm")]
+    pub window_norm: WindowNorm,
+    /// Use the paper's literal encoder `rho(g_p)` (and decoder `rho(g_p)^-1`) instead of ours.
+    /// Equivariant only for commutative groups; exists for the negative test on C3.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub paper_literal_encoder: bool,
+}

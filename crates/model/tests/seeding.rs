@@ -1,0 +1,24 @@
+//! A seeded init is deterministic. One test only: the NdArray RNG is process-wide, so other
+//! tests drawing random numbers concurrently would interleave with it.
+
+mod common;
+
+use burn::tensor::Device;
+use mshgnn_model::reference::ReferenceModel;
+
+#[test]
+fn same_seed_gives_same_weights_different_seed_different_weights() {
+    let device = Device::default();
+    for (name, topology, config) in common::variants([6, 4, 5], 16, 2) {
+        let weights = |seed: u64| {
+            device.seed(seed);
+            let model = config.init(&topology, &device).unwrap();
+            ReferenceModel::from_core(&model, &topology).unwrap()
+        };
+        let a = weights(7);
+        let b = weights(7);
+        let c = weights(8);
+        assert_eq!(a, b, "{name}: same seed, different weights");
+        assert_ne!(a, c, "{name}: different seeds, same weights");
+    }
+}
