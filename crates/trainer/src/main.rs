@@ -1,1 +1,16 @@
-fn main() {}
+//! `mshgnn`: parses the command line and reports errors; the work happens in the library.
+
+use clap::Parser;
+use mshgnn_trainer::cli::Cli;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! The command line (DESIGN.md's stable contract).
+
+use crate::commands;
+use clap::{Parser, Subcommand};
+
+/// MS-HGNN: morphological-symmetry-equivariant heterogeneous graph networks for legged robots.
+#[derive(Debug, Parser)]
+#[command(name = "mshgnn", version, about)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Kinematic tree, branches, classes and symmetry group of a robot.
+    Robot(commands::robot::RobotArgs),
+    /// The heterogeneous graph of a robot under a group.
+    Graph(commands::graph::GraphArgs),
+    /// Parameter count of an experiment's model.
+    Params(commands::params::ParamsArgs),
+    /// Check f(g.x) = g.f(x) for every group element on random inputs.
+    CheckEquivariance(commands::check::CheckArgs),
+    /// Turn raw data files into a preprocessed store.
+    Preprocess(commands::preprocess::PreprocessArgs),
+    /// Train an experiment.
+    Train(commands::train::TrainArgs),
+    /// Evaluate a checkpoint.
+    Eval(commands::eval::EvalArgs),
+}
+
+impl Cli {
+    /// Runs the chosen subcommand.
+    pub fn run(&self) -> anyhow::Result<()> {
+        match &self.command {
+            Command::Robot(a) => commands::robot::run(a),
+            Command::Graph(a) => commands::graph::run(a),
+            Command::Params(a) => commands::params::run(a),
+            Command::CheckEquivariance(a) => commands::check::run(a),
+            Command::Preprocess(a) => commands::preprocess::run(a),
+            Command::Train(a) => commands::train::run(a),
+            Command::Eval(a) => commands::eval::run(a),
+        }
+    }
+}

@@ -1,0 +1,79 @@
+//! `mshgnn check-equivariance`: `f(g . x) = g . f(x)` for every group element, on random inputs,
+//! with random weights or a checkpoint's.
+
+use crate::checkpoint::load_checkpoint;
+use crate::experiment::Experiment;
+use crate::output::print_json;
+use crate::robots::load_robot;
+use anyhow::{bail, Result};
+use mshgnn_model::{check_equivariance, Network};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// The largest relative error that still passes.
+pub const TOLERANCE: f64 = 1e-4;
+
+/// Arguments of `mshgnn check-equivariance`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// Experiment file (ignored with --checkpoint, which carries its own).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// A run folder or checkpoint file: check trained weights instead of random ones.
+    #[arg(long)]
+    pub checkpoint: Option<PathBuf>,
+    /// Random input windows.
+    #[arg(long, default_value_t = 8)]
+    pub samples: usize,
+    /// Seed of the random weights and inputs.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Backend (ndarray).
+    #[arg(long, default_value = "ndarray")]
+    pub backend: String,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
+pub fn run(args: &CheckArgs) -> Result<()> {
+    let device = crate::backend::device(&args.backend)?;
+    device.seed(args.seed);
+    let (net, model) = match (&args.checkpoint, &args.config) {
+        (Some(dir), _) => {
+            let c = load_checkpoint(dir, &device)?;
+            (c.net, c.model)
+        }
+        (None, Some(config)) => {
+            let e = Experiment::from_file(config)?;
+            let robot = load_robot(&e.model.robot, None)?;
+            let net = Network::new(&e.model, &robot)?;
+            let model = net.init(&device)?;
+            (net, model)
+        }
+        (None, None) => bail!("give --config FILE or --checkpoint DIR"),
+    };
+    let report = check_equivariance(&net, &model, args.samples, args.seed, &device);
+    let ok = report.max_rel_error <= TOLERANCE;
+    if args.json {
+        print_json(&json!({
+            "max_rel_error": report.max_rel_error,
+            "per_element": report.per_element.iter().map(|(n, e)| (n.clone(), json!(e))).collect::<serde_json::Map<_, _>>(),
+            "ok": ok,
+            "tolerance": TOLERANCE,
+            "group": net.graph.group.name,
+            "kind": net.graph.kind.name(),
+            "task": net.spec.task.name(),
+        }))?;
+    } else {
+        for (name, e) in &report.per_element {
+            println!("{name:>12}: max relative error {e:.3e}");
+        }
+        println!("{}: max relative error {:.3e} (tolerance {TOLERANCE:e})", if ok { "equivariant" } else { "NOT equivariant" }, report.max_rel_error);
+    }
+    if !ok {
+        bail!("equivariance check failed: max relative error {:.3e} > {TOLERANCE:e}", report.max_rel_error);
+    }
+    Ok(())
+}

@@ -1,0 +1,93 @@
+//! `mshgnn eval`: a checkpoint's metrics on its run's test split, or on other data sets.
+
+use crate::checkpoint::load_checkpoint;
+use crate::data::store::load_store;
+use crate::dataset::Dataset;
+use crate::evaluate::{metrics_json, predict};
+use crate::output::print_json;
+use crate::run_info::RunInfo;
+use crate::train::{ensure_data, files};
+use anyhow::{bail, Context, Result};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `mshgnn eval`.
+#[derive(Debug, clap::Args)]
+pub struct EvalArgs {
+    /// A run folder (its best checkpoint) or a checkpoint file inside one.
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    /// Preprocessed data sets to evaluate on instead of the run's test split.
+    #[arg(long, num_args = 1..)]
+    pub data: Vec<PathBuf>,
+    /// Backend (ndarray).
+    #[arg(long, default_value = "ndarray")]
+    pub backend: String,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `mshgnn eval`.
+pub fn run(args: &EvalArgs) -> Result<()> {
+    let device = crate::backend::device(&args.backend)?;
+    let c = load_checkpoint(&args.checkpoint, &device)?;
+    let mut experiment = c.experiment.clone();
+    let data = if args.data.is_empty() {
+        let dir = ensure_data(&experiment)?;
+        Dataset::load(&dir, &experiment, &c.net)?
+    } else {
+        let mut manifest = None;
+        let mut sequences = Vec::new();
+        for path in &args.data {
+            let (m, seqs) = load_store(path).with_context(|| format!("loading {}", path.display()))?;
+            if let Some(first) = &manifest {
+                let first: &crate::data::store::Manifest = first;
+                if first.channels != m.channels || first.targets != m.targets {
+                    bail!("{}: channels or targets differ from {}", path.display(), args.data[0].display());
+                }
+            }
+            sequences.extend(seqs);
+            manifest.get_or_insert(m);
+        }
+        let Some(manifest) = manifest else { bail!("no data set given") };
+        // Everything given is test data, except stores that carry their own split.
+        experiment.data.test_sequences = sequences.iter().filter(|s| s.split.is_none()).map(|s| s.name.clone()).collect();
+        Dataset::from_parts(manifest, sequences, &experiment, &c.net)?
+    };
+    let mut data = data;
+    // Evaluation uses the training statistics, never refits them.
+    data.input_std = c.standardization.inputs.clone().or(data.input_std);
+    data.target_std = c.standardization.targets.clone().or(data.target_std);
+    if data.test.is_empty() {
+        bail!("the data set has no test windows");
+    }
+    let p = predict(&c.net, &c.model, &data, &data.test, 256, &device);
+    let robot = crate::robots::load_robot(&experiment.model.robot, None)?;
+    let mut metrics = metrics_json(&c.net, &data, &data.test, &p, &robot.tree.foot_names());
+    let run: Option<RunInfo> = std::fs::read_to_string(c.run_dir.join(files::RUN)).ok().and_then(|t| serde_json::from_str(&t).ok());
+    metrics["test_windows"] = json!(data.test.len());
+    metrics["checkpoint"] = json!(c.weights.display().to_string());
+    metrics["data_checksum"] = json!(data.manifest.checksum);
+    metrics["run"] = serde_json::to_value(&run)?;
+    if args.json {
+        print_json(&metrics)
+    } else {
+        if let Some(r) = &run {
+            println!("run {} (config {}, seed {}, {} parameters)", r.experiment, r.config_file, r.seed, r.params);
+            println!("  version {} commit {} started {} finished {}", r.version, r.git_commit.as_deref().unwrap_or("-"), r.started, r.finished.as_deref().unwrap_or("-"));
+            println!("  trained on {} (checksum {}), best epoch {:?}", r.data, &r.data_checksum[..r.data_checksum.len().min(16)], r.best_epoch);
+        }
+        println!("checkpoint {}", c.weights.display());
+        println!("test windows {} (data checksum {})", data.test.len(), &data.manifest.checksum[..data.manifest.checksum.len().min(16)]);
+        if let Some(obj) = metrics.as_object() {
+            for (k, v) in obj {
+                if matches!(k.as_str(), "run" | "checkpoint" | "data_checksum" | "test_windows") {
+                    continue;
+                }
+                println!("{k}: {v}");
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,9 @@
+//! One module per `mshgnn` subcommand.
+
+pub mod check;
+pub mod eval;
+pub mod graph;
+pub mod params;
+pub mod preprocess;
+pub mod robot;
+pub mod train;

@@ -1,0 +1,159 @@
+//! `mshgnn preprocess`: raw data (or a generated set) -> a preprocessed store (`manifest.json` +
+//! one `.npz` per sequence) that `train` and `eval` read.
+
+use crate::data::convert::{expand_inputs, MatConverter, ReadOptions};
+use crate::data::formats::Format;
+use crate::data::solo::{warn_defect, write_solo_store};
+use crate::data::store::{write_store, Manifest};
+use crate::output::print_json;
+use crate::robots::load_robot;
+use anyhow::{bail, Context, Result};
+use std::path::PathBuf;
+
+/// Default number of generated samples for `solo-com` (FACTS.md).
+pub const DEFAULT_SOLO_SAMPLES: usize = 100_000;
+
+/// Arguments of `mshgnn preprocess`.
+#[derive(Debug, clap::Args)]
+pub struct PreprocessArgs {
+    /// Raw data format.
+    #[arg(long, value_enum)]
+    pub format: Format,
+    /// `.mat` files or folders (all `*.mat` inside, sorted); for `solo-com` the robot (NAME|PATH).
+    #[arg(long, required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
+    /// Output folder (created; an existing store there is replaced).
+    #[arg(long)]
+    pub output: PathBuf,
+    /// Samples to generate (`solo-com` only; default 100000).
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// RNG seed (`solo-com` only; default 0).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Robot NAME|PATH (default: mini_cheetah for umich-contact, a1 for quadsdk-grf, the --input
+    /// value for solo-com).
+    #[arg(long)]
+    pub robot: Option<String>,
+    /// Compute foot positions and velocities by forward kinematics (`quadsdk-grf`, which has none).
+    #[arg(long)]
+    pub fk: bool,
+    /// Fewer rows than this in a sequence is an error.
+    #[arg(long, default_value_t = 1)]
+    pub min_rows: usize,
+    /// Print one JSON object on stdout instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `mshgnn preprocess`.
+pub fn run(args: &PreprocessArgs) -> Result<()> {
+    let manifest = match args.format {
+        Format::SoloCom => run_solo(args)?,
+        format => run_mat(args, format)?,
+    };
+    report(args, &manifest)
+}
+
+fn run_mat(args: &PreprocessArgs, format: Format) -> Result<Manifest> {
+    let Some(layout) = format.layout() else {
+        bail!("--format {format}: not a .mat format");
+    };
+    if args.samples.is_some() || args.seed.is_some() {
+        bail!("--samples and --seed apply only to --format solo-com");
+    }
+    if args.fk && format != Format::QuadsdkGrf {
+        bail!("--fk applies only to --format quadsdk-grf ({format} files hold p and v)");
+    }
+    let label = args
+        .robot
+        .clone()
+        .unwrap_or_else(|| layout.default_robot.to_string());
+    let robot = load_robot(&label, None)?;
+    let converter = MatConverter::new(
+        layout,
+        &robot,
+        &label,
+        ReadOptions {
+            min_rows: args.min_rows,
+            fk: args.fk,
+        },
+    )?;
+    let files = expand_inputs(&args.input)?;
+    let mut sequences = Vec::with_capacity(files.len());
+    let mut header = converter.header().clone();
+    for file in &files {
+        let sequence = converter.convert(file)?;
+        eprintln!(
+            "{}: {} samples from {}",
+            sequence.name,
+            sequence.samples,
+            file.display()
+        );
+        header.sources.push(file.display().to_string());
+        sequences.push(sequence);
+    }
+    write_store(&args.output, &header, &sequences)
+        .with_context(|| format!("writing the store in {}", args.output.display()))
+}
+
+fn run_solo(args: &PreprocessArgs) -> Result<Manifest> {
+    if args.fk {
+        bail!("--fk does not apply to --format solo-com");
+    }
+    if args.input.len() != 1 {
+        bail!("--format solo-com takes one --input: the robot (e.g. --input solo)");
+    }
+    let from_input = args.input[0].to_string_lossy().into_owned();
+    let label = match &args.robot {
+        Some(r) if *r != from_input => bail!(
+            "--format solo-com: --input {from_input} names the robot, and --robot {r} disagrees"
+        ),
+        Some(r) => r.clone(),
+        None => from_input,
+    };
+    let samples = args.samples.unwrap_or(DEFAULT_SOLO_SAMPLES);
+    let seed = args.seed.unwrap_or(0);
+    let robot = load_robot(&label, None)?;
+    let started = std::time::Instant::now();
+    let (manifest, store) = write_solo_store(&args.output, &robot, &label, samples, seed)
+        .with_context(|| format!("writing the store in {}", args.output.display()))?;
+    warn_defect(&store);
+    for s in &manifest.sequences {
+        eprintln!("{}: {} samples", s.name, s.samples);
+    }
+    eprintln!(
+        "generated {samples} samples (seed {seed}, test set x{} by {}) in {:.2} s",
+        store.group.order(),
+        store.group.key,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(manifest)
+}
+
+fn report(args: &PreprocessArgs, manifest: &Manifest) -> Result<()> {
+    let output = args.output.display().to_string();
+    if args.json {
+        let value = serde_json::json!({
+            "format": manifest.format,
+            "robot": manifest.robot,
+            "output": output,
+            "sequences": manifest.sequences,
+            "samples": manifest.total_samples(),
+            "inputs_width": manifest.inputs_width,
+            "targets": manifest.targets,
+            "checksum": manifest.checksum,
+        });
+        print_json(&value)
+    } else {
+        println!(
+            "{} sequences, {} samples ({}, robot {}) in {}",
+            manifest.sequences.len(),
+            manifest.total_samples(),
+            manifest.format,
+            manifest.robot,
+            output
+        );
+        Ok(())
+    }
+}

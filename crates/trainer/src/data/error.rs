@@ -1,0 +1,221 @@
+//! The data layer's error type: every variant names the file and the array (or manifest key) it is
+//! about, so the binary can print it as it is.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Everything that can go wrong while reading raw data, converting it, or reading and writing a
+/// preprocessed store.
+///
+/// Rows and columns in messages are 0-based.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum DataError {
+    /// A file or folder could not be read, written or renamed.
+    #[error("{path}: {action}: {source}")]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// What was attempted ("cannot read", "cannot rename into place", ...).
+        action: &'static str,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// A file is not a readable MAT (Level 5) file: corrupt, truncated, or another format.
+    #[error("{path}: not a readable MATLAB Level 5 file: {reason}")]
+    Mat {
+        /// The file.
+        path: PathBuf,
+        /// What the reader said.
+        reason: String,
+    },
+    /// An array the format needs is not in the file.
+    #[error("{path}: array {key} is missing ({format} files hold {expected})")]
+    MissingArray {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// The format expecting it.
+        format: String,
+        /// All arrays the format expects, comma-separated.
+        expected: String,
+    },
+    /// An array has the wrong shape.
+    #[error("{path}: array {key} has shape {got:?}, expected {expected}")]
+    Shape {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// Its shape as stored.
+        got: Vec<usize>,
+        /// The expected shape, e.g. `[N, 12]`.
+        expected: String,
+    },
+    /// An array holds values of a kind the format cannot use (complex numbers).
+    #[error("{path}: array {key}: {problem}")]
+    ArrayKind {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// An array holds NaN or infinite values.
+    #[error("{path}: array {key}: {count} non-finite values, first at row {row} column {column}")]
+    NonFinite {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// How many values are NaN or infinite.
+        count: usize,
+        /// Row of the first one (0-based).
+        row: usize,
+        /// Column of the first one (0-based).
+        column: usize,
+    },
+    /// Two arrays of one sequence have different numbers of rows.
+    #[error("{path}: array {key} has {rows} rows, but array {reference} has {reference_rows}")]
+    RowMismatch {
+        /// The file.
+        path: PathBuf,
+        /// The array whose count differs.
+        key: String,
+        /// Its rows.
+        rows: usize,
+        /// The array it was compared with (the format's first).
+        reference: String,
+        /// That array's rows.
+        reference_rows: usize,
+    },
+    /// A sequence is shorter than the minimum asked for.
+    #[error("{path}: array {key} has {rows} rows, fewer than the minimum {min_rows}")]
+    TooFewRows {
+        /// The file.
+        path: PathBuf,
+        /// The array counted.
+        key: String,
+        /// Its rows.
+        rows: usize,
+        /// The minimum (`--min-rows`).
+        min_rows: usize,
+    },
+    /// A value is unusable (e.g. a zero-length orientation quaternion).
+    #[error("{path}: array {key}: row {row}: {problem}")]
+    BadValue {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// The row (0-based).
+        row: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A joint or foot that a format table names is not part of the robot.
+    #[error("format table {format}: {entry} is not in robot {robot_file} ({known})")]
+    UnknownName {
+        /// The format whose table names it.
+        format: String,
+        /// The table entry, e.g. `joint FR_calf_joint (array q, data leg FR, column 2)`.
+        entry: String,
+        /// The robot's symmetry file (or URDF).
+        robot_file: PathBuf,
+        /// What the robot has instead.
+        known: String,
+    },
+    /// The robot does not fit a format (e.g. a different number of joints).
+    #[error("format table {format}: robot {robot_file}: {problem}")]
+    RobotMismatch {
+        /// The format.
+        format: String,
+        /// The robot's symmetry file (or URDF).
+        robot_file: PathBuf,
+        /// What does not fit.
+        problem: String,
+    },
+    /// The robot's kinematics failed (forward kinematics, momentum, group generation).
+    #[error("robot {robot_file}: {problem}")]
+    Robot {
+        /// The robot's symmetry file (or URDF).
+        robot_file: PathBuf,
+        /// What went wrong.
+        problem: String,
+    },
+    /// A `.npz` file of a store (or an array in it) could not be read or written.
+    #[error("{path}: array {key}: {problem}")]
+    Npz {
+        /// The `.npz` file.
+        path: PathBuf,
+        /// The array's name (`inputs`, `targets`, `X`, `Y`, or `*` for the whole archive).
+        key: String,
+        /// What went wrong.
+        problem: String,
+    },
+    /// A store's `manifest.json` is missing, malformed or inconsistent with itself.
+    #[error("{path}: {key}: {problem}")]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// The key, e.g. `sequences[2].file` or `channels`.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A store's array does not have the shape its manifest gives.
+    #[error("{path}: array {key} has shape {got:?}, the manifest says {expected:?}")]
+    StoreShape {
+        /// The `.npz` file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// Its shape.
+        got: Vec<usize>,
+        /// The manifest's shape.
+        expected: Vec<usize>,
+    },
+    /// The sequence files do not hash to the manifest's checksum.
+    #[error("{path}: checksum: the sequence files hash to {got}, the manifest says {expected} (a file was changed or replaced; preprocess again)")]
+    Checksum {
+        /// The manifest file.
+        path: PathBuf,
+        /// The manifest's checksum.
+        expected: String,
+        /// The checksum of the files on disk.
+        got: String,
+    },
+    /// An existing store was made with other settings than the ones asked for.
+    #[error("{path}: {key}: the store has {found}, asked for {wanted} (delete the folder or choose another one)")]
+    StoreMismatch {
+        /// The manifest file.
+        path: PathBuf,
+        /// The key that differs.
+        key: String,
+        /// What the store has.
+        found: String,
+        /// What was asked for.
+        wanted: String,
+    },
+    /// Arguments given to a data function are inconsistent (a programming or usage error).
+    #[error("{what}: {problem}")]
+    Invalid {
+        /// The argument or item.
+        what: String,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+impl DataError {
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, action: &'static str, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            action,
+            source,
+        }
+    }
+}

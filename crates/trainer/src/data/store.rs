@@ -1,0 +1,622 @@
+//! The preprocessed store: a folder with `manifest.json` and one `.npz` per sequence holding
+//! `inputs` (f32 `[N, W]`) and `targets` (f32 `[N, T]`). This is the contract with the training
+//! code; see the manifest fields below.
+//!
+//! Writing is crash-safe: the old `manifest.json` is removed first, every `.npz` is written under a
+//! temporary name and renamed into place, and the new manifest is written (atomically) last, so a
+//! folder with a manifest always holds a complete store. Loading checks every shape against the
+//! manifest, every value for NaN/inf, and the checksum.
+
+use super::error::DataError;
+use super::formats::{Format, TargetKind};
+use super::fsutil;
+use ndarray::{Array2, ArrayView2};
+use ndarray_npy::{NpzReader, NpzWriter};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::HashSet;
+use std::io::{Cursor, Read};
+use std::path::{Path, PathBuf};
+
+/// The manifest file's name inside a store.
+pub const MANIFEST: &str = "manifest.json";
+
+/// One input channel: a run of columns of `inputs`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Channel {
+    /// `imu_acc`, `imu_omega`, `q`, `dq`, `tau`, `p` or `v`.
+    pub name: String,
+    /// First column.
+    pub offset: usize,
+    /// Number of columns.
+    pub columns: usize,
+}
+
+/// What the target columns are.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Targets {
+    /// The task.
+    pub kind: TargetKind,
+    /// Number of columns `T`.
+    pub columns: usize,
+    /// One name per column.
+    pub names: Vec<String>,
+}
+
+/// One sequence's entry in the manifest.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SequenceEntry {
+    /// Sequence name (file stem of the raw file, or `train`/`val`/`test`).
+    pub name: String,
+    /// `NAME.npz`, inside the store folder.
+    pub file: String,
+    /// Rows `N`.
+    pub samples: usize,
+    /// The raw file it came from (or `generated`).
+    pub source: String,
+    /// `train`, `val`, `test`, or `null` when the training configuration decides.
+    pub split: Option<String>,
+}
+
+/// How a generated store was made (recorded so a later use can check it).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Generator {
+    /// Samples drawn (before the test set's orbit extension).
+    pub samples: usize,
+    /// RNG seed.
+    pub seed: u64,
+    /// Group whose orbit extends the test set.
+    pub group: String,
+}
+
+/// `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The raw format.
+    pub format: Format,
+    /// The robot, by name or path as given.
+    pub robot: String,
+    /// Sample rate; `null` for `solo-com`.
+    pub rate_hz: Option<f64>,
+    /// Input channels, in column order.
+    pub channels: Vec<Channel>,
+    /// `W`, the sum of the channels' columns.
+    pub inputs_width: usize,
+    /// The targets.
+    pub targets: Targets,
+    /// The sequences, in order.
+    pub sequences: Vec<SequenceEntry>,
+    /// Hex SHA-256 over the sequence files' bytes, in `sequences` order.
+    pub checksum: String,
+    /// For generated stores: how.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generator: Option<Generator>,
+}
+
+impl Manifest {
+    /// The channel named `name`.
+    pub fn channel(&self, name: &str) -> Option<&Channel> {
+        self.channels.iter().find(|c| c.name == name)
+    }
+
+    /// Total rows over all sequences.
+    pub fn total_samples(&self) -> usize {
+        self.sequences.iter().map(|s| s.samples).sum()
+    }
+}
+
+/// Everything in a manifest that is not per sequence (what [`write_store`] is given).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoreHeader {
+    /// The raw format.
+    pub format: Format,
+    /// The robot, by name or path as given.
+    pub robot: String,
+    /// Sample rate, `None` for generated data.
+    pub rate_hz: Option<f64>,
+    /// Input channels, in column order (offsets contiguous from 0).
+    pub channels: Vec<Channel>,
+    /// The targets.
+    pub targets: Targets,
+    /// For generated stores.
+    pub generator: Option<Generator>,
+    /// The raw file of each sequence, in the same order as the sequences; empty means all
+    /// `generated`.
+    pub sources: Vec<String>,
+}
+
+impl StoreHeader {
+    /// `W`.
+    pub fn inputs_width(&self) -> usize {
+        self.channels.iter().map(|c| c.columns).sum()
+    }
+}
+
+/// One sequence's data, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sequence {
+    /// Sequence name.
+    pub name: String,
+    /// `[samples, W]`.
+    pub inputs: Vec<f32>,
+    /// `[samples, T]`.
+    pub targets: Vec<f32>,
+    /// Rows.
+    pub samples: usize,
+    /// `train`, `val`, `test` or `None`.
+    pub split: Option<String>,
+}
+
+/// Builds the channel list from `(name, columns)` in order.
+pub fn channels(list: &[(&str, usize)]) -> Vec<Channel> {
+    let mut offset = 0;
+    list.iter()
+        .map(|&(name, columns)| {
+            let c = Channel {
+                name: name.to_string(),
+                offset,
+                columns,
+            };
+            offset += columns;
+            c
+        })
+        .collect()
+}
+
+/// Whether `name` is a plain file name (no folder, not hidden, no odd characters).
+fn plain_file_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with('.')
+        && !name.contains(['/', '\\', '\0'])
+        && name != MANIFEST
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The bytes of an uncompressed `.npz` holding f32 arrays. Deterministic: fixed zip timestamps.
+pub fn npz_bytes_f32(
+    path: &Path,
+    arrays: &[(&str, usize, usize, &[f32])],
+) -> Result<Vec<u8>, DataError> {
+    let mut npz = npz_writer(arrays.iter().map(|a| a.1 * a.2 * 4).sum());
+    for &(key, rows, cols, data) in arrays {
+        let view = ArrayView2::from_shape((rows, cols), data).map_err(|e| DataError::Npz {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            problem: e.to_string(),
+        })?;
+        npz.add_array(key, &view).map_err(|e| DataError::Npz {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            problem: e.to_string(),
+        })?;
+    }
+    finish_npz(path, npz)
+}
+
+/// The bytes of an uncompressed `.npz` holding f64 arrays. Deterministic: fixed zip timestamps.
+pub fn npz_bytes_f64(
+    path: &Path,
+    arrays: &[(&str, usize, usize, &[f64])],
+) -> Result<Vec<u8>, DataError> {
+    let mut npz = npz_writer(arrays.iter().map(|a| a.1 * a.2 * 8).sum());
+    for &(key, rows, cols, data) in arrays {
+        let view = ArrayView2::from_shape((rows, cols), data).map_err(|e| DataError::Npz {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            problem: e.to_string(),
+        })?;
+        npz.add_array(key, &view).map_err(|e| DataError::Npz {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            problem: e.to_string(),
+        })?;
+    }
+    finish_npz(path, npz)
+}
+
+fn npz_writer(payload: usize) -> NpzWriter<Cursor<Vec<u8>>> {
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644)
+        .large_file(payload as u64 >= u64::from(u32::MAX) / 2);
+    NpzWriter::new_with_options(Cursor::new(Vec::with_capacity(payload + 1024)), options)
+}
+
+fn finish_npz(path: &Path, npz: NpzWriter<Cursor<Vec<u8>>>) -> Result<Vec<u8>, DataError> {
+    npz.finish()
+        .map(Cursor::into_inner)
+        .map_err(|e| DataError::Npz {
+            path: path.to_path_buf(),
+            key: "*".into(),
+            problem: e.to_string(),
+        })
+}
+
+/// Reads a 2-D f32 array `key` from npz `bytes`.
+pub fn read_npz_f32(path: &Path, bytes: &[u8], key: &str) -> Result<Array2<f32>, DataError> {
+    let mut npz = NpzReader::new(Cursor::new(bytes)).map_err(|e| DataError::Npz {
+        path: path.to_path_buf(),
+        key: "*".into(),
+        problem: format!("not a readable .npz file: {e}"),
+    })?;
+    npz.by_name(key).map_err(|e| DataError::Npz {
+        path: path.to_path_buf(),
+        key: key.to_string(),
+        problem: e.to_string(),
+    })
+}
+
+/// Reads a 2-D f64 array `key` from npz `bytes`.
+pub fn read_npz_f64(path: &Path, bytes: &[u8], key: &str) -> Result<Array2<f64>, DataError> {
+    let mut npz = NpzReader::new(Cursor::new(bytes)).map_err(|e| DataError::Npz {
+        path: path.to_path_buf(),
+        key: "*".into(),
+        problem: format!("not a readable .npz file: {e}"),
+    })?;
+    npz.by_name(key).map_err(|e| DataError::Npz {
+        path: path.to_path_buf(),
+        key: key.to_string(),
+        problem: e.to_string(),
+    })
+}
+
+fn invalid(what: impl Into<String>, problem: impl Into<String>) -> DataError {
+    DataError::Invalid {
+        what: what.into(),
+        problem: problem.into(),
+    }
+}
+
+/// Writes a store into `dir` (created if needed); see [`write_store_with`].
+pub fn write_store(
+    dir: &Path,
+    header: &StoreHeader,
+    sequences: &[Sequence],
+) -> Result<Manifest, DataError> {
+    write_store_with(dir, header, sequences, &[])
+}
+
+/// Writes a store into `dir`, plus `extra` files (name, bytes) that are not sequences (e.g. the
+/// Solo set's `solo-com.npz`), and returns its manifest.
+///
+/// Order: the old manifest is removed, the `.npz` files are written (each atomically), the new
+/// manifest last; sequence files of the old manifest that the new one does not list are removed
+/// afterwards. Files in `dir` that no manifest names are left alone.
+pub fn write_store_with(
+    dir: &Path,
+    header: &StoreHeader,
+    sequences: &[Sequence],
+    extra: &[(String, Vec<u8>)],
+) -> Result<Manifest, DataError> {
+    let width = header.inputs_width();
+    let mut offset = 0;
+    for c in &header.channels {
+        if c.offset != offset {
+            return Err(invalid(
+                format!("channel {}", c.name),
+                format!(
+                    "offset {} where {offset} was expected (channels are contiguous)",
+                    c.offset
+                ),
+            ));
+        }
+        offset += c.columns;
+    }
+    if header.targets.names.len() != header.targets.columns {
+        return Err(invalid(
+            "targets",
+            format!(
+                "{} names for {} columns",
+                header.targets.names.len(),
+                header.targets.columns
+            ),
+        ));
+    }
+    if !header.sources.is_empty() && header.sources.len() != sequences.len() {
+        return Err(invalid(
+            "sources",
+            format!(
+                "{} sources for {} sequences",
+                header.sources.len(),
+                sequences.len()
+            ),
+        ));
+    }
+    let mut names = HashSet::new();
+    for s in sequences {
+        let file = format!("{}.npz", s.name);
+        if !plain_file_name(&file) {
+            return Err(invalid(
+                format!("sequence \"{}\"", s.name),
+                "its name must make a plain file name (no folders, not starting with '.')",
+            ));
+        }
+        if !names.insert(file) {
+            return Err(invalid(
+                format!("sequence \"{}\"", s.name),
+                "two sequences have this name (rename one of the raw files)",
+            ));
+        }
+        if s.inputs.len() != s.samples * width
+            || s.targets.len() != s.samples * header.targets.columns
+        {
+            return Err(invalid(
+                format!("sequence \"{}\"", s.name),
+                format!(
+                    "{} input and {} target values for {} samples of width {width} and {}",
+                    s.inputs.len(),
+                    s.targets.len(),
+                    s.samples,
+                    header.targets.columns
+                ),
+            ));
+        }
+    }
+    for (name, _) in extra {
+        if !plain_file_name(name) || names.contains(name) {
+            return Err(invalid(
+                format!("extra file \"{name}\""),
+                "not a plain file name, or the name of a sequence file",
+            ));
+        }
+    }
+
+    std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
+    let manifest_path = dir.join(MANIFEST);
+    // The old store's files, to tidy up afterwards; then invalidate it before touching anything.
+    let old_files: Vec<String> = std::fs::read(&manifest_path)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Manifest>(&b).ok())
+        .map(|m| m.sequences.into_iter().map(|s| s.file).collect())
+        .unwrap_or_default();
+    match std::fs::remove_file(&manifest_path) {
+        Ok(()) => fsutil::sync_dir(dir),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => {
+            return Err(DataError::io(
+                &manifest_path,
+                "cannot remove the old manifest",
+                e,
+            ))
+        }
+    }
+
+    let mut hasher = Sha256::new();
+    let mut entries = Vec::with_capacity(sequences.len());
+    for (i, s) in sequences.iter().enumerate() {
+        let file = format!("{}.npz", s.name);
+        let path = dir.join(&file);
+        let bytes = npz_bytes_f32(
+            &path,
+            &[
+                ("inputs", s.samples, width, &s.inputs),
+                ("targets", s.samples, header.targets.columns, &s.targets),
+            ],
+        )?;
+        hasher.update(&bytes);
+        fsutil::write_atomic(&path, &bytes)?;
+        entries.push(SequenceEntry {
+            name: s.name.clone(),
+            file,
+            samples: s.samples,
+            source: header
+                .sources
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| "generated".into()),
+            split: s.split.clone(),
+        });
+    }
+    for (name, bytes) in extra {
+        fsutil::write_atomic(&dir.join(name), bytes)?;
+    }
+    let manifest = Manifest {
+        format: header.format,
+        robot: header.robot.clone(),
+        rate_hz: header.rate_hz,
+        channels: header.channels.clone(),
+        inputs_width: width,
+        targets: header.targets.clone(),
+        sequences: entries,
+        checksum: hex(&hasher.finalize()),
+        generator: header.generator.clone(),
+    };
+    let mut json =
+        serde_json::to_vec_pretty(&manifest).map_err(|e| invalid("manifest", e.to_string()))?;
+    json.push(b'\n');
+    fsutil::sync_dir(dir);
+    fsutil::write_atomic(&manifest_path, &json)?;
+    fsutil::sync_dir(dir);
+    for file in old_files {
+        let keep = manifest.sequences.iter().any(|s| s.file == file)
+            || extra.iter().any(|(n, _)| *n == file);
+        if !keep && plain_file_name(&file) {
+            let _ = std::fs::remove_file(dir.join(&file));
+        }
+    }
+    Ok(manifest)
+}
+
+/// Reads and checks `dir/manifest.json` only (no sequence files).
+pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
+    let path = dir.join(MANIFEST);
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(DataError::Manifest {
+                path,
+                key: "manifest.json".into(),
+                problem:
+                    "missing: this folder is not a preprocessed store (run `mshgnn preprocess`)"
+                        .into(),
+            })
+        }
+        Err(e) => return Err(DataError::io(path, "cannot read", e)),
+    };
+    let manifest: Manifest = serde_json::from_slice(&bytes).map_err(|e| DataError::Manifest {
+        path: path.clone(),
+        key: "json".into(),
+        problem: e.to_string(),
+    })?;
+    validate_manifest(&path, &manifest)?;
+    Ok(manifest)
+}
+
+fn validate_manifest(path: &Path, m: &Manifest) -> Result<(), DataError> {
+    let err = |key: String, problem: String| DataError::Manifest {
+        path: path.to_path_buf(),
+        key,
+        problem,
+    };
+    let mut offset = 0;
+    for (i, c) in m.channels.iter().enumerate() {
+        if c.offset != offset {
+            return Err(err(
+                format!("channels[{i}].offset"),
+                format!(
+                    "{} where {offset} was expected (channels are contiguous)",
+                    c.offset
+                ),
+            ));
+        }
+        offset += c.columns;
+    }
+    if offset != m.inputs_width {
+        return Err(err(
+            "inputs_width".into(),
+            format!("{} but the channels have {offset} columns", m.inputs_width),
+        ));
+    }
+    if m.targets.names.len() != m.targets.columns {
+        return Err(err(
+            "targets.names".into(),
+            format!(
+                "{} names for {} columns",
+                m.targets.names.len(),
+                m.targets.columns
+            ),
+        ));
+    }
+    let mut files = HashSet::new();
+    for (i, s) in m.sequences.iter().enumerate() {
+        if !plain_file_name(&s.file) {
+            return Err(err(
+                format!("sequences[{i}].file"),
+                format!("\"{}\" is not a plain file name inside the store", s.file),
+            ));
+        }
+        if !files.insert(s.file.as_str()) {
+            return Err(err(
+                format!("sequences[{i}].file"),
+                format!("\"{}\" is listed twice", s.file),
+            ));
+        }
+        if let Some(split) = &s.split {
+            if !["train", "val", "test"].contains(&split.as_str()) {
+                return Err(err(
+                    format!("sequences[{i}].split"),
+                    format!("\"{split}\" (expected train, val, test or null)"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>, DataError> {
+    std::fs::read(path).map_err(|e| DataError::io(path, "cannot read", e))
+}
+
+/// The checksum of the store's sequence files as they are on disk.
+pub fn store_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataError> {
+    let mut hasher = Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    for s in &manifest.sequences {
+        let path = dir.join(&s.file);
+        let mut f =
+            std::fs::File::open(&path).map_err(|e| DataError::io(&path, "cannot read", e))?;
+        loop {
+            let n = f
+                .read(&mut buf)
+                .map_err(|e| DataError::io(&path, "cannot read", e))?;
+            if n == 0 {
+                break;
+            }
+            hasher.update(&buf[..n]);
+        }
+    }
+    Ok(hex(&hasher.finalize()))
+}
+
+/// Loads a store: the manifest, then the checksum of the sequence files, then every sequence with
+/// its shapes checked against the manifest and its values checked for NaN/inf.
+pub fn load_store(dir: &Path) -> Result<(Manifest, Vec<Sequence>), DataError> {
+    let manifest = read_manifest(dir)?;
+    let got = store_checksum(dir, &manifest)?;
+    if got != manifest.checksum {
+        return Err(DataError::Checksum {
+            path: dir.join(MANIFEST),
+            expected: manifest.checksum.clone(),
+            got,
+        });
+    }
+    let mut sequences = Vec::with_capacity(manifest.sequences.len());
+    for entry in &manifest.sequences {
+        let path = dir.join(&entry.file);
+        let bytes = read_file(&path)?;
+        let inputs = read_checked(
+            &path,
+            &bytes,
+            "inputs",
+            [entry.samples, manifest.inputs_width],
+        )?;
+        let targets = read_checked(
+            &path,
+            &bytes,
+            "targets",
+            [entry.samples, manifest.targets.columns],
+        )?;
+        sequences.push(Sequence {
+            name: entry.name.clone(),
+            inputs,
+            targets,
+            samples: entry.samples,
+            split: entry.split.clone(),
+        });
+    }
+    Ok((manifest, sequences))
+}
+
+fn read_checked(
+    path: &Path,
+    bytes: &[u8],
+    key: &str,
+    expected: [usize; 2],
+) -> Result<Vec<f32>, DataError> {
+    let a = read_npz_f32(path, bytes, key)?;
+    let shape = a.shape().to_vec();
+    if shape != expected {
+        return Err(DataError::StoreShape {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            got: shape,
+            expected: expected.to_vec(),
+        });
+    }
+    let values: Vec<f32> = if a.is_standard_layout() {
+        a.into_raw_vec_and_offset().0
+    } else {
+        a.iter().copied().collect()
+    };
+    super::mat::check_finite_values(path, key, expected[1], values.iter().map(|&v| f64::from(v)))?;
+    Ok(values)
+}
+
+/// Where a store's manifest is.
+pub fn manifest_path(dir: &Path) -> PathBuf {
+    dir.join(MANIFEST)
+}

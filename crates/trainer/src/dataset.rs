@@ -1,0 +1,235 @@
+//! Windows over a preprocessed store, shaped for one model: channel selection, history windows
+//! that never cross two sequences, train/val/test splits, and (for history-1 tasks) data-set
+//! standardisation that commutes with the group.
+
+use crate::data::store::{load_store, Manifest, Sequence};
+use crate::experiment::Experiment;
+use crate::standardize::Standardizer;
+use anyhow::{bail, Context, Result};
+use mshgnn_model::{Network, Task};
+use mshgnn_morphology::Representation;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+/// One sample: a window ending at row `end` of sequence `seq`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WindowRef {
+    /// Sequence index.
+    pub seq: usize,
+    /// Last row of the window (the row whose target is predicted).
+    pub end: usize,
+}
+
+/// A store prepared for one network.
+#[derive(Debug, Clone)]
+pub struct Dataset {
+    /// The store's manifest.
+    pub manifest: Manifest,
+    /// The sequences.
+    pub sequences: Vec<Sequence>,
+    /// For each model input column, the store column it reads.
+    columns: Vec<usize>,
+    /// For each model target column, the store target column.
+    target_columns: Vec<usize>,
+    /// History length.
+    pub history: usize,
+    /// Training windows.
+    pub train: Vec<WindowRef>,
+    /// Validation windows.
+    pub val: Vec<WindowRef>,
+    /// Test windows.
+    pub test: Vec<WindowRef>,
+    /// Input standardisation (history-1 tasks).
+    pub input_std: Option<Standardizer>,
+    /// Target standardisation (momentum).
+    pub target_std: Option<Standardizer>,
+}
+
+impl Dataset {
+    /// Model input columns per time step.
+    pub fn width(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Model target columns.
+    pub fn target_width(&self) -> usize {
+        self.target_columns.len()
+    }
+
+    /// Loads the store and lays out windows for `net`.
+    pub fn load(dir: &Path, experiment: &Experiment, net: &Network) -> Result<Self> {
+        let (manifest, sequences) = load_store(dir).with_context(|| format!("loading the data set {}", dir.display()))?;
+        Self::from_parts(manifest, sequences, experiment, net)
+    }
+
+    /// Builds from an already loaded store (e.g. `eval --data`).
+    pub fn from_parts(manifest: Manifest, sequences: Vec<Sequence>, experiment: &Experiment, net: &Network) -> Result<Self> {
+        let spec = &net.spec;
+        let store_kind = manifest.targets.kind.to_string();
+        if store_kind != spec.task.name() {
+            bail!("the data set holds {store_kind} targets, the model is a {} model", spec.task.name());
+        }
+        let mut columns = Vec::new();
+        for &(channel, _) in &net.encoder.layout.channels {
+            let Some(c) = manifest.channel(channel.name()) else {
+                bail!(
+                    "the data set has no channel \"{}\" (it has: {}); drop it from model.inputs",
+                    channel.name(),
+                    manifest.channels.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                );
+            };
+            let want = channel.columns(net.encoder.layout.n_joints, net.encoder.layout.n_feet);
+            if c.columns != want {
+                bail!("channel \"{}\" has {} columns in the data set, the robot needs {want}", c.name, c.columns);
+            }
+            columns.extend(c.offset..c.offset + c.columns);
+        }
+        let t = manifest.targets.columns;
+        let target_columns: Vec<usize> = match spec.task {
+            Task::Grf if spec.grf_dims == 1 => (0..t / 3).map(|f| 3 * f + 2).collect(),
+            _ => (0..t).collect(),
+        };
+        if target_columns.len() != net.decoder.n_out / if spec.task == Task::Contact { 2 } else { 1 } {
+            bail!(
+                "the data set has {t} target columns, the model predicts {} values",
+                net.decoder.n_out
+            );
+        }
+        let history = spec.history;
+        let data = &experiment.data;
+        let (mut train, mut val, mut test) = (Vec::new(), Vec::new(), Vec::new());
+        for (s, seq) in sequences.iter().enumerate() {
+            if seq.samples < history {
+                bail!(
+                    "sequence \"{}\" has {} rows, fewer than one window of {history}",
+                    seq.name,
+                    seq.samples
+                );
+            }
+            let ends = |from: usize, to: usize| -> Vec<WindowRef> {
+                (from + history - 1..to).step_by(data.stride).map(|end| WindowRef { seq: s, end }).collect()
+            };
+            match seq.split.as_deref() {
+                Some("train") => train.extend(ends(0, seq.samples)),
+                Some("val") => val.extend(ends(0, seq.samples)),
+                Some("test") => test.extend(ends(0, seq.samples)),
+                _ if data.test_sequences.contains(&seq.name) => test.extend(ends(0, seq.samples)),
+                _ => {
+                    // The last part of each training sequence validates; windows never straddle.
+                    let cut = ((seq.samples as f64) * (1.0 - data.val_fraction)).round() as usize;
+                    train.extend(ends(0, cut.max(history.min(seq.samples))));
+                    if cut + history <= seq.samples {
+                        val.extend(ends(cut, seq.samples));
+                    }
+                }
+            }
+        }
+        for name in &data.test_sequences {
+            if !sequences.iter().any(|s| &s.name == name) {
+                bail!("test sequence \"{name}\" is not in the data set");
+            }
+        }
+        if experiment.train.train_fraction < 1.0 {
+            let mut rng = ChaCha8Rng::seed_from_u64(experiment.train.seed ^ 0x5eed);
+            train.shuffle(&mut rng);
+            let keep = ((train.len() as f64) * experiment.train.train_fraction).ceil() as usize;
+            train.truncate(keep.max(1));
+            train.sort_by_key(|w| (w.seq, w.end));
+        }
+        if train.is_empty() {
+            bail!("the data set gives no training windows");
+        }
+        let mut ds = Self {
+            manifest,
+            sequences,
+            columns,
+            target_columns,
+            history,
+            train,
+            val,
+            test,
+            input_std: None,
+            target_std: None,
+        };
+        if history == 1 {
+            let group = standardisation_group(&ds.manifest, net)?;
+            let acts: Vec<Vec<f64>> = group.iter().map(|r| net.encoder.layout.action(r)).collect();
+            ds.input_std = Some(Standardizer::fit(&ds.rows(&ds.train, false), ds.width(), &acts, None));
+        }
+        if spec.task == Task::Com {
+            let group = standardisation_group(&ds.manifest, net)?;
+            let acts: Vec<Vec<f64>> = group.iter().map(|r| net.decoder.action(r)).collect();
+            let vectors: Vec<(usize, bool)> = vec![(0, diagonal(&group)), (3, diagonal(&group))];
+            ds.target_std = Some(Standardizer::fit(&ds.rows(&ds.train, true), ds.target_width(), &acts, Some(&vectors)));
+        }
+        Ok(ds)
+    }
+
+    /// Raw rows (one per window end) of inputs or targets, for fitting statistics.
+    fn rows(&self, windows: &[WindowRef], targets: bool) -> Vec<f32> {
+        let mut out = Vec::new();
+        for w in windows {
+            if targets {
+                self.raw_target(*w, &mut out);
+            } else {
+                let seq = &self.sequences[w.seq];
+                let wid = self.manifest.inputs_width;
+                out.extend(self.columns.iter().map(|&c| seq.inputs[w.end * wid + c]));
+            }
+        }
+        out
+    }
+
+    fn raw_target(&self, w: WindowRef, out: &mut Vec<f32>) {
+        let seq = &self.sequences[w.seq];
+        let t = self.manifest.targets.columns;
+        out.extend(self.target_columns.iter().map(|&c| seq.targets[w.end * t + c]));
+    }
+
+    /// Appends the window `[history, width]` (standardised when history is 1).
+    pub fn window_into(&self, w: WindowRef, out: &mut Vec<f32>) {
+        let seq = &self.sequences[w.seq];
+        let wid = self.manifest.inputs_width;
+        let start = out.len();
+        for row in w.end + 1 - self.history..=w.end {
+            out.extend(self.columns.iter().map(|&c| seq.inputs[row * wid + c]));
+        }
+        if let Some(s) = &self.input_std {
+            s.apply(&mut out[start..]);
+        }
+    }
+
+    /// Appends the (standardised, for momentum) target of a window.
+    pub fn target_into(&self, w: WindowRef, out: &mut Vec<f32>) {
+        let start = out.len();
+        self.raw_target(w, out);
+        if let Some(s) = &self.target_std {
+            s.apply(&mut out[start..]);
+        }
+    }
+
+    /// Name of the sequence a window belongs to.
+    pub fn sequence_name(&self, w: WindowRef) -> &str {
+        &self.sequences[w.seq].name
+    }
+}
+
+/// The group whose orbit extends the statistics: the generator's group recorded in the store
+/// (the data set's own symmetry, so every model sees the same standardisation), else the model's.
+fn standardisation_group(manifest: &Manifest, net: &Network) -> Result<Vec<Representation>> {
+    if let Some(g) = &manifest.generator {
+        let robot = crate::robots::load_robot(&manifest.robot, None)?;
+        let group = robot.group(&g.group)?;
+        return Ok(group.elements.iter().map(|e| Representation::new(&e.action, &robot.tree)).collect());
+    }
+    Ok(match net.spec.kind {
+        mshgnn_model::ModelKind::MsHgnn => net.symmetries.iter().map(|(_, r)| r.clone()).collect(),
+        mshgnn_model::ModelKind::MiHgnn => Vec::new(),
+    })
+}
+
+fn diagonal(reps: &[Representation]) -> bool {
+    reps.iter().all(|r| (0..3).all(|i| (0..3).all(|j| i == j || r.vector[(i, j)].abs() < 1e-12)))
+}

@@ -1,0 +1,99 @@
+//! Running a model over windows and turning predictions into the paper's metrics.
+
+use crate::dataset::{Dataset, WindowRef};
+use crate::metrics::{contact_metrics, mean_cosine, mse, rmse};
+use burn::tensor::{Device, Tensor, TensorData};
+use mshgnn_model::{encode_batch, task_loss, MsHgnn, Network, Task};
+use serde_json::{json, Value};
+
+/// Predictions and targets of a set of windows, with the mean loss.
+#[derive(Debug, Clone)]
+pub struct Predictions {
+    /// `[n, n_out]` physical predictions (standardised units for momentum).
+    pub pred: Vec<f32>,
+    /// `[n, target_width]` targets (standardised for momentum).
+    pub truth: Vec<f32>,
+    /// Mean task loss.
+    pub loss: f64,
+}
+
+/// Builds the input and target tensors of a batch of windows.
+pub fn batch_tensors(net: &Network, data: &Dataset, windows: &[WindowRef], device: &Device, buf: &mut Vec<f32>) -> ([Tensor<3>; 3], Tensor<2>) {
+    buf.clear();
+    let per = data.history * data.width();
+    for w in windows {
+        data.window_into(*w, buf);
+    }
+    let refs: Vec<&[f32]> = buf.chunks(per).collect();
+    let inputs = encode_batch(&net.encoder, &refs, device);
+    let mut t = Vec::with_capacity(windows.len() * data.target_width());
+    for w in windows {
+        data.target_into(*w, &mut t);
+    }
+    let targets = Tensor::<2>::from_data(TensorData::new(t, [windows.len(), data.target_width()]), device);
+    (inputs, targets)
+}
+
+/// Runs an inference model over `windows` in batches.
+pub fn predict(net: &Network, model: &MsHgnn, data: &Dataset, windows: &[WindowRef], batch: usize, device: &Device) -> Predictions {
+    let mut pred = Vec::with_capacity(windows.len() * net.decoder.n_out);
+    let mut truth = Vec::with_capacity(windows.len() * data.target_width());
+    let mut loss = 0.0;
+    let mut buf = Vec::new();
+    for chunk in windows.chunks(batch.max(1)) {
+        let (inputs, targets) = batch_tensors(net, data, chunk, device, &mut buf);
+        let out = model.forward(inputs);
+        let l: f64 = task_loss(net.spec.task, &out, targets.clone()).into_scalar::<f32>() as f64;
+        loss += l * chunk.len() as f64;
+        pred.extend(out.prediction.try_into_vec_as::<f32>().unwrap_or_default());
+        truth.extend(targets.try_into_vec_as::<f32>().unwrap_or_default());
+    }
+    Predictions { pred, truth, loss: loss / windows.len().max(1) as f64 }
+}
+
+/// The paper's metrics of a task, as one JSON object (names as `mshgnn eval --json` gives them).
+pub fn metrics_json(net: &Network, data: &Dataset, windows: &[WindowRef], p: &Predictions, foot_names: &[&str]) -> Value {
+    match net.spec.task {
+        Task::Contact => {
+            let m = contact_metrics(&p.pred, &p.truth, foot_names.len());
+            json!({
+                "f1_per_leg": foot_names.iter().zip(&m.f1_per_leg).map(|(n, f)| ((*n).to_string(), json!(f))).collect::<serde_json::Map<_, _>>(),
+                "f1_avg": m.f1_avg,
+                "state_acc": m.state_acc,
+                "loss": p.loss,
+            })
+        }
+        Task::Grf => {
+            let width = data.target_width();
+            let mut per_seq: Vec<(String, Vec<f32>, Vec<f32>)> = Vec::new();
+            for (i, w) in windows.iter().enumerate() {
+                let name = data.sequence_name(*w);
+                if per_seq.last().map(|s| s.0.as_str()) != Some(name) {
+                    per_seq.push((name.to_string(), Vec::new(), Vec::new()));
+                }
+                if let Some(last) = per_seq.last_mut() {
+                    last.1.extend_from_slice(&p.pred[i * width..(i + 1) * width]);
+                    last.2.extend_from_slice(&p.truth[i * width..(i + 1) * width]);
+                }
+            }
+            json!({
+                "rmse": rmse(&p.pred, &p.truth),
+                "rmse_per_sequence": per_seq.iter().map(|(n, a, b)| (n.clone(), json!(rmse(a, b)))).collect::<serde_json::Map<_, _>>(),
+                "loss": p.loss,
+            })
+        }
+        Task::Com => {
+            let (mut pr, mut tr) = (p.pred.clone(), p.truth.clone());
+            if let Some(s) = &data.target_std {
+                s.invert(&mut pr);
+                s.invert(&mut tr);
+            }
+            json!({
+                "lin_cos": mean_cosine(&pr, &tr, 6, 0),
+                "ang_cos": mean_cosine(&pr, &tr, 6, 3),
+                "mse": mse(&p.pred, &p.truth),
+                "loss": p.loss,
+            })
+        }
+    }
+}

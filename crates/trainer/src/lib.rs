@@ -1,0 +1,17 @@
+//! The `mshgnn` command: robots, graphs, parameter counts, equivariance checks, data sets,
+//! training and evaluation. `main.rs` only parses arguments and reports errors.
+
+pub mod backend;
+pub mod checkpoint;
+pub mod cli;
+pub mod commands;
+pub mod data;
+pub mod dataset;
+pub mod evaluate;
+pub mod experiment;
+pub mod metrics;
+pub mod output;
+pub mod robots;
+pub mod run_info;
+pub mod standardize;
+pub mod train;

@@ -1,0 +1,99 @@
+//! The paper's metrics: contact F1 per leg, legs-average F1 and 16-state accuracy; GRF RMSE;
+//! momentum cosine similarities and MSE.
+
+use serde::Serialize;
+
+/// Contact-detection metrics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactMetrics {
+    /// F1 per foot (positive = contact).
+    pub f1_per_leg: Vec<f64>,
+    /// Mean of the per-leg F1.
+    pub f1_avg: f64,
+    /// Fraction of samples with every foot right (16-state accuracy for 4 feet).
+    pub state_acc: f64,
+}
+
+/// Computes contact metrics from logits `[n, feet * 2]` and labels `[n, feet]`.
+pub fn contact_metrics(logits: &[f32], labels: &[f32], feet: usize) -> ContactMetrics {
+    let n = labels.len() / feet.max(1);
+    let mut tp = vec![0usize; feet];
+    let mut fp = vec![0usize; feet];
+    let mut fneg = vec![0usize; feet];
+    let mut all_right = 0usize;
+    for i in 0..n {
+        let mut right = true;
+        for f in 0..feet {
+            let pred = logits[(i * feet + f) * 2 + 1] > logits[(i * feet + f) * 2];
+            let truth = labels[i * feet + f] > 0.5;
+            match (pred, truth) {
+                (true, true) => tp[f] += 1,
+                (true, false) => fp[f] += 1,
+                (false, true) => fneg[f] += 1,
+                _ => {}
+            }
+            right &= pred == truth;
+        }
+        all_right += usize::from(right);
+    }
+    let f1_per_leg: Vec<f64> = (0..feet)
+        .map(|f| {
+            let d = 2 * tp[f] + fp[f] + fneg[f];
+            if d == 0 { 1.0 } else { 2.0 * tp[f] as f64 / d as f64 }
+        })
+        .collect();
+    let f1_avg = f1_per_leg.iter().sum::<f64>() / feet.max(1) as f64;
+    ContactMetrics { f1_per_leg, f1_avg, state_acc: all_right as f64 / n.max(1) as f64 }
+}
+
+/// Root mean squared error over all values.
+pub fn rmse(pred: &[f32], truth: &[f32]) -> f64 {
+    let s: f64 = pred.iter().zip(truth).map(|(p, t)| (f64::from(*p) - f64::from(*t)).powi(2)).sum();
+    (s / truth.len().max(1) as f64).sqrt()
+}
+
+/// Mean squared error over all values.
+pub fn mse(pred: &[f32], truth: &[f32]) -> f64 {
+    rmse(pred, truth).powi(2)
+}
+
+/// Mean over samples of the cosine similarity of 3-vector blocks starting at column `at` of rows
+/// of `width` values.
+pub fn mean_cosine(pred: &[f32], truth: &[f32], width: usize, at: usize) -> f64 {
+    let n = truth.len() / width;
+    let mut total = 0.0;
+    for i in 0..n {
+        let p = &pred[i * width + at..i * width + at + 3];
+        let t = &truth[i * width + at..i * width + at + 3];
+        let dot: f64 = p.iter().zip(t).map(|(a, b)| f64::from(*a) * f64::from(*b)).sum();
+        let np: f64 = p.iter().map(|a| f64::from(*a).powi(2)).sum::<f64>().sqrt();
+        let nt: f64 = t.iter().map(|a| f64::from(*a).powi(2)).sum::<f64>().sqrt();
+        total += if np > 0.0 && nt > 0.0 { dot / (np * nt) } else { 0.0 };
+    }
+    total / n.max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_f1_and_state_accuracy_match_hand_counts() {
+        // Two feet, three samples. Foot 0: predictions 1,1,0 vs truth 1,0,0 -> tp 1 fp 1 fn 0.
+        let logits = [0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 0.0];
+        let labels = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0];
+        let m = contact_metrics(&logits, &labels, 2);
+        assert!((m.f1_per_leg[0] - 2.0 / 3.0).abs() < 1e-12);
+        // Foot 1: predictions 0,1,0 vs truth 0,1,0 -> perfect.
+        assert!((m.f1_per_leg[1] - 1.0).abs() < 1e-12);
+        assert!((m.state_acc - 2.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cosine_of_parallel_and_opposite_vectors() {
+        let t = [1.0, 0.0, 0.0, 0.0, 2.0, 0.0];
+        let p = [2.0, 0.0, 0.0, 0.0, -1.0, 0.0];
+        assert!((mean_cosine(&p, &t, 3, 0) - 0.0).abs() < 1e-12);
+        assert!((rmse(&[1.0, 3.0], &[1.0, 1.0]) - 2f64.sqrt()).abs() < 1e-12);
+    }
+}

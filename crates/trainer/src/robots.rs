@@ -1,0 +1,70 @@
+//! Finding a robot: a folder name under `configs/robots/`, or a path to a `symmetry.toml`.
+
+use anyhow::{bail, Context, Result};
+use mshgnn_morphology::Robot;
+use std::path::{Path, PathBuf};
+
+/// The `configs/` folders searched, in order: `$MSHGNN_CONFIGS`, `./configs`, and the checkout the
+/// binary was built from.
+pub fn config_roots() -> Vec<PathBuf> {
+    let mut roots = Vec::new();
+    if let Ok(dir) = std::env::var("MSHGNN_CONFIGS") {
+        roots.push(PathBuf::from(dir));
+    }
+    roots.push(PathBuf::from("configs"));
+    roots.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs"));
+    roots
+}
+
+/// Resolves `NAME|PATH` to a symmetry file.
+pub fn symmetry_path(name_or_path: &str) -> Result<PathBuf> {
+    let direct = Path::new(name_or_path);
+    if direct.is_file() {
+        return Ok(direct.to_path_buf());
+    }
+    if direct.is_dir() && direct.join("symmetry.toml").is_file() {
+        return Ok(direct.join("symmetry.toml"));
+    }
+    for root in config_roots() {
+        let candidate = root.join("robots").join(name_or_path).join("symmetry.toml");
+        if candidate.is_file() {
+            return Ok(candidate);
+        }
+    }
+    bail!(
+        "robot \"{name_or_path}\": no such file, and no configs/robots/{name_or_path}/symmetry.toml (shipped robots: {})",
+        shipped_robots().join(", ")
+    )
+}
+
+/// Names of the robots shipped under the first `configs/robots/` found.
+pub fn shipped_robots() -> Vec<String> {
+    for root in config_roots() {
+        if let Ok(entries) = std::fs::read_dir(root.join("robots")) {
+            let mut names: Vec<String> = entries
+                .filter_map(|e| e.ok())
+                .filter(|e| e.path().join("symmetry.toml").is_file())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            return names;
+        }
+    }
+    Vec::new()
+}
+
+/// Loads a robot by name or symmetry-file path, optionally with another URDF.
+pub fn load_robot(name_or_path: &str, urdf: Option<&Path>) -> Result<Robot> {
+    let path = symmetry_path(name_or_path)?;
+    Robot::from_symmetry_file(&path, urdf).with_context(|| format!("loading robot \"{name_or_path}\""))
+}
+
+/// Resolves a path given in a config file: absolute, relative to the current folder, or relative
+/// to the config file's folder.
+pub fn resolve_near(path: &str, anchor: &Path) -> PathBuf {
+    let p = Path::new(path);
+    if p.is_absolute() || p.exists() {
+        return p.to_path_buf();
+    }
+    anchor.parent().map(|d| d.join(p)).unwrap_or_else(|| p.to_path_buf())
+}

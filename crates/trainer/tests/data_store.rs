@@ -1,0 +1,211 @@
+//! The preprocessed store: round trip, checks on load, crash-safe rewrites.
+
+use mshgnn_trainer::data::formats::{Format, TargetKind};
+use mshgnn_trainer::data::store::{
+    channels, load_store, npz_bytes_f32, read_manifest, write_store, Sequence, StoreHeader, Targets,
+};
+use mshgnn_trainer::data::DataError;
+use std::path::Path;
+
+fn header() -> StoreHeader {
+    StoreHeader {
+        format: Format::UmichContact,
+        robot: "mini_cheetah".into(),
+        rate_hz: Some(1000.0),
+        channels: channels(&[("imu_acc", 3), ("q", 2)]),
+        targets: Targets {
+            kind: TargetKind::Contact,
+            columns: 2,
+            names: vec!["a".into(), "b".into()],
+        },
+        generator: None,
+        sources: vec!["raw/one.mat".into(), "raw/two.mat".into()],
+    }
+}
+
+fn seq(name: &str, samples: usize, split: Option<&str>) -> Sequence {
+    Sequence {
+        name: name.into(),
+        inputs: (0..samples * 5).map(|i| i as f32 * 0.5).collect(),
+        targets: (0..samples * 2).map(|i| (i % 2) as f32).collect(),
+        samples,
+        split: split.map(String::from),
+    }
+}
+
+#[test]
+fn round_trip_and_manifest_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    let seqs = vec![seq("one", 4, None), seq("two", 3, Some("test"))];
+    let written = write_store(dir.path(), &header(), &seqs).unwrap();
+    let (m, loaded) = load_store(dir.path()).unwrap();
+    assert_eq!(m, written);
+    assert_eq!(loaded, seqs);
+    assert_eq!(m.inputs_width, 5);
+    assert_eq!(m.sequences[1].file, "two.npz");
+    assert_eq!(m.sequences[1].source, "raw/two.mat");
+    assert_eq!(m.checksum.len(), 64);
+
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(json["format"], "umich-contact");
+    assert_eq!(json["rate_hz"], 1000.0);
+    assert_eq!(json["channels"][1]["name"], "q");
+    assert_eq!(json["channels"][1]["offset"], 3);
+    assert_eq!(json["channels"][1]["columns"], 2);
+    assert_eq!(json["targets"]["kind"], "contact");
+    assert_eq!(json["sequences"][0]["split"], serde_json::Value::Null);
+    assert_eq!(json["sequences"][1]["split"], "test");
+    assert!(json.get("generator").is_none());
+    // No temporary files left behind.
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["manifest.json", "one.npz", "two.npz"]);
+}
+
+#[test]
+fn rewrite_replaces_and_tidies() {
+    let dir = tempfile::tempdir().unwrap();
+    write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("notes.txt"), "mine").unwrap();
+    let mut h = header();
+    h.sources = vec![];
+    write_store(dir.path(), &h, &[seq("three", 2, Some("train"))]).unwrap();
+    let (m, s) = load_store(dir.path()).unwrap();
+    assert_eq!(m.sequences.len(), 1);
+    assert_eq!(s[0].name, "three");
+    assert_eq!(m.sequences[0].source, "generated");
+    assert!(!dir.path().join("one.npz").exists());
+    assert!(dir.path().join("notes.txt").exists()); // not ours: left alone
+}
+
+#[test]
+fn incomplete_store_has_no_manifest() {
+    // A crash between removing the old manifest and writing the new one leaves sequence files
+    // but no manifest: such a folder is never taken for a store.
+    let dir = tempfile::tempdir().unwrap();
+    write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap();
+    std::fs::remove_file(dir.path().join("manifest.json")).unwrap();
+    let e = load_store(dir.path()).unwrap_err();
+    assert!(e.to_string().contains("not a preprocessed store"), "{e}");
+}
+
+fn replace_sequence_file(dir: &Path, file: &str, inputs: &[f32], rows: usize, cols: usize) {
+    let path = dir.join(file);
+    let targets = vec![0f32; rows * 2];
+    let bytes = npz_bytes_f32(
+        &path,
+        &[
+            ("inputs", rows, cols, inputs),
+            ("targets", rows, 2, &targets),
+        ],
+    )
+    .unwrap();
+    std::fs::write(&path, bytes).unwrap();
+    // Re-sign the manifest so that only the content check can fail.
+    let mut m = read_manifest(dir).unwrap();
+    m.checksum = mshgnn_trainer::data::store::store_checksum(dir, &m).unwrap();
+    std::fs::write(dir.join("manifest.json"), serde_json::to_vec(&m).unwrap()).unwrap();
+}
+
+#[test]
+fn load_checks_shapes_and_values() {
+    let dir = tempfile::tempdir().unwrap();
+    write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap();
+    // Wrong width.
+    replace_sequence_file(dir.path(), "two.npz", &[0.0; 12], 3, 4);
+    let e = load_store(dir.path()).unwrap_err();
+    assert!(matches!(e, DataError::StoreShape { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("two.npz: array inputs has shape [3, 4], the manifest says [3, 5]"),
+        "{e}"
+    );
+    // NaN.
+    let mut v = vec![0f32; 15];
+    v[7] = f32::NAN;
+    replace_sequence_file(dir.path(), "two.npz", &v, 3, 5);
+    let e = load_store(dir.path()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("two.npz: array inputs: 1 non-finite values, first at row 1 column 2"),
+        "{e}"
+    );
+    // Missing file.
+    std::fs::remove_file(dir.path().join("one.npz")).unwrap();
+    let e = load_store(dir.path()).unwrap_err();
+    assert!(e.to_string().contains("one.npz: cannot read"), "{e}");
+}
+
+#[test]
+fn malformed_manifests() {
+    let dir = tempfile::tempdir().unwrap();
+    write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap();
+    let path = dir.path().join("manifest.json");
+    let good = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, "{ not json").unwrap();
+    assert!(load_store(dir.path())
+        .unwrap_err()
+        .to_string()
+        .contains("manifest.json: json:"));
+    std::fs::write(&path, good.replace("\"one.npz\"", "\"../one.npz\"")).unwrap();
+    let e = load_store(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("sequences[0].file") && e.contains("not a plain file name"),
+        "{e}"
+    );
+    std::fs::write(
+        &path,
+        good.replace("\"inputs_width\": 5", "\"inputs_width\": 6"),
+    )
+    .unwrap();
+    assert!(load_store(dir.path())
+        .unwrap_err()
+        .to_string()
+        .contains("inputs_width"));
+}
+
+#[test]
+fn write_refuses_inconsistent_sequences() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bad = seq("one", 4, None);
+    bad.inputs.pop();
+    assert!(write_store(dir.path(), &header(), &[bad, seq("two", 1, None)]).is_err());
+    let e = write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 1, None), seq("one", 1, None)],
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("two sequences have this name"),
+        "{e}"
+    );
+    let mut h = header();
+    h.sources = vec![];
+    assert!(write_store(dir.path(), &h, &[seq("../x", 1, None)]).is_err());
+    assert!(write_store(dir.path(), &h, &[seq("manifest", 1, None)]).is_ok());
+}

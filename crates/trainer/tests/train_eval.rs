@@ -1,0 +1,135 @@
+//! `train`, `eval` and `--resume` end to end on a tiny generated Solo set, plus bad input.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn mshgnn() -> Command {
+    let mut c = Command::cargo_bin("mshgnn").unwrap();
+    c.current_dir(root());
+    c
+}
+
+fn tiny_config(dir: &Path, kind: &str, group: &str, epochs: usize) -> PathBuf {
+    let text = format!(
+        r#"name = "tiny"
+[model]
+task = "com"
+robot = "solo"
+kind = "{kind}"
+group = "{group}"
+inputs = ["q", "dq"]
+history = 1
+hidden = 8
+layers = 2
+window_norm = "none"
+[data]
+store = {store:?}
+generate = {{ samples = 400, seed = 3 }}
+[train]
+batch_size = 64
+lr = 3e-3
+epochs = {epochs}
+seed = 1
+"#,
+        store = dir.join("store")
+    );
+    let path = dir.join(format!("tiny-{kind}-{group}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn train(config: &Path, out: &Path, extra: &[&str]) {
+    let o = mshgnn()
+        .args(["train", "--quiet", "--config", config.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn eval(run: &Path) -> Value {
+    let o = mshgnn().args(["eval", "--json", "--checkpoint", run.to_str().unwrap()]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn train_then_eval_gives_the_momentum_metrics_and_a_traceable_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 2);
+    let run = dir.path().join("run");
+    train(&config, &run, &[]);
+    for f in ["config.toml", "run.json", "metrics.csv", "best.bpk", "last.bpk", "last-optim.bpk", "standardization.json"] {
+        assert!(run.join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    let v = eval(&run);
+    for k in ["lin_cos", "ang_cos", "mse"] {
+        assert!(v[k].as_f64().unwrap().is_finite(), "{k}");
+    }
+    // The test split is extended by its K4 orbit: 15 % of 400 = 60 samples x 4.
+    assert_eq!(v["test_windows"], 240);
+    assert_eq!(v["run"]["seed"], 1);
+    assert!(v["run"]["data_checksum"].as_str().unwrap().len() >= 32);
+    assert!(v["run"]["finished"].is_string());
+    assert!(dir.path().join("store/solo-com.npz").is_file());
+}
+
+#[test]
+fn the_same_seed_gives_the_same_weights() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 1);
+    train(&config, &dir.path().join("a"), &[]);
+    train(&config, &dir.path().join("b"), &[]);
+    let a = std::fs::read(dir.path().join("a/last.bpk")).unwrap();
+    let b = std::fs::read(dir.path().join("b/last.bpk")).unwrap();
+    assert_eq!(a, b);
+    train(&config, &dir.path().join("c"), &["--seed", "9"]);
+    assert_ne!(a, std::fs::read(dir.path().join("c/last.bpk")).unwrap());
+}
+
+#[test]
+fn resume_continues_from_the_last_epoch() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "mi-hgnn", "k4", 1);
+    let run = dir.path().join("run");
+    train(&config, &run, &[]);
+    // A second train into the same folder without --resume is refused.
+    let o = mshgnn().args(["train", "--quiet", "--config", config.to_str().unwrap(), "--out", run.to_str().unwrap()]).output().unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+    train(&config, &run, &["--resume", "--epochs", "3"]);
+    let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(csv.lines().nth(3).unwrap().starts_with("3,"));
+}
+
+#[test]
+fn a_corrupt_checkpoint_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 1);
+    let run = dir.path().join("run");
+    train(&config, &run, &[]);
+    std::fs::write(run.join("best.bpk"), b"not a checkpoint").unwrap();
+    let o = mshgnn().args(["eval", "--checkpoint", run.to_str().unwrap()]).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("best.bpk") && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_missing_data_set_is_a_clear_error() {
+    let o = mshgnn()
+        .args(["train", "--config", "configs/experiments/contact-mini_cheetah-k4.toml", "--out", "/tmp/mshgnn-should-not-exist"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mini_cheetah-contact") && err.contains("preprocess"), "{err}");
+}

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The main job: train the quickstart experiment (MS-HGNN C2 on Solo centroidal momentum, data the
+# tool generates itself) and evaluate it on its test split. About 10 minutes on 2 cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -p mshgnn-trainer
+bin=target/release/mshgnn
+rm -rf runs/quickstart
+"$bin" train --config configs/experiments/quickstart.toml --out runs/quickstart
+"$bin" eval --checkpoint runs/quickstart
