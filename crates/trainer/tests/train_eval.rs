@@ -83,15 +83,26 @@ fn train_then_eval_gives_the_momentum_metrics_and_a_traceable_run() {
 
 #[test]
 fn the_same_seed_gives_the_same_weights() {
+    // Burn gives every parameter a random id in the record, so compare what the weights compute:
+    // the training curve and the test predictions' metrics, to the last bit.
     let dir = tempfile::tempdir().unwrap();
     let config = tiny_config(dir.path(), "ms-hgnn", "k4", 1);
-    train(&config, &dir.path().join("a"), &[]);
-    train(&config, &dir.path().join("b"), &[]);
-    let a = std::fs::read(dir.path().join("a/last.bpk")).unwrap();
-    let b = std::fs::read(dir.path().join("b/last.bpk")).unwrap();
-    assert_eq!(a, b);
-    train(&config, &dir.path().join("c"), &["--seed", "9"]);
-    assert_ne!(a, std::fs::read(dir.path().join("c/last.bpk")).unwrap());
+    let runs: Vec<(String, Value)> = [("a", None), ("b", None), ("c", Some("9"))]
+        .iter()
+        .map(|(name, seed)| {
+            let run = dir.path().join(name);
+            let extra: Vec<&str> = seed.map(|s| vec!["--seed", s]).unwrap_or_default();
+            train(&config, &run, &extra);
+            let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+            // Drop the wall-clock column.
+            let losses = csv.lines().map(|l| l.rsplit_once(',').map(|(a, _)| a).unwrap_or(l).to_string()).collect::<Vec<_>>().join("\n");
+            let mut v = eval(&run);
+            v.as_object_mut().unwrap().retain(|k, _| ["lin_cos", "ang_cos", "mse"].contains(&k.as_str()));
+            (losses, v)
+        })
+        .collect();
+    assert_eq!(runs[0], runs[1], "same seed, different results");
+    assert_ne!(runs[0].1, runs[2].1, "different seeds, same results");
 }
 
 #[test]
