@@ -16,7 +16,12 @@ pub fn encode_batch(encoder: &InputEncoder, windows: &[&[f32]], device: &Device)
     for w in windows {
         buffer.clear();
         buffer.extend_from_slice(w);
-        normalize_window(&mut buffer, encoder.history, &encoder.layout, encoder.window_norm);
+        normalize_window(
+            &mut buffer,
+            encoder.history,
+            &encoder.layout,
+            encoder.window_norm,
+        );
         encoder.encode_into(&buffer, &mut out);
     }
     let batch = windows.len();

@@ -49,7 +49,9 @@ impl Channel {
         match self {
             Channel::ImuAcc => ChannelKind::BaseVector,
             Channel::ImuOmega => ChannelKind::BasePseudoVector,
-            Channel::JointPos | Channel::JointVel | Channel::JointTorque => ChannelKind::JointScalar,
+            Channel::JointPos | Channel::JointVel | Channel::JointTorque => {
+                ChannelKind::JointScalar
+            }
             Channel::FootPos | Channel::FootVel => ChannelKind::FootVector,
         }
     }

@@ -34,15 +34,33 @@ impl OutputDecoder {
     /// # Errors
     /// [`ModelError::Spec`] for a 1-D force head under a group whose `R_g` moves the z axis (it
     /// would not be invariant), or a GRF width other than 1 or 3.
-    pub fn new(graph: &HeteroGraph, tree: &KinematicTree, spec: &ModelSpec) -> Result<Self, ModelError> {
+    pub fn new(
+        graph: &HeteroGraph,
+        tree: &KinematicTree,
+        spec: &ModelSpec,
+    ) -> Result<Self, ModelError> {
         let group = &graph.group;
-        let reps: Vec<Representation> = group.elements.iter().map(|e| Representation::new(&e.action, tree)).collect();
-        let matrix_of = |p: usize| if spec.paper_literal_encoder { &reps[group.inverse[p]] } else { &reps[p] };
+        let reps: Vec<Representation> = group
+            .elements
+            .iter()
+            .map(|e| Representation::new(&e.action, tree))
+            .collect();
+        let matrix_of = |p: usize| {
+            if spec.paper_literal_encoder {
+                &reps[group.inverse[p]]
+            } else {
+                &reps[p]
+            }
+        };
         let (out_node, node_width) = match spec.task {
             Task::Contact => (NodeType::Foot, 2),
             Task::Grf => match spec.grf_dims {
                 1 | 3 => (NodeType::Foot, spec.grf_dims),
-                d => return Err(ModelError::Spec(format!("grf_dims must be 1 or 3, not {d}"))),
+                d => {
+                    return Err(ModelError::Spec(format!(
+                        "grf_dims must be 1 or 3, not {d}"
+                    )))
+                }
             },
             Task::Com => (NodeType::Base, 6),
         };
@@ -82,7 +100,8 @@ impl OutputDecoder {
             };
             for r in 0..node_width {
                 for c in 0..node_width {
-                    per_instance[(i * node_width + r) * n + i * node_width + c] = block[r][c] as f32;
+                    per_instance[(i * node_width + r) * n + i * node_width + c] =
+                        block[r][c] as f32;
                 }
             }
         }
@@ -98,7 +117,14 @@ impl OutputDecoder {
                 pool[(f * node_width + c) * n + i * node_width + c] = 1.0 / count;
             }
         }
-        Ok(Self { out_node, node_width, nodes, per_instance, pool, n_out })
+        Ok(Self {
+            out_node,
+            node_width,
+            nodes,
+            per_instance,
+            pool,
+            n_out,
+        })
     }
 
     /// The group action on the physical prediction, row-major `[n_out, n_out]`.
@@ -137,9 +163,13 @@ impl OutputDecoder {
 }
 
 fn identity(n: usize) -> Vec<Vec<f64>> {
-    (0..n).map(|r| (0..n).map(|c| if r == c { 1.0 } else { 0.0 }).collect()).collect()
+    (0..n)
+        .map(|r| (0..n).map(|c| if r == c { 1.0 } else { 0.0 }).collect())
+        .collect()
 }
 
 fn to_rows(m: &Matrix3<f64>) -> Vec<Vec<f64>> {
-    (0..3).map(|r| (0..3).map(|c| m[(r, c)]).collect()).collect()
+    (0..3)
+        .map(|r| (0..3).map(|c| m[(r, c)]).collect())
+        .collect()
 }

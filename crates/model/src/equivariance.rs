@@ -36,22 +36,37 @@ pub fn random_windows(net: &Network, samples: usize, seed: u64) -> Vec<Vec<f32>>
 fn apply(matrix: &[f64], n: usize, x: &[f32]) -> Vec<f32> {
     x.chunks(n)
         .flat_map(|row| {
-            (0..n).map(move |r| (0..n).map(|c| matrix[r * n + c] * f64::from(row[c])).sum::<f64>() as f32)
+            (0..n).map(move |r| {
+                (0..n)
+                    .map(|c| matrix[r * n + c] * f64::from(row[c]))
+                    .sum::<f64>() as f32
+            })
         })
         .collect()
 }
 
 fn predict(net: &Network, model: &MsHgnn, windows: &[Vec<f32>], device: &Device) -> Vec<f32> {
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
-    let out: Tensor<2> = model.forward(encode_batch(&net.encoder, &refs, device)).prediction;
+    let out: Tensor<2> = model
+        .forward(encode_batch(&net.encoder, &refs, device))
+        .prediction;
     out.try_into_vec_as::<f32>().unwrap_or_default()
 }
 
 /// Checks every symmetry of the network on `samples` random windows.
-pub fn check_equivariance(net: &Network, model: &MsHgnn, samples: usize, seed: u64, device: &Device) -> EquivarianceReport {
+pub fn check_equivariance(
+    net: &Network,
+    model: &MsHgnn,
+    samples: usize,
+    seed: u64,
+    device: &Device,
+) -> EquivarianceReport {
     let x = random_windows(net, samples.max(1), seed);
     let fx = predict(net, model, &x, device);
-    let scale = fx.iter().fold(0.0f64, |m, v| m.max(f64::from(v.abs()))).max(1e-12);
+    let scale = fx
+        .iter()
+        .fold(0.0f64, |m, v| m.max(f64::from(v.abs())))
+        .max(1e-12);
     let w = net.encoder.layout.width;
     let n_out = net.decoder.n_out;
     let mut per_element = Vec::new();
@@ -61,9 +76,15 @@ pub fn check_equivariance(net: &Network, model: &MsHgnn, samples: usize, seed: u
         let gx: Vec<Vec<f32>> = x.iter().map(|win| apply(&a, w, win)).collect();
         let fgx = predict(net, model, &gx, device);
         let gfx = apply(&b, n_out, &fx);
-        let err = fgx.iter().zip(&gfx).fold(0.0f64, |m, (p, q)| m.max(f64::from((p - q).abs())));
+        let err = fgx
+            .iter()
+            .zip(&gfx)
+            .fold(0.0f64, |m, (p, q)| m.max(f64::from((p - q).abs())));
         per_element.push((name.clone(), err / scale));
     }
     let max_rel_error = per_element.iter().fold(0.0f64, |m, (_, e)| m.max(*e));
-    EquivarianceReport { per_element, max_rel_error }
+    EquivarianceReport {
+        per_element,
+        max_rel_error,
+    }
 }

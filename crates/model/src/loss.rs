@@ -21,6 +21,8 @@ pub fn task_loss(task: Task, output: &ModelOutput, targets: Tensor<2>) -> Tensor
             (log_softmax(logits, 1) * onehot).sum().neg() / ((batch * n_out / 2) as f32)
         }
         Task::Grf => (output.prediction.clone() - targets).powi_scalar(2).mean(),
-        Task::Com => (output.instances.clone() - targets.unsqueeze_dim::<3>(1)).powi_scalar(2).mean(),
+        Task::Com => (output.instances.clone() - targets.unsqueeze_dim::<3>(1))
+            .powi_scalar(2)
+            .mean(),
     }
 }

@@ -35,10 +35,18 @@ pub struct ModelOutput {
 
 impl MsHgnn {
     /// Wraps a core with the decoder's fixed maps.
-    pub fn new(core: HgnnCore, decoder: &OutputDecoder, device: &Device) -> Result<Self, ModelError> {
+    pub fn new(
+        core: HgnnCore,
+        decoder: &OutputDecoder,
+        device: &Device,
+    ) -> Result<Self, ModelError> {
         let n = decoder.nodes * decoder.node_width;
-        if core.out_width() != decoder.node_width || core.counts()[decoder.out_node.index()] != decoder.nodes {
-            return Err(ModelError::Spec("decoder does not match the core's output nodes".into()));
+        if core.out_width() != decoder.node_width
+            || core.counts()[decoder.out_node.index()] != decoder.nodes
+        {
+            return Err(ModelError::Spec(
+                "decoder does not match the core's output nodes".into(),
+            ));
         }
         let transpose = |m: &[f32], rows: usize, cols: usize| -> Vec<f32> {
             let mut t = vec![0.0; rows * cols];
@@ -49,9 +57,24 @@ impl MsHgnn {
             }
             t
         };
-        let per_instance_t = Tensor::<2>::from_data(TensorData::new(transpose(&decoder.per_instance, n, n), [n, n]), device);
-        let pool_t = Tensor::<2>::from_data(TensorData::new(transpose(&decoder.pool, decoder.n_out, n), [n, decoder.n_out]), device);
-        Ok(Self { core, per_instance_t, pool_t, nodes: decoder.nodes, node_width: decoder.node_width })
+        let per_instance_t = Tensor::<2>::from_data(
+            TensorData::new(transpose(&decoder.per_instance, n, n), [n, n]),
+            device,
+        );
+        let pool_t = Tensor::<2>::from_data(
+            TensorData::new(
+                transpose(&decoder.pool, decoder.n_out, n),
+                [n, decoder.n_out],
+            ),
+            device,
+        );
+        Ok(Self {
+            core,
+            per_instance_t,
+            pool_t,
+            nodes: decoder.nodes,
+            node_width: decoder.node_width,
+        })
     }
 
     /// Runs the network and the decoder.
@@ -63,9 +86,14 @@ impl MsHgnn {
     pub fn forward(&self, inputs: [Tensor<3>; 3]) -> ModelOutput {
         let y = self.core.forward(inputs);
         let [batch, nodes, width] = y.dims();
-        let flat = y.reshape([batch, nodes * width]).matmul(self.per_instance_t.clone());
+        let flat = y
+            .reshape([batch, nodes * width])
+            .matmul(self.per_instance_t.clone());
         let prediction = flat.clone().matmul(self.pool_t.clone());
-        ModelOutput { instances: flat.reshape([batch, self.nodes, self.node_width]), prediction }
+        ModelOutput {
+            instances: flat.reshape([batch, self.nodes, self.node_width]),
+            prediction,
+        }
     }
 
     /// Number of trainable parameters.

@@ -56,7 +56,13 @@ impl Network {
         let symmetries = match (spec.kind, &named_group) {
             (ModelKind::MsHgnn, Some(g)) => reps(g, tree, |a| a.clone()),
             (ModelKind::MiHgnn, Some(g)) => reps(g, tree, |a| {
-                let mut plain = Action::identity(&tree.branches.iter().map(|b| b.joints.len()).collect::<Vec<_>>());
+                let mut plain = Action::identity(
+                    &tree
+                        .branches
+                        .iter()
+                        .map(|b| b.joints.len())
+                        .collect::<Vec<_>>(),
+                );
                 plain.perm = a.perm.clone();
                 plain
             }),
@@ -104,11 +110,19 @@ impl Network {
 
     /// A freshly initialised model on `device` (seed the device first for reproducible weights).
     pub fn init(&self, device: &Device) -> Result<MsHgnn, ModelError> {
-        MsHgnn::new(self.core.init(&self.topology, device)?, &self.decoder, device)
+        MsHgnn::new(
+            self.core.init(&self.topology, device)?,
+            &self.decoder,
+            device,
+        )
     }
 }
 
-fn reps(group: &Group, tree: &mshgnn_morphology::KinematicTree, map: impl Fn(&Action) -> Action) -> Vec<(String, Representation)> {
+fn reps(
+    group: &Group,
+    tree: &mshgnn_morphology::KinematicTree,
+    map: impl Fn(&Action) -> Action,
+) -> Vec<(String, Representation)> {
     group
         .elements
         .iter()

@@ -11,7 +11,12 @@ use crate::encoder::InputLayout;
 use crate::spec::WindowNorm;
 
 /// Normalises a window `[history, width]` in place.
-pub fn normalize_window(window: &mut [f32], history: usize, layout: &InputLayout, mode: WindowNorm) {
+pub fn normalize_window(
+    window: &mut [f32],
+    history: usize,
+    layout: &InputLayout,
+    mode: WindowNorm,
+) {
     if mode == WindowNorm::None || history == 0 {
         return;
     }

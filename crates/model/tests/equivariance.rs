@@ -7,7 +7,10 @@ use mshgnn_morphology::Robot;
 use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/robots").join(name).join("symmetry.toml");
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots")
+        .join(name)
+        .join("symmetry.toml");
     Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -36,12 +39,21 @@ fn spec(robot: &str, group: &str, task: Task, grf_dims: usize) -> ModelSpec {
         hidden: 16,
         layers: 3,
         grf_dims,
-        window_norm: if task == Task::Com { WindowNorm::None } else { WindowNorm::PerVector },
+        window_norm: if task == Task::Com {
+            WindowNorm::None
+        } else {
+            WindowNorm::PerVector
+        },
         paper_literal_encoder: false,
     }
 }
 
-const HEADS: [(Task, usize); 4] = [(Task::Contact, 3), (Task::Grf, 1), (Task::Grf, 3), (Task::Com, 3)];
+const HEADS: [(Task, usize); 4] = [
+    (Task::Contact, 3),
+    (Task::Grf, 1),
+    (Task::Grf, 3),
+    (Task::Com, 3),
+];
 
 fn max_error(spec: &ModelSpec, robot: &Robot, seed: u64) -> f64 {
     let device = Device::default();
@@ -96,7 +108,10 @@ fn paper_literal_encoder_fails_the_check_on_c3() {
     let mut s = spec("tripod", "c3", Task::Grf, 3);
     s.paper_literal_encoder = true;
     let e = max_error(&s, &r, 5);
-    assert!(e > 1e-2, "the literal encoder rho(g_p) should break C3 equivariance, got {e:e}");
+    assert!(
+        e > 1e-2,
+        "the literal encoder rho(g_p) should break C3 equivariance, got {e:e}"
+    );
 }
 
 #[test]

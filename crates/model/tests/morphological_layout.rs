@@ -1,11 +1,16 @@
 //! Golden tests of the morphological encoder, decoder and normalisation on the shipped robots.
 
-use mshgnn_model::{normalize_window, Channel, InputLayout, ModelKind, ModelSpec, Network, Task, WindowNorm};
+use mshgnn_model::{
+    normalize_window, Channel, InputLayout, ModelKind, ModelSpec, Network, Task, WindowNorm,
+};
 use mshgnn_morphology::{Representation, Robot};
 use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/robots").join(name).join("symmetry.toml");
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots")
+        .join(name)
+        .join("symmetry.toml");
     Robot::from_symmetry_file(&p, None).unwrap()
 }
 
@@ -15,7 +20,14 @@ fn contact_spec(group: &str) -> ModelSpec {
         robot: "mini_cheetah".into(),
         kind: ModelKind::MsHgnn,
         group: Some(group.into()),
-        inputs: vec![Channel::ImuAcc, Channel::ImuOmega, Channel::JointPos, Channel::JointVel, Channel::FootPos, Channel::FootVel],
+        inputs: vec![
+            Channel::ImuAcc,
+            Channel::ImuOmega,
+            Channel::JointPos,
+            Channel::JointVel,
+            Channel::FootPos,
+            Channel::FootVel,
+        ],
         history: 150,
         hidden: 128,
         layers: 8,
@@ -51,8 +63,17 @@ fn c2_joint_node_of_the_mirrored_instance_reads_the_mirrored_leg_with_a_flipped_
     let row = &net.encoder.types[1].rows[i * 2];
     assert_eq!(row, &vec![(q + node.joint, -1.0)]);
     // Its thigh keeps its sign.
-    let (i, node) = net.graph.joints.iter().enumerate().find(|(_, j)| j.element == 1 && j.class == 0 && j.dof == 1).unwrap();
-    assert_eq!(net.encoder.types[1].rows[i * 2], vec![(q + node.joint, 1.0)]);
+    let (i, node) = net
+        .graph
+        .joints
+        .iter()
+        .enumerate()
+        .find(|(_, j)| j.element == 1 && j.class == 0 && j.dof == 1)
+        .unwrap();
+    assert_eq!(
+        net.encoder.types[1].rows[i * 2],
+        vec![(q + node.joint, 1.0)]
+    );
     // The base node of gs sees the acceleration mirrored: a_y -> -a_y.
     let base_rows = &net.encoder.types[0].rows;
     assert_eq!(base_rows[6 + 1], vec![(1, -1.0)]);
@@ -79,7 +100,9 @@ fn decoder_averages_repeated_instances_and_base_nodes() {
 }
 
 fn window(history: usize, width: usize, seed: u32) -> Vec<f32> {
-    (0..history * width).map(|i| (((i as u32).wrapping_mul(2654435761) ^ seed) % 1000) as f32 / 100.0 - 5.0).collect()
+    (0..history * width)
+        .map(|i| (((i as u32).wrapping_mul(2654435761) ^ seed) % 1000) as f32 / 100.0 - 5.0)
+        .collect()
 }
 
 fn act(layout: &InputLayout, rep: &Representation, x: &[f32]) -> Vec<f32> {
@@ -95,7 +118,12 @@ fn act(layout: &InputLayout, rep: &Representation, x: &[f32]) -> Vec<f32> {
 fn commutes(robot_name: &str, group: &str, mode: WindowNorm) -> f32 {
     let r = robot(robot_name);
     let g = r.group(group).unwrap();
-    let channels = [Channel::ImuAcc, Channel::ImuOmega, Channel::JointPos, Channel::FootPos];
+    let channels = [
+        Channel::ImuAcc,
+        Channel::ImuOmega,
+        Channel::JointPos,
+        Channel::FootPos,
+    ];
     let layout = InputLayout::new(&channels, r.tree.joints.len(), r.tree.feet.len());
     let h = 20;
     let x = window(h, layout.width, 7);
@@ -107,7 +135,10 @@ fn commutes(robot_name: &str, group: &str, mode: WindowNorm) -> f32 {
         let mut b = x.clone();
         normalize_window(&mut b, h, &layout, mode);
         let b = act(&layout, &rep, &b);
-        worst = a.iter().zip(&b).fold(worst, |m, (p, q)| m.max((p - q).abs()));
+        worst = a
+            .iter()
+            .zip(&b)
+            .fold(worst, |m, (p, q)| m.max((p - q).abs()));
     }
     worst
 }
@@ -133,6 +164,9 @@ fn normalised_joint_channel_has_zero_mean_and_unit_std() {
     let col: Vec<f64> = (0..h).map(|t| f64::from(x[t * 12 + 5])).collect();
     let mean = col.iter().sum::<f64>() / h as f64;
     let var = col.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (h - 1) as f64;
-    assert!(mean.abs() < 1e-5 && (var - 1.0).abs() < 1e-4, "{mean} {var}");
+    assert!(
+        mean.abs() < 1e-5 && (var - 1.0).abs() < 1e-4,
+        "{mean} {var}"
+    );
     assert_eq!(r.tree.joints.len(), 12);
 }

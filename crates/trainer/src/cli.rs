@@ -29,6 +29,8 @@ pub enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
     Eval(commands::eval::EvalArgs),
+    /// Training and inference speed on random data of an experiment's shapes.
+    Bench(commands::bench::BenchArgs),
 }
 
 impl Cli {
@@ -42,6 +44,7 @@ impl Cli {
             Command::Preprocess(a) => commands::preprocess::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
+            Command::Bench(a) => commands::bench::run(a),
         }
     }
 }

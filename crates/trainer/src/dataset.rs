@@ -60,16 +60,25 @@ impl Dataset {
 
     /// Loads the store and lays out windows for `net`.
     pub fn load(dir: &Path, experiment: &Experiment, net: &Network) -> Result<Self> {
-        let (manifest, sequences) = load_store(dir).with_context(|| format!("loading the data set {}", dir.display()))?;
+        let (manifest, sequences) =
+            load_store(dir).with_context(|| format!("loading the data set {}", dir.display()))?;
         Self::from_parts(manifest, sequences, experiment, net)
     }
 
     /// Builds from an already loaded store (e.g. `eval --data`).
-    pub fn from_parts(manifest: Manifest, sequences: Vec<Sequence>, experiment: &Experiment, net: &Network) -> Result<Self> {
+    pub fn from_parts(
+        manifest: Manifest,
+        sequences: Vec<Sequence>,
+        experiment: &Experiment,
+        net: &Network,
+    ) -> Result<Self> {
         let spec = &net.spec;
         let store_kind = manifest.targets.kind.to_string();
         if store_kind != spec.task.name() {
-            bail!("the data set holds {store_kind} targets, the model is a {} model", spec.task.name());
+            bail!(
+                "the data set holds {store_kind} targets, the model is a {} model",
+                spec.task.name()
+            );
         }
         let mut columns = Vec::new();
         for &(channel, _) in &net.encoder.layout.channels {
@@ -77,12 +86,21 @@ impl Dataset {
                 bail!(
                     "the data set has no channel \"{}\" (it has: {}); drop it from model.inputs",
                     channel.name(),
-                    manifest.channels.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                    manifest
+                        .channels
+                        .iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 );
             };
             let want = channel.columns(net.encoder.layout.n_joints, net.encoder.layout.n_feet);
             if c.columns != want {
-                bail!("channel \"{}\" has {} columns in the data set, the robot needs {want}", c.name, c.columns);
+                bail!(
+                    "channel \"{}\" has {} columns in the data set, the robot needs {want}",
+                    c.name,
+                    c.columns
+                );
             }
             columns.extend(c.offset..c.offset + c.columns);
         }
@@ -91,7 +109,9 @@ impl Dataset {
             Task::Grf if spec.grf_dims == 1 => (0..t / 3).map(|f| 3 * f + 2).collect(),
             _ => (0..t).collect(),
         };
-        if target_columns.len() != net.decoder.n_out / if spec.task == Task::Contact { 2 } else { 1 } {
+        if target_columns.len()
+            != net.decoder.n_out / if spec.task == Task::Contact { 2 } else { 1 }
+        {
             bail!(
                 "the data set has {t} target columns, the model predicts {} values",
                 net.decoder.n_out
@@ -109,7 +129,10 @@ impl Dataset {
                 );
             }
             let ends = |from: usize, to: usize| -> Vec<WindowRef> {
-                (from + history - 1..to).step_by(data.stride).map(|end| WindowRef { seq: s, end }).collect()
+                (from + history - 1..to)
+                    .step_by(data.stride)
+                    .map(|end| WindowRef { seq: s, end })
+                    .collect()
             };
             match seq.split.as_deref() {
                 Some("train") => train.extend(ends(0, seq.samples)),
@@ -156,13 +179,23 @@ impl Dataset {
         if history == 1 {
             let group = standardisation_group(&ds.manifest, net)?;
             let acts: Vec<Vec<f64>> = group.iter().map(|r| net.encoder.layout.action(r)).collect();
-            ds.input_std = Some(Standardizer::fit(&ds.rows(&ds.train, false), ds.width(), &acts, None));
+            ds.input_std = Some(Standardizer::fit(
+                &ds.rows(&ds.train, false),
+                ds.width(),
+                &acts,
+                None,
+            ));
         }
         if spec.task == Task::Com {
             let group = standardisation_group(&ds.manifest, net)?;
             let acts: Vec<Vec<f64>> = group.iter().map(|r| net.decoder.action(r)).collect();
             let vectors: Vec<(usize, bool)> = vec![(0, diagonal(&group)), (3, diagonal(&group))];
-            ds.target_std = Some(Standardizer::fit(&ds.rows(&ds.train, true), ds.target_width(), &acts, Some(&vectors)));
+            ds.target_std = Some(Standardizer::fit(
+                &ds.rows(&ds.train, true),
+                ds.target_width(),
+                &acts,
+                Some(&vectors),
+            ));
         }
         Ok(ds)
     }
@@ -185,7 +218,11 @@ impl Dataset {
     fn raw_target(&self, w: WindowRef, out: &mut Vec<f32>) {
         let seq = &self.sequences[w.seq];
         let t = self.manifest.targets.columns;
-        out.extend(self.target_columns.iter().map(|&c| seq.targets[w.end * t + c]));
+        out.extend(
+            self.target_columns
+                .iter()
+                .map(|&c| seq.targets[w.end * t + c]),
+        );
     }
 
     /// Appends the window `[history, width]` (standardised when history is 1).
@@ -222,7 +259,11 @@ fn standardisation_group(manifest: &Manifest, net: &Network) -> Result<Vec<Repre
     if let Some(g) = &manifest.generator {
         let robot = crate::robots::load_robot(&manifest.robot, None)?;
         let group = robot.group(&g.group)?;
-        return Ok(group.elements.iter().map(|e| Representation::new(&e.action, &robot.tree)).collect());
+        return Ok(group
+            .elements
+            .iter()
+            .map(|e| Representation::new(&e.action, &robot.tree))
+            .collect());
     }
     Ok(match net.spec.kind {
         mshgnn_model::ModelKind::MsHgnn => net.symmetries.iter().map(|(_, r)| r.clone()).collect(),
@@ -231,5 +272,6 @@ fn standardisation_group(manifest: &Manifest, net: &Network) -> Result<Vec<Repre
 }
 
 fn diagonal(reps: &[Representation]) -> bool {
-    reps.iter().all(|r| (0..3).all(|i| (0..3).all(|j| i == j || r.vector[(i, j)].abs() < 1e-12)))
+    reps.iter()
+        .all(|r| (0..3).all(|i| (0..3).all(|j| i == j || r.vector[(i, j)].abs() < 1e-12)))
 }

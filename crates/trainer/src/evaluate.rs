@@ -18,7 +18,13 @@ pub struct Predictions {
 }
 
 /// Builds the input and target tensors of a batch of windows.
-pub fn batch_tensors(net: &Network, data: &Dataset, windows: &[WindowRef], device: &Device, buf: &mut Vec<f32>) -> ([Tensor<3>; 3], Tensor<2>) {
+pub fn batch_tensors(
+    net: &Network,
+    data: &Dataset,
+    windows: &[WindowRef],
+    device: &Device,
+    buf: &mut Vec<f32>,
+) -> ([Tensor<3>; 3], Tensor<2>) {
     buf.clear();
     let per = data.history * data.width();
     for w in windows {
@@ -30,12 +36,22 @@ pub fn batch_tensors(net: &Network, data: &Dataset, windows: &[WindowRef], devic
     for w in windows {
         data.target_into(*w, &mut t);
     }
-    let targets = Tensor::<2>::from_data(TensorData::new(t, [windows.len(), data.target_width()]), device);
+    let targets = Tensor::<2>::from_data(
+        TensorData::new(t, [windows.len(), data.target_width()]),
+        device,
+    );
     (inputs, targets)
 }
 
 /// Runs an inference model over `windows` in batches.
-pub fn predict(net: &Network, model: &MsHgnn, data: &Dataset, windows: &[WindowRef], batch: usize, device: &Device) -> Predictions {
+pub fn predict(
+    net: &Network,
+    model: &MsHgnn,
+    data: &Dataset,
+    windows: &[WindowRef],
+    batch: usize,
+    device: &Device,
+) -> Predictions {
     let mut pred = Vec::with_capacity(windows.len() * net.decoder.n_out);
     let mut truth = Vec::with_capacity(windows.len() * data.target_width());
     let mut loss = 0.0;
@@ -48,11 +64,21 @@ pub fn predict(net: &Network, model: &MsHgnn, data: &Dataset, windows: &[WindowR
         pred.extend(out.prediction.try_into_vec_as::<f32>().unwrap_or_default());
         truth.extend(targets.try_into_vec_as::<f32>().unwrap_or_default());
     }
-    Predictions { pred, truth, loss: loss / windows.len().max(1) as f64 }
+    Predictions {
+        pred,
+        truth,
+        loss: loss / windows.len().max(1) as f64,
+    }
 }
 
 /// The paper's metrics of a task, as one JSON object (names as `mshgnn eval --json` gives them).
-pub fn metrics_json(net: &Network, data: &Dataset, windows: &[WindowRef], p: &Predictions, foot_names: &[&str]) -> Value {
+pub fn metrics_json(
+    net: &Network,
+    data: &Dataset,
+    windows: &[WindowRef],
+    p: &Predictions,
+    foot_names: &[&str],
+) -> Value {
     match net.spec.task {
         Task::Contact => {
             let m = contact_metrics(&p.pred, &p.truth, foot_names.len());
@@ -72,8 +98,10 @@ pub fn metrics_json(net: &Network, data: &Dataset, windows: &[WindowRef], p: &Pr
                     per_seq.push((name.to_string(), Vec::new(), Vec::new()));
                 }
                 if let Some(last) = per_seq.last_mut() {
-                    last.1.extend_from_slice(&p.pred[i * width..(i + 1) * width]);
-                    last.2.extend_from_slice(&p.truth[i * width..(i + 1) * width]);
+                    last.1
+                        .extend_from_slice(&p.pred[i * width..(i + 1) * width]);
+                    last.2
+                        .extend_from_slice(&p.truth[i * width..(i + 1) * width]);
                 }
             }
             json!({

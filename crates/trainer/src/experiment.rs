@@ -128,13 +128,15 @@ fn default_train() -> TrainConfig {
 impl Experiment {
     /// Reads an experiment file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-        let mut e: Experiment =
-            toml::from_str(&text).with_context(|| format!("{}: not a valid experiment file", path.display()))?;
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("{}: cannot read", path.display()))?;
+        let mut e: Experiment = toml::from_str(&text)
+            .with_context(|| format!("{}: not a valid experiment file", path.display()))?;
         if e.name.is_none() {
             e.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         }
-        e.validate().with_context(|| format!("{}: invalid experiment", path.display()))?;
+        e.validate()
+            .with_context(|| format!("{}: invalid experiment", path.display()))?;
         Ok(e)
     }
 
@@ -143,7 +145,10 @@ impl Experiment {
         let t = &self.train;
         anyhow::ensure!(t.batch_size > 0, "train.batch_size must be positive");
         anyhow::ensure!(t.lr > 0.0 && t.lr.is_finite(), "train.lr must be positive");
-        anyhow::ensure!(t.train_fraction > 0.0 && t.train_fraction <= 1.0, "train.train_fraction must be in (0, 1]");
+        anyhow::ensure!(
+            t.train_fraction > 0.0 && t.train_fraction <= 1.0,
+            "train.train_fraction must be in (0, 1]"
+        );
         anyhow::ensure!(self.model.history > 0, "model.history must be positive");
         anyhow::ensure!(self.data.stride > 0, "data.stride must be positive");
         anyhow::ensure!(

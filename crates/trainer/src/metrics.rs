@@ -39,16 +39,28 @@ pub fn contact_metrics(logits: &[f32], labels: &[f32], feet: usize) -> ContactMe
     let f1_per_leg: Vec<f64> = (0..feet)
         .map(|f| {
             let d = 2 * tp[f] + fp[f] + fneg[f];
-            if d == 0 { 1.0 } else { 2.0 * tp[f] as f64 / d as f64 }
+            if d == 0 {
+                1.0
+            } else {
+                2.0 * tp[f] as f64 / d as f64
+            }
         })
         .collect();
     let f1_avg = f1_per_leg.iter().sum::<f64>() / feet.max(1) as f64;
-    ContactMetrics { f1_per_leg, f1_avg, state_acc: all_right as f64 / n.max(1) as f64 }
+    ContactMetrics {
+        f1_per_leg,
+        f1_avg,
+        state_acc: all_right as f64 / n.max(1) as f64,
+    }
 }
 
 /// Root mean squared error over all values.
 pub fn rmse(pred: &[f32], truth: &[f32]) -> f64 {
-    let s: f64 = pred.iter().zip(truth).map(|(p, t)| (f64::from(*p) - f64::from(*t)).powi(2)).sum();
+    let s: f64 = pred
+        .iter()
+        .zip(truth)
+        .map(|(p, t)| (f64::from(*p) - f64::from(*t)).powi(2))
+        .sum();
     (s / truth.len().max(1) as f64).sqrt()
 }
 
@@ -65,10 +77,18 @@ pub fn mean_cosine(pred: &[f32], truth: &[f32], width: usize, at: usize) -> f64 
     for i in 0..n {
         let p = &pred[i * width + at..i * width + at + 3];
         let t = &truth[i * width + at..i * width + at + 3];
-        let dot: f64 = p.iter().zip(t).map(|(a, b)| f64::from(*a) * f64::from(*b)).sum();
+        let dot: f64 = p
+            .iter()
+            .zip(t)
+            .map(|(a, b)| f64::from(*a) * f64::from(*b))
+            .sum();
         let np: f64 = p.iter().map(|a| f64::from(*a).powi(2)).sum::<f64>().sqrt();
         let nt: f64 = t.iter().map(|a| f64::from(*a).powi(2)).sum::<f64>().sqrt();
-        total += if np > 0.0 && nt > 0.0 { dot / (np * nt) } else { 0.0 };
+        total += if np > 0.0 && nt > 0.0 {
+            dot / (np * nt)
+        } else {
+            0.0
+        };
     }
     total / n.max(1) as f64
 }

@@ -56,7 +56,8 @@ pub fn shipped_robots() -> Vec<String> {
 /// Loads a robot by name or symmetry-file path, optionally with another URDF.
 pub fn load_robot(name_or_path: &str, urdf: Option<&Path>) -> Result<Robot> {
     let path = symmetry_path(name_or_path)?;
-    Robot::from_symmetry_file(&path, urdf).with_context(|| format!("loading robot \"{name_or_path}\""))
+    Robot::from_symmetry_file(&path, urdf)
+        .with_context(|| format!("loading robot \"{name_or_path}\""))
 }
 
 /// Resolves a path given in a config file: absolute, relative to the current folder, or relative
@@ -66,5 +67,8 @@ pub fn resolve_near(path: &str, anchor: &Path) -> PathBuf {
     if p.is_absolute() || p.exists() {
         return p.to_path_buf();
     }
-    anchor.parent().map(|d| d.join(p)).unwrap_or_else(|| p.to_path_buf())
+    anchor
+        .parent()
+        .map(|d| d.join(p))
+        .unwrap_or_else(|| p.to_path_buf())
 }

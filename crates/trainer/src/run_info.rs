@@ -43,12 +43,17 @@ pub struct RunInfo {
 
 /// The git commit baked in at build time, if any.
 pub fn git_commit() -> Option<String> {
-    option_env!("MSHGNN_GIT_COMMIT").filter(|s| !s.is_empty()).map(str::to_string)
+    option_env!("MSHGNN_GIT_COMMIT")
+        .filter(|s| !s.is_empty())
+        .map(str::to_string)
 }
 
 /// The current time as `YYYY-MM-DDThh:mm:ssZ`.
 pub fn now_utc() -> String {
-    let secs = SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let secs = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
     let days = (secs / 86_400) as i64;
     let rem = secs % 86_400;
     // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
@@ -61,5 +66,10 @@ pub fn now_utc() -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem / 60 % 60, rem % 60)
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
 }

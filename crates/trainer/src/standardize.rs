@@ -20,9 +20,20 @@ impl Standardizer {
     /// Fits on `rows` (`[n, width]` row-major) extended by the `actions` (`[width, width]` each;
     /// none means the identity only). `vectors` lists `(first column, per_component)` of 3-vector
     /// blocks: `per_component = false` shares one scale across the block.
-    pub fn fit(rows: &[f32], width: usize, actions: &[Vec<f64>], vectors: Option<&[(usize, bool)]>) -> Self {
-        let identity: Vec<f64> = (0..width * width).map(|i| if i / width == i % width { 1.0 } else { 0.0 }).collect();
-        let acts: Vec<&[f64]> = if actions.is_empty() { vec![identity.as_slice()] } else { actions.iter().map(|a| a.as_slice()).collect() };
+    pub fn fit(
+        rows: &[f32],
+        width: usize,
+        actions: &[Vec<f64>],
+        vectors: Option<&[(usize, bool)]>,
+    ) -> Self {
+        let identity: Vec<f64> = (0..width * width)
+            .map(|i| if i / width == i % width { 1.0 } else { 0.0 })
+            .collect();
+        let acts: Vec<&[f64]> = if actions.is_empty() {
+            vec![identity.as_slice()]
+        } else {
+            actions.iter().map(|a| a.as_slice()).collect()
+        };
         let mut sum = vec![0.0f64; width];
         let mut sq = vec![0.0f64; width];
         let mut count = 0usize;
@@ -30,7 +41,9 @@ impl Standardizer {
         for row in rows.chunks(width) {
             for a in &acts {
                 for (r, yr) in y.iter_mut().enumerate() {
-                    *yr = (0..width).map(|c| a[r * width + c] * f64::from(row[c])).sum();
+                    *yr = (0..width)
+                        .map(|c| a[r * width + c] * f64::from(row[c]))
+                        .sum();
                 }
                 for c in 0..width {
                     sum[c] += y[c];
@@ -41,14 +54,21 @@ impl Standardizer {
         }
         let n = count.max(1) as f64;
         let mean: Vec<f64> = sum.iter().map(|s| s / n).collect();
-        let mut var: Vec<f64> = sq.iter().zip(&mean).map(|(q, m)| (q / n - m * m).max(0.0)).collect();
+        let mut var: Vec<f64> = sq
+            .iter()
+            .zip(&mean)
+            .map(|(q, m)| (q / n - m * m).max(0.0))
+            .collect();
         for &(at, per_component) in vectors.unwrap_or(&[]) {
             if !per_component {
                 let shared = var[at..at + 3].iter().sum::<f64>() / 3.0;
                 var[at..at + 3].iter_mut().for_each(|v| *v = shared);
             }
         }
-        let scale = var.iter().map(|v| if *v > 1e-24 { v.sqrt() } else { 1.0 }).collect();
+        let scale = var
+            .iter()
+            .map(|v| if *v > 1e-24 { v.sqrt() } else { 1.0 })
+            .collect();
         Self { mean, scale }
     }
 

@@ -108,28 +108,54 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         experiment.train.seed = s;
     }
     experiment.validate()?;
-    let run_dir = opts.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(experiment.name()));
+    let run_dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(experiment.name()));
     let mut progress = Progress::default();
     if opts.resume {
-        let text = std::fs::read_to_string(run_dir.join(files::PROGRESS))
-            .with_context(|| format!("{}: nothing to resume (no {})", run_dir.display(), files::PROGRESS))?;
-        progress = serde_json::from_str(&text).with_context(|| format!("{}: corrupt {}", run_dir.display(), files::PROGRESS))?;
+        let text = std::fs::read_to_string(run_dir.join(files::PROGRESS)).with_context(|| {
+            format!(
+                "{}: nothing to resume (no {})",
+                run_dir.display(),
+                files::PROGRESS
+            )
+        })?;
+        progress = serde_json::from_str(&text)
+            .with_context(|| format!("{}: corrupt {}", run_dir.display(), files::PROGRESS))?;
         let saved = Experiment::from_file(&run_dir.join(files::CONFIG))?;
         if saved.model != experiment.model {
-            bail!("{}: the run was made with another model; cannot resume it with {}", run_dir.display(), config.display());
+            bail!(
+                "{}: the run was made with another model; cannot resume it with {}",
+                run_dir.display(),
+                config.display()
+            );
         }
     } else if run_dir.join(files::LAST).exists() {
-        bail!("{}: a run already lives here; pass --resume to continue it or --out for a new folder", run_dir.display());
+        bail!(
+            "{}: a run already lives here; pass --resume to continue it or --out for a new folder",
+            run_dir.display()
+        );
     }
 
     let robot = load_robot(&experiment.model.robot, None)?;
     let net = Network::new(&experiment.model, &robot)?;
     let data_dir = ensure_data(&experiment)?;
     let data = Dataset::load(&data_dir, &experiment, &net)?;
-    std::fs::create_dir_all(&run_dir).with_context(|| format!("{}: cannot create the run folder", run_dir.display()))?;
-    write_atomic(&run_dir.join(files::CONFIG), toml::to_string(&experiment)?.as_bytes())?;
-    let standardization = SavedStandardization { inputs: data.input_std.clone(), targets: data.target_std.clone() };
-    write_atomic(&run_dir.join(files::STANDARDIZATION), serde_json::to_string_pretty(&standardization)?.as_bytes())?;
+    std::fs::create_dir_all(&run_dir)
+        .with_context(|| format!("{}: cannot create the run folder", run_dir.display()))?;
+    write_atomic(
+        &run_dir.join(files::CONFIG),
+        toml::to_string(&experiment)?.as_bytes(),
+    )?;
+    let standardization = SavedStandardization {
+        inputs: data.input_std.clone(),
+        targets: data.target_std.clone(),
+    };
+    write_atomic(
+        &run_dir.join(files::STANDARDIZATION),
+        serde_json::to_string_pretty(&standardization)?.as_bytes(),
+    )?;
     let mut info = RunInfo {
         experiment: experiment.name().to_string(),
         config_file: config.display().to_string(),
@@ -148,7 +174,10 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         stopped: None,
         windows: [data.train.len(), data.val.len(), data.test.len()],
     };
-    write_atomic(&run_dir.join(files::RUN), serde_json::to_string_pretty(&info)?.as_bytes())?;
+    write_atomic(
+        &run_dir.join(files::RUN),
+        serde_json::to_string_pretty(&info)?.as_bytes(),
+    )?;
 
     let device = Device::default();
     device.seed(experiment.train.seed);
@@ -156,8 +185,15 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let mut model: MsHgnn = net.init(&ad)?;
     let mut optim = AdamConfig::new().init();
     if opts.resume {
-        let record = ModuleRecord::load(run_dir.join(files::LAST)).with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
-        model = model.try_load_record(record).map_err(|e| anyhow::anyhow!("{}: {} does not fit the model: {e:?}", run_dir.display(), files::LAST))?;
+        let record = ModuleRecord::load(run_dir.join(files::LAST))
+            .with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
+        model = model.try_load_record(record).map_err(|e| {
+            anyhow::anyhow!(
+                "{}: {} does not fit the model: {e:?}",
+                run_dir.display(),
+                files::LAST
+            )
+        })?;
         if let Ok(record) = burn::optim::OptimizerRecord::load(run_dir.join(files::LAST_OPTIM)) {
             optim = optim.load_record(record);
         }
@@ -178,13 +214,21 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     for epoch in progress.epoch..t.epochs {
         let started = std::time::Instant::now();
         let mut order = data.train.clone();
-        order.shuffle(&mut ChaCha8Rng::seed_from_u64(t.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64)));
+        order.shuffle(&mut ChaCha8Rng::seed_from_u64(
+            t.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64),
+        ));
         let batches = order.len().div_ceil(t.batch_size);
-        let bar = if opts.quiet { ProgressBar::hidden() } else { ProgressBar::new(batches as u64) };
+        let bar = if opts.quiet {
+            ProgressBar::hidden()
+        } else {
+            ProgressBar::new(batches as u64)
+        };
         bar.set_style(
-            ProgressStyle::with_template("epoch {prefix} [{bar:30}] {pos}/{len} batches {per_sec} eta {eta} loss {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "epoch {prefix} [{bar:30}] {pos}/{len} batches {per_sec} eta {eta} loss {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
         );
         bar.set_prefix(format!("{}/{}", epoch + 1, t.epochs));
         let mut total = 0.0;
@@ -194,24 +238,44 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             let loss = task_loss(net.spec.task, &out, targets);
             let value: f64 = loss.clone().into_scalar::<f32>() as f64;
             if !value.is_finite() {
-                bail!("training diverged: loss is {value} at epoch {} batch {b}", epoch + 1);
+                bail!(
+                    "training diverged: loss is {value} at epoch {} batch {b}",
+                    epoch + 1
+                );
             }
             total += value * chunk.len() as f64;
             let grads = GradientsParams::from_grads(loss.backward(), &model);
             model = optim.step(t.lr, model, grads);
             bar.inc(1);
             if b % 10 == 0 {
-                bar.set_message(format!("{:.4}", total / ((b * t.batch_size + chunk.len()) as f64)));
+                bar.set_message(format!(
+                    "{:.4}",
+                    total / ((b * t.batch_size + chunk.len()) as f64)
+                ));
             }
         }
         bar.finish_and_clear();
         let train_loss = total / order.len().max(1) as f64;
         let inference = model.valid();
-        let val = if data.val.is_empty() { data.train.clone() } else { data.val.clone() };
+        let val = if data.val.is_empty() {
+            data.train.clone()
+        } else {
+            data.val.clone()
+        };
         let p = predict(&net, &inference, &data, &val, 256, &device);
-        let metric = primary_metric(&metrics_json(&net, &data, &val, &p, &robot.tree.foot_names()));
+        let metric = primary_metric(&metrics_json(
+            &net,
+            &data,
+            &val,
+            &p,
+            &robot.tree.foot_names(),
+        ));
         let seconds = started.elapsed().as_secs_f64();
-        progress.rows.push(format!("{},{train_loss:.6},{:.6},{metric:.6},{seconds:.1}", epoch + 1, p.loss));
+        progress.rows.push(format!(
+            "{},{train_loss:.6},{:.6},{metric:.6},{seconds:.1}",
+            epoch + 1,
+            p.loss
+        ));
         progress.epoch = epoch + 1;
         let improved = progress.best_val_loss.is_none_or(|b| p.loss < b);
         if improved {
@@ -223,10 +287,20 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             since_best += 1;
         }
         save_model(&inference, &run_dir.join(files::LAST))?;
-        let optim_bytes = optim.to_record().into_bytes().map_err(|e| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}"))?;
+        let optim_bytes = optim
+            .to_record()
+            .into_bytes()
+            .map_err(|e| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}"))?;
         write_atomic(&run_dir.join(files::LAST_OPTIM), &optim_bytes)?;
-        write_atomic(&run_dir.join(files::PROGRESS), serde_json::to_string_pretty(&progress)?.as_bytes())?;
-        let csv = std::iter::once(header.to_string()).chain(progress.rows.iter().cloned()).collect::<Vec<_>>().join("\n") + "\n";
+        write_atomic(
+            &run_dir.join(files::PROGRESS),
+            serde_json::to_string_pretty(&progress)?.as_bytes(),
+        )?;
+        let csv = std::iter::once(header.to_string())
+            .chain(progress.rows.iter().cloned())
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n";
         write_atomic(&run_dir.join(files::METRICS), csv.as_bytes())?;
         eprintln!(
             "epoch {}/{}: train loss {train_loss:.5}, val loss {:.5}, val metric {metric:.4} ({seconds:.1} s){}",
@@ -245,13 +319,19 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     info.best_epoch = progress.best_epoch;
     info.best_val_loss = progress.best_val_loss;
     info.stopped = Some(stopped.into());
-    write_atomic(&run_dir.join(files::RUN), serde_json::to_string_pretty(&info)?.as_bytes())?;
+    write_atomic(
+        &run_dir.join(files::RUN),
+        serde_json::to_string_pretty(&info)?.as_bytes(),
+    )?;
     Ok(run_dir)
 }
 
 /// The metric shown per epoch: legs-average F1, RMSE, or angular cosine.
 fn primary_metric(m: &serde_json::Value) -> f64 {
-    ["f1_avg", "rmse", "ang_cos"].iter().find_map(|k| m[*k].as_f64()).unwrap_or(f64::NAN)
+    ["f1_avg", "rmse", "ang_cos"]
+        .iter()
+        .find_map(|k| m[*k].as_f64())
+        .unwrap_or(f64::NAN)
 }
 
 fn save_model(model: &MsHgnn, path: &Path) -> Result<()> {

@@ -16,13 +16,25 @@ fn mshgnn() -> Command {
 
 fn json(args: &[&str]) -> Value {
     let out = mshgnn().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("stdout is not one JSON object: {e}"))
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not one JSON object: {e}"))
 }
 
 #[test]
 fn robot_json_lists_joints_feet_branches_and_the_cayley_table() {
-    let v = json(&["robot", "--robot", "mini_cheetah", "--group", "k4", "--json"]);
+    let v = json(&[
+        "robot",
+        "--robot",
+        "mini_cheetah",
+        "--group",
+        "k4",
+        "--json",
+    ]);
     assert_eq!(v["robot"], "mini_cheetah");
     assert_eq!(v["base"], "trunk");
     assert_eq!(v["joints"].as_array().unwrap().len(), 12);
@@ -51,7 +63,16 @@ fn robot_reports_the_symmetry_defect_of_the_real_solo_description() {
     if !real.exists() {
         return;
     }
-    let v = json(&["robot", "--robot", "solo", "--group", "k4", "--urdf", real.to_str().unwrap(), "--json"]);
+    let v = json(&[
+        "robot",
+        "--robot",
+        "solo",
+        "--group",
+        "k4",
+        "--urdf",
+        real.to_str().unwrap(),
+        "--json",
+    ]);
     let gt = v["symmetry_defect"]["gt"].as_f64().unwrap();
     assert!(gt > 1e-3 && gt < 0.1, "{gt}");
 }
@@ -61,25 +82,44 @@ fn a_broken_urdf_fails_with_the_file_named_and_no_panic() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.urdf");
     std::fs::write(&bad, "<robot name=\"x\"><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"ghost\"/></joint></robot>").unwrap();
-    let out = mshgnn().args(["robot", "--urdf", bad.to_str().unwrap()]).output().unwrap();
+    let out = mshgnn()
+        .args(["robot", "--urdf", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.urdf") && err.contains("ghost") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("bad.urdf") && err.contains("ghost") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 #[test]
 fn unknown_robot_and_group_are_clear_errors() {
-    let out = mshgnn().args(["robot", "--robot", "no_such_robot"]).output().unwrap();
+    let out = mshgnn()
+        .args(["robot", "--robot", "no_such_robot"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("mini_cheetah"));
-    let out = mshgnn().args(["graph", "--robot", "a1", "--group", "k4"]).output().unwrap();
+    let out = mshgnn()
+        .args(["graph", "--robot", "a1", "--group", "k4"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("group \"k4\""));
 }
 
 #[test]
 fn graph_json_has_counts_edge_types_and_automorphisms() {
-    let v = json(&["graph", "--robot", "mini_cheetah", "--group", "c2", "--json"]);
+    let v = json(&[
+        "graph",
+        "--robot",
+        "mini_cheetah",
+        "--group",
+        "c2",
+        "--json",
+    ]);
     assert_eq!(v["group"], "C2");
     assert_eq!(v["order"], 2);
     assert_eq!(v["nodes"]["base"], 2);
@@ -87,7 +127,14 @@ fn graph_json_has_counts_edge_types_and_automorphisms() {
     assert_eq!(v["edge_types"].as_array().unwrap().len(), 8);
     assert_eq!(v["automorphisms_checked"], 2);
     assert_eq!(v["automorphism_ok"], true);
-    let mi = json(&["graph", "--robot", "mini_cheetah", "--group", "mi-hgnn", "--json"]);
+    let mi = json(&[
+        "graph",
+        "--robot",
+        "mini_cheetah",
+        "--group",
+        "mi-hgnn",
+        "--json",
+    ]);
     assert_eq!(mi["nodes"]["base"], 1);
     assert_eq!(mi["edge_types"].as_array().unwrap().len(), 5);
     let c3 = json(&["graph", "--robot", "tripod", "--group", "c3", "--json"]);
@@ -101,10 +148,22 @@ fn graph_writes_dot_and_svg_files() {
     let dot = dir.path().join("g.dot");
     let svg = dir.path().join("g.svg");
     mshgnn()
-        .args(["graph", "--robot", "solo", "--group", "k4", "--dot", dot.to_str().unwrap(), "--svg", svg.to_str().unwrap()])
+        .args([
+            "graph",
+            "--robot",
+            "solo",
+            "--group",
+            "k4",
+            "--dot",
+            dot.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ])
         .assert()
         .success();
-    assert!(std::fs::read_to_string(&dot).unwrap().starts_with("digraph"));
+    assert!(std::fs::read_to_string(&dot)
+        .unwrap()
+        .starts_with("digraph"));
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
 }
 
@@ -119,18 +178,35 @@ fn params_match_the_reference_counts_exactly() {
 
 #[test]
 fn check_equivariance_passes_on_the_tripod_and_fails_with_the_literal_encoder() {
-    let v = json(&["check-equivariance", "--config", "configs/experiments/check-tripod-c3.toml", "--json"]);
+    let v = json(&[
+        "check-equivariance",
+        "--config",
+        "configs/experiments/check-tripod-c3.toml",
+        "--json",
+    ]);
     assert_eq!(v["ok"], true);
     assert!(v["max_rel_error"].as_f64().unwrap() < 1e-4);
     assert_eq!(v["per_element"].as_object().unwrap().len(), 3);
 
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root().join("configs/experiments/check-tripod-c3.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(root().join("configs/experiments/check-tripod-c3.toml")).unwrap();
     let literal = text.replace("[data]", "paper_literal_encoder = true\n\n[data]");
     let path = dir.path().join("literal.toml");
     std::fs::write(&path, literal).unwrap();
-    let out = mshgnn().args(["check-equivariance", "--config", path.to_str().unwrap(), "--json"]).output().unwrap();
-    assert!(!out.status.success(), "the paper's literal encoder must fail on C3");
+    let out = mshgnn()
+        .args([
+            "check-equivariance",
+            "--config",
+            path.to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success(),
+        "the paper's literal encoder must fail on C3"
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["ok"], false);
     assert!(v["max_rel_error"].as_f64().unwrap() > 1e-2);

@@ -1,17 +1,11 @@
 //! `mshgnn preprocess` end to end (arguments parsed by clap, run in-process).
 //!
-//! The command module is compiled into this test from its source file, so the test does not
-//! depend on how `commands/mod.rs` and `cli.rs` wire it.
+//! Also runs the built `mshgnn` binary once to check that `--json` prints exactly one JSON object.
 
 mod fixtures_data;
 
 use clap::Parser;
-#[allow(unused_imports)]
-use mshgnn_trainer::{data, output, robots};
-
-#[allow(dead_code)]
-#[path = "../src/commands/preprocess.rs"]
-mod preprocess;
+use mshgnn_trainer::commands::preprocess;
 
 use fixtures_data::{quadsdk_arrays, umich_arrays, write};
 use mshgnn_trainer::data::store::load_store;
@@ -179,4 +173,48 @@ fn argument_errors() {
         .to_string()
         .contains("format table umich-contact"));
     assert!(!out.join("manifest.json").exists());
+}
+
+#[test]
+fn binary_json_is_one_object_on_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("solo");
+    let assert = assert_cmd::Command::cargo_bin("mshgnn")
+        .unwrap()
+        .args([
+            "preprocess",
+            "--format",
+            "solo-com",
+            "--input",
+            "solo",
+            "--samples",
+            "40",
+        ])
+        .arg("--output")
+        .arg(&out)
+        .arg("--json")
+        .assert()
+        .success();
+    let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["format"], "solo-com");
+    assert_eq!(v["samples"], 28 + 6 + 6 * 4);
+    assert_eq!(v["sequences"][2]["split"], "test");
+    // Bad input: non-zero exit and one message on stderr naming the file.
+    let assert = assert_cmd::Command::cargo_bin("mshgnn")
+        .unwrap()
+        .args([
+            "preprocess",
+            "--format",
+            "umich-contact",
+            "--input",
+            "/nonexistent/grass.mat",
+        ])
+        .arg("--output")
+        .arg(dir.path().join("x"))
+        .assert()
+        .failure();
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert!(stderr.contains("/nonexistent/grass.mat"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

@@ -45,7 +45,14 @@ seed = 1
 
 fn train(config: &Path, out: &Path, extra: &[&str]) {
     let o = mshgnn()
-        .args(["train", "--quiet", "--config", config.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "train",
+            "--quiet",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .args(extra)
         .output()
         .unwrap();
@@ -53,7 +60,10 @@ fn train(config: &Path, out: &Path, extra: &[&str]) {
 }
 
 fn eval(run: &Path) -> Value {
-    let o = mshgnn().args(["eval", "--json", "--checkpoint", run.to_str().unwrap()]).output().unwrap();
+    let o = mshgnn()
+        .args(["eval", "--json", "--checkpoint", run.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_slice(&o.stdout).unwrap()
 }
@@ -64,7 +74,15 @@ fn train_then_eval_gives_the_momentum_metrics_and_a_traceable_run() {
     let config = tiny_config(dir.path(), "ms-hgnn", "c2", 2);
     let run = dir.path().join("run");
     train(&config, &run, &[]);
-    for f in ["config.toml", "run.json", "metrics.csv", "best.bpk", "last.bpk", "last-optim.bpk", "standardization.json"] {
+    for f in [
+        "config.toml",
+        "run.json",
+        "metrics.csv",
+        "best.bpk",
+        "last.bpk",
+        "last-optim.bpk",
+        "standardization.json",
+    ] {
         assert!(run.join(f).is_file(), "{f} missing");
     }
     let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
@@ -95,9 +113,15 @@ fn the_same_seed_gives_the_same_weights() {
             train(&config, &run, &extra);
             let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
             // Drop the wall-clock column.
-            let losses = csv.lines().map(|l| l.rsplit_once(',').map(|(a, _)| a).unwrap_or(l).to_string()).collect::<Vec<_>>().join("\n");
+            let losses = csv
+                .lines()
+                .map(|l| l.rsplit_once(',').map(|(a, _)| a).unwrap_or(l).to_string())
+                .collect::<Vec<_>>()
+                .join("\n");
             let mut v = eval(&run);
-            v.as_object_mut().unwrap().retain(|k, _| ["lin_cos", "ang_cos", "mse"].contains(&k.as_str()));
+            v.as_object_mut()
+                .unwrap()
+                .retain(|k, _| ["lin_cos", "ang_cos", "mse"].contains(&k.as_str()));
             (losses, v)
         })
         .collect();
@@ -112,7 +136,17 @@ fn resume_continues_from_the_last_epoch() {
     let run = dir.path().join("run");
     train(&config, &run, &[]);
     // A second train into the same folder without --resume is refused.
-    let o = mshgnn().args(["train", "--quiet", "--config", config.to_str().unwrap(), "--out", run.to_str().unwrap()]).output().unwrap();
+    let o = mshgnn()
+        .args([
+            "train",
+            "--quiet",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
     train(&config, &run, &["--resume", "--epochs", "3"]);
@@ -128,19 +162,34 @@ fn a_corrupt_checkpoint_is_a_clear_error() {
     let run = dir.path().join("run");
     train(&config, &run, &[]);
     std::fs::write(run.join("best.bpk"), b"not a checkpoint").unwrap();
-    let o = mshgnn().args(["eval", "--checkpoint", run.to_str().unwrap()]).output().unwrap();
+    let o = mshgnn()
+        .args(["eval", "--checkpoint", run.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("best.bpk") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("best.bpk") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 #[test]
 fn a_missing_data_set_is_a_clear_error() {
     let o = mshgnn()
-        .args(["train", "--config", "configs/experiments/contact-mini_cheetah-k4.toml", "--out", "/tmp/mshgnn-should-not-exist"])
+        .args([
+            "train",
+            "--config",
+            "configs/experiments/contact-mini_cheetah-k4.toml",
+            "--out",
+            "/tmp/mshgnn-should-not-exist",
+        ])
         .output()
         .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("mini_cheetah-contact") && err.contains("preprocess"), "{err}");
+    assert!(
+        err.contains("mini_cheetah-contact") && err.contains("preprocess"),
+        "{err}"
+    );
 }

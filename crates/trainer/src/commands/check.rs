@@ -70,10 +70,17 @@ pub fn run(args: &CheckArgs) -> Result<()> {
         for (name, e) in &report.per_element {
             println!("{name:>12}: max relative error {e:.3e}");
         }
-        println!("{}: max relative error {:.3e} (tolerance {TOLERANCE:e})", if ok { "equivariant" } else { "NOT equivariant" }, report.max_rel_error);
+        println!(
+            "{}: max relative error {:.3e} (tolerance {TOLERANCE:e})",
+            if ok { "equivariant" } else { "NOT equivariant" },
+            report.max_rel_error
+        );
     }
     if !ok {
-        bail!("equivariance check failed: max relative error {:.3e} > {TOLERANCE:e}", report.max_rel_error);
+        bail!(
+            "equivariance check failed: max relative error {:.3e} > {TOLERANCE:e}",
+            report.max_rel_error
+        );
     }
     Ok(())
 }

@@ -40,19 +40,30 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         let mut manifest = None;
         let mut sequences = Vec::new();
         for path in &args.data {
-            let (m, seqs) = load_store(path).with_context(|| format!("loading {}", path.display()))?;
+            let (m, seqs) =
+                load_store(path).with_context(|| format!("loading {}", path.display()))?;
             if let Some(first) = &manifest {
                 let first: &crate::data::store::Manifest = first;
                 if first.channels != m.channels || first.targets != m.targets {
-                    bail!("{}: channels or targets differ from {}", path.display(), args.data[0].display());
+                    bail!(
+                        "{}: channels or targets differ from {}",
+                        path.display(),
+                        args.data[0].display()
+                    );
                 }
             }
             sequences.extend(seqs);
             manifest.get_or_insert(m);
         }
-        let Some(manifest) = manifest else { bail!("no data set given") };
+        let Some(manifest) = manifest else {
+            bail!("no data set given")
+        };
         // Everything given is test data, except stores that carry their own split.
-        experiment.data.test_sequences = sequences.iter().filter(|s| s.split.is_none()).map(|s| s.name.clone()).collect();
+        experiment.data.test_sequences = sequences
+            .iter()
+            .filter(|s| s.split.is_none())
+            .map(|s| s.name.clone())
+            .collect();
         Dataset::from_parts(manifest, sequences, &experiment, &c.net)?
     };
     let mut data = data;
@@ -65,7 +76,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     let p = predict(&c.net, &c.model, &data, &data.test, 256, &device);
     let robot = crate::robots::load_robot(&experiment.model.robot, None)?;
     let mut metrics = metrics_json(&c.net, &data, &data.test, &p, &robot.tree.foot_names());
-    let run: Option<RunInfo> = std::fs::read_to_string(c.run_dir.join(files::RUN)).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let run: Option<RunInfo> = std::fs::read_to_string(c.run_dir.join(files::RUN))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
     metrics["test_windows"] = json!(data.test.len());
     metrics["checkpoint"] = json!(c.weights.display().to_string());
     metrics["data_checksum"] = json!(data.manifest.checksum);
@@ -74,15 +87,36 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         print_json(&metrics)
     } else {
         if let Some(r) = &run {
-            println!("run {} (config {}, seed {}, {} parameters)", r.experiment, r.config_file, r.seed, r.params);
-            println!("  version {} commit {} started {} finished {}", r.version, r.git_commit.as_deref().unwrap_or("-"), r.started, r.finished.as_deref().unwrap_or("-"));
-            println!("  trained on {} (checksum {}), best epoch {:?}", r.data, &r.data_checksum[..r.data_checksum.len().min(16)], r.best_epoch);
+            println!(
+                "run {} (config {}, seed {}, {} parameters)",
+                r.experiment, r.config_file, r.seed, r.params
+            );
+            println!(
+                "  version {} commit {} started {} finished {}",
+                r.version,
+                r.git_commit.as_deref().unwrap_or("-"),
+                r.started,
+                r.finished.as_deref().unwrap_or("-")
+            );
+            println!(
+                "  trained on {} (checksum {}), best epoch {:?}",
+                r.data,
+                &r.data_checksum[..r.data_checksum.len().min(16)],
+                r.best_epoch
+            );
         }
         println!("checkpoint {}", c.weights.display());
-        println!("test windows {} (data checksum {})", data.test.len(), &data.manifest.checksum[..data.manifest.checksum.len().min(16)]);
+        println!(
+            "test windows {} (data checksum {})",
+            data.test.len(),
+            &data.manifest.checksum[..data.manifest.checksum.len().min(16)]
+        );
         if let Some(obj) = metrics.as_object() {
             for (k, v) in obj {
-                if matches!(k.as_str(), "run" | "checkpoint" | "data_checksum" | "test_windows") {
+                if matches!(
+                    k.as_str(),
+                    "run" | "checkpoint" | "data_checksum" | "test_windows"
+                ) {
                     continue;
                 }
                 println!("{k}: {v}");

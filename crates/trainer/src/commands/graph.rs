@@ -58,18 +58,37 @@ pub fn run(args: &GraphArgs) -> Result<()> {
         "automorphism_error": check.as_ref().err().map(|e| e.to_string()),
     });
     if let Some(path) = &args.dot {
-        write_atomic(path, mshgnn_graph::render::to_dot(&graph, &robot.tree).as_bytes())?;
+        write_atomic(
+            path,
+            mshgnn_graph::render::to_dot(&graph, &robot.tree).as_bytes(),
+        )?;
     }
     if let Some(path) = &args.svg {
-        write_atomic(path, mshgnn_graph::render::to_svg(&graph, &robot.tree).as_bytes())?;
+        write_atomic(
+            path,
+            mshgnn_graph::render::to_svg(&graph, &robot.tree).as_bytes(),
+        )?;
     }
     if args.json {
         print_json(&summary)?;
     } else {
-        println!("{} graph of {} under {} (order {})", graph.kind.name(), robot.name(), graph.group.name, graph.group.order());
+        println!(
+            "{} graph of {} under {} (order {})",
+            graph.kind.name(),
+            robot.name(),
+            graph.group.name,
+            graph.group.order()
+        );
         println!("nodes: {nb} base, {nj} joint, {nf} foot");
         for e in &graph.edge_types {
-            println!("  {:<20} {:>5} -> {:<5} {:>3} edges  {}", e.name, e.src.name(), e.dst.name(), e.edges.len(), e.aggregation.name());
+            println!(
+                "  {:<20} {:>5} -> {:<5} {:>3} edges  {}",
+                e.name,
+                e.src.name(),
+                e.dst.name(),
+                e.edges.len(),
+                e.aggregation.name()
+            );
         }
         match &check {
             Ok(n) => println!("automorphisms: all {n} group elements preserve every edge type"),

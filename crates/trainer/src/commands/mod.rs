@@ -1,5 +1,6 @@
 //! One module per `mshgnn` subcommand.
 
+pub mod bench;
 pub mod check;
 pub mod eval;
 pub mod graph;

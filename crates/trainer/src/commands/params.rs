@@ -39,7 +39,14 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
             "layers": e.model.layers,
         }))
     } else {
-        println!("{}: {params} parameters ({} on {}, group {}, {} edge types)", e.name(), net.graph.kind.name(), robot.name(), net.graph.group.name, net.graph.edge_types.len());
+        println!(
+            "{}: {params} parameters ({} on {}, group {}, {} edge types)",
+            e.name(),
+            net.graph.kind.name(),
+            robot.name(),
+            net.graph.group.name,
+            net.graph.edge_types.len()
+        );
         Ok(())
     }
 }

@@ -87,7 +87,11 @@ pub fn describe(robot: &Robot, group: Option<&Group>) -> Result<Value> {
             "branch_orbits": g.branch_orbits().iter().map(|o| o.iter().map(|&b| t.branches[b].name.as_str()).collect::<Vec<_>>()).collect::<Vec<_>>(),
         });
         let defect = symmetry_defect(robot, g, 200, 0)?;
-        v["symmetry_defect"] = defect.into_iter().map(|(k, e)| (k, json!(e))).collect::<serde_json::Map<_, _>>().into();
+        v["symmetry_defect"] = defect
+            .into_iter()
+            .map(|(k, e)| (k, json!(e)))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
     }
     Ok(v)
 }
@@ -95,21 +99,50 @@ pub fn describe(robot: &Robot, group: Option<&Group>) -> Result<Value> {
 fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
     let t = &robot.tree;
     println!("robot {} ({})", robot.name(), t.description.path.display());
-    println!("base  {}   total mass {:.4} kg", report["base"].as_str().unwrap_or(""), t.total_mass());
+    println!(
+        "base  {}   total mass {:.4} kg",
+        report["base"].as_str().unwrap_or(""),
+        t.total_mass()
+    );
     println!("branches:");
     for b in &t.branches {
-        let names: Vec<&str> = b.joints.iter().map(|&j| t.joints[j].name.as_str()).collect();
-        println!("  {:<6} class {}  {} -> {}", b.name, b.class, names.join(" -> "), t.foot_names()[b.foot]);
+        let names: Vec<&str> = b
+            .joints
+            .iter()
+            .map(|&j| t.joints[j].name.as_str())
+            .collect();
+        println!(
+            "  {:<6} class {}  {} -> {}",
+            b.name,
+            b.class,
+            names.join(" -> "),
+            t.foot_names()[b.foot]
+        );
     }
     if !t.dropped_frames.is_empty() {
-        println!("dropped frames (merged for dynamics): {}", t.dropped_frames.join(", "));
+        println!(
+            "dropped frames (merged for dynamics): {}",
+            t.dropped_frames.join(", ")
+        );
     }
     for w in &t.description.warnings {
         println!("warning: {w}");
     }
     if let Some(g) = group {
-        println!("group {} = {} (order {}), generators {}", g.key, g.name, g.order(), g.generator_names.join(", "));
-        let width = g.elements.iter().map(|e| e.name.len()).max().unwrap_or(1).max(1);
+        println!(
+            "group {} = {} (order {}), generators {}",
+            g.key,
+            g.name,
+            g.order(),
+            g.generator_names.join(", ")
+        );
+        let width = g
+            .elements
+            .iter()
+            .map(|e| e.name.len())
+            .max()
+            .unwrap_or(1)
+            .max(1);
         print!("{:>width$} |", "*");
         for e in &g.elements {
             print!(" {:>width$}", e.name);
@@ -124,10 +157,16 @@ fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
         }
         if let Some(d) = report["symmetry_defect"].as_object() {
             for (k, e) in d {
-                println!("symmetry defect {k}: {:.3e} (relative momentum equivariance error)", e.as_f64().unwrap_or(f64::NAN));
+                println!(
+                    "symmetry defect {k}: {:.3e} (relative momentum equivariance error)",
+                    e.as_f64().unwrap_or(f64::NAN)
+                );
             }
         }
     } else if !robot.group_keys().is_empty() {
-        println!("groups: {} (pick one with --group)", robot.group_keys().join(", "));
+        println!(
+            "groups: {} (pick one with --group)",
+            robot.group_keys().join(", ")
+        );
     }
 }

@@ -1,0 +1,158 @@
+//! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
+//! shapes (the measurements the speed targets are set on).
+
+use crate::experiment::Experiment;
+use crate::output::print_json;
+use crate::robots::load_robot;
+use anyhow::Result;
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::tensor::{Device, Tensor, TensorData};
+use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::{encode_batch, task_loss, Network, Task};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `mshgnn bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Experiment file.
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Batch size of the training and batched-inference measurements.
+    #[arg(long, default_value_t = 64)]
+    pub batch: usize,
+    /// Timed training steps.
+    #[arg(long, default_value_t = 20)]
+    pub steps: usize,
+    /// Timed single-sample calls.
+    #[arg(long, default_value_t = 1000)]
+    pub calls: usize,
+    /// Backend (ndarray).
+    #[arg(long, default_value = "ndarray")]
+    pub backend: String,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn targets(net: &Network, batch: usize, device: &Device) -> Tensor<2> {
+    let (width, value): (usize, f32) = match net.spec.task {
+        Task::Contact => (net.decoder.n_out / 2, 1.0),
+        Task::Grf => (net.decoder.n_out, 0.5),
+        Task::Com => (6, 0.5),
+    };
+    Tensor::<2>::from_data(
+        TensorData::new(vec![value; batch * width], [batch, width]),
+        device,
+    )
+}
+
+/// Peak resident memory of this process in MiB (Linux), if known.
+pub fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Runs `mshgnn bench`.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let e = Experiment::from_file(&args.config)?;
+    let robot = load_robot(&e.model.robot, None)?;
+    let net = Network::new(&e.model, &robot)?;
+    let device = crate::backend::device(&args.backend)?;
+    device.seed(0);
+    let batch = args.batch.max(1);
+    let windows = random_windows(&net, batch, 1);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+
+    // Training: forward, backward and an Adam step on one fixed batch.
+    let ad = device.clone().autodiff();
+    let mut model = net.init(&ad)?;
+    let mut optim = AdamConfig::new().init();
+    let inputs = encode_batch(&net.encoder, &refs, &ad);
+    let y = targets(&net, batch, &ad);
+    let mut step = |model: mshgnn_model::MsHgnn| {
+        let out = model.forward(inputs.clone());
+        let loss = task_loss(net.spec.task, &out, y.clone());
+        let grads = GradientsParams::from_grads(loss.backward(), &model);
+        optim.step(1e-4, model, grads)
+    };
+    for _ in 0..2 {
+        model = step(model);
+    }
+    let t = Instant::now();
+    for _ in 0..args.steps.max(1) {
+        model = step(model);
+    }
+    let train_s = t.elapsed().as_secs_f64();
+    let train_rate = (args.steps.max(1) * batch) as f64 / train_s;
+
+    // Batched inference without autodiff, encoding included.
+    let inference = net.init(&device)?;
+    let rounds = args.steps.max(1);
+    let _ = inference.forward(encode_batch(&net.encoder, &refs, &device));
+    let t = Instant::now();
+    for _ in 0..rounds {
+        let out = inference.forward(encode_batch(&net.encoder, &refs, &device));
+        let _ = out.prediction.try_into_vec_as::<f32>();
+    }
+    let infer_rate = (rounds * batch) as f64 / t.elapsed().as_secs_f64();
+
+    // Single-sample latency: normalise, encode, forward, read back, as a control loop would.
+    let one = [refs[0]];
+    for _ in 0..20 {
+        let _ = inference
+            .forward(encode_batch(&net.encoder, &one, &device))
+            .prediction
+            .try_into_vec_as::<f32>();
+    }
+    let mut lat: Vec<f64> = (0..args.calls.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            let _ = inference
+                .forward(encode_batch(&net.encoder, &one, &device))
+                .prediction
+                .try_into_vec_as::<f32>();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    lat.sort_by(f64::total_cmp);
+    let pct = |p: f64| lat[((lat.len() as f64 - 1.0) * p).round() as usize];
+    let report = json!({
+        "experiment": e.name(),
+        "backend": args.backend,
+        "params": net.num_params()?,
+        "batch": batch,
+        "train_samples_per_s": train_rate,
+        "infer_samples_per_s": infer_rate,
+        "latency_ms_p50": pct(0.5),
+        "latency_ms_p99": pct(0.99),
+        "peak_rss_mb": peak_rss_mb(),
+    });
+    if args.json {
+        print_json(&report)
+    } else {
+        println!(
+            "{} ({} parameters, backend {}):",
+            e.name(),
+            report["params"],
+            args.backend
+        );
+        println!(
+            "  training      {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam)"
+        );
+        println!("  inference     {infer_rate:8.0} samples/s (batch {batch}, no autodiff)");
+        println!(
+            "  latency       p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls)",
+            pct(0.5),
+            pct(0.99),
+            lat.len()
+        );
+        if let Some(m) = peak_rss_mb() {
+            println!("  peak RSS      {m:.0} MiB");
+        }
+        Ok(())
+    }
+}
