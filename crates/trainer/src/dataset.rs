@@ -161,9 +161,6 @@ impl Dataset {
             train.truncate(keep.max(1));
             train.sort_by_key(|w| (w.seq, w.end));
         }
-        if train.is_empty() {
-            bail!("the data set gives no training windows");
-        }
         let mut ds = Self {
             manifest,
             sequences,
@@ -176,7 +173,7 @@ impl Dataset {
             input_std: None,
             target_std: None,
         };
-        if history == 1 {
+        if history == 1 && !ds.train.is_empty() {
             let group = standardisation_group(&ds.manifest, net)?;
             let acts: Vec<Vec<f64>> = group.iter().map(|r| net.encoder.layout.action(r)).collect();
             ds.input_std = Some(Standardizer::fit(
@@ -186,7 +183,7 @@ impl Dataset {
                 None,
             ));
         }
-        if spec.task == Task::Com {
+        if spec.task == Task::Com && !ds.train.is_empty() {
             let group = standardisation_group(&ds.manifest, net)?;
             let acts: Vec<Vec<f64>> = group.iter().map(|r| net.decoder.action(r)).collect();
             let vectors: Vec<(usize, bool)> = vec![(0, diagonal(&group)), (3, diagonal(&group))];

@@ -142,6 +142,12 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let net = Network::new(&experiment.model, &robot)?;
     let data_dir = ensure_data(&experiment)?;
     let data = Dataset::load(&data_dir, &experiment, &net)?;
+    if data.train.is_empty() {
+        bail!(
+            "{}: the data set gives no training windows",
+            data_dir.display()
+        );
+    }
     std::fs::create_dir_all(&run_dir)
         .with_context(|| format!("{}: cannot create the run folder", run_dir.display()))?;
     write_atomic(

@@ -2,7 +2,7 @@
 
 use mshgnn_trainer::data::formats::{Format, TargetKind};
 use mshgnn_trainer::data::store::{
-    channels, load_store, npz_bytes_f32, read_manifest, write_store, Sequence, StoreHeader, Targets,
+    channels, load_store, npz_bytes, read_manifest, write_store, Sequence, StoreHeader, Targets,
 };
 use mshgnn_trainer::data::DataError;
 use std::path::Path;
@@ -106,7 +106,7 @@ fn incomplete_store_has_no_manifest() {
 fn replace_sequence_file(dir: &Path, file: &str, inputs: &[f32], rows: usize, cols: usize) {
     let path = dir.join(file);
     let targets = vec![0f32; rows * 2];
-    let bytes = npz_bytes_f32(
+    let bytes = npz_bytes(
         &path,
         &[
             ("inputs", rows, cols, inputs),

@@ -18,7 +18,7 @@
 use super::error::DataError;
 use super::formats::{robot_file, target_names, Format, TargetKind};
 use super::store::{
-    channels, load_store, npz_bytes_f64, read_manifest, write_store_with, Generator, Manifest,
+    channels, load_store, npz_bytes, read_manifest, write_store_with, Generator, Manifest,
     Sequence, StoreHeader, Targets, MANIFEST,
 };
 use mshgnn_morphology::{Group, Representation, Robot};
@@ -314,7 +314,7 @@ pub fn build_solo_store(
         x.extend_from_slice(q);
         x.extend_from_slice(dq);
     }
-    let com_npz = npz_bytes_f64(
+    let com_npz = npz_bytes(
         Path::new(SOLO_COM_FILE),
         &[("X", samples, 2 * n, &x), ("Y", samples, 6, &data.h)],
     )?;

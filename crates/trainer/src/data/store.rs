@@ -175,44 +175,28 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// The bytes of an uncompressed `.npz` holding f32 arrays. Deterministic: fixed zip timestamps.
-pub fn npz_bytes_f32(
+/// The bytes of an uncompressed `.npz` holding 2-D arrays `(key, rows, cols, row-major data)` of
+/// one element type (f32 for stores, f64 for `solo-com.npz`). Deterministic: fixed zip timestamps.
+pub fn npz_bytes<T: ndarray_npy::WritableElement>(
     path: &Path,
-    arrays: &[(&str, usize, usize, &[f32])],
+    arrays: &[(&str, usize, usize, &[T])],
 ) -> Result<Vec<u8>, DataError> {
-    let mut npz = npz_writer(arrays.iter().map(|a| a.1 * a.2 * 4).sum());
+    let mut npz = npz_writer(
+        arrays
+            .iter()
+            .map(|a| a.1 * a.2 * std::mem::size_of::<T>())
+            .sum(),
+    );
     for &(key, rows, cols, data) in arrays {
-        let view = ArrayView2::from_shape((rows, cols), data).map_err(|e| DataError::Npz {
+        let npz_error = |problem: String| DataError::Npz {
             path: path.to_path_buf(),
             key: key.to_string(),
-            problem: e.to_string(),
-        })?;
-        npz.add_array(key, &view).map_err(|e| DataError::Npz {
-            path: path.to_path_buf(),
-            key: key.to_string(),
-            problem: e.to_string(),
-        })?;
-    }
-    finish_npz(path, npz)
-}
-
-/// The bytes of an uncompressed `.npz` holding f64 arrays. Deterministic: fixed zip timestamps.
-pub fn npz_bytes_f64(
-    path: &Path,
-    arrays: &[(&str, usize, usize, &[f64])],
-) -> Result<Vec<u8>, DataError> {
-    let mut npz = npz_writer(arrays.iter().map(|a| a.1 * a.2 * 8).sum());
-    for &(key, rows, cols, data) in arrays {
-        let view = ArrayView2::from_shape((rows, cols), data).map_err(|e| DataError::Npz {
-            path: path.to_path_buf(),
-            key: key.to_string(),
-            problem: e.to_string(),
-        })?;
-        npz.add_array(key, &view).map_err(|e| DataError::Npz {
-            path: path.to_path_buf(),
-            key: key.to_string(),
-            problem: e.to_string(),
-        })?;
+            problem,
+        };
+        let view =
+            ArrayView2::from_shape((rows, cols), data).map_err(|e| npz_error(e.to_string()))?;
+        npz.add_array(key, &view)
+            .map_err(|e| npz_error(e.to_string()))?;
     }
     finish_npz(path, npz)
 }
@@ -390,7 +374,7 @@ pub fn write_store_with(
     for (i, s) in sequences.iter().enumerate() {
         let file = format!("{}.npz", s.name);
         let path = dir.join(&file);
-        let bytes = npz_bytes_f32(
+        let bytes = npz_bytes(
             &path,
             &[
                 ("inputs", s.samples, width, &s.inputs),
