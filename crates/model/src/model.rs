@@ -95,9 +95,4 @@ impl MsHgnn {
             prediction,
         }
     }
-
-    /// Number of trainable parameters.
-    pub fn params(&self) -> usize {
-        self.num_params()
-    }
 }

@@ -110,19 +110,21 @@ pub struct Experiment {
     /// The data.
     pub data: DataConfig,
     /// The optimiser.
-    #[serde(default = "default_train")]
+    #[serde(default)]
     pub train: TrainConfig,
 }
 
-fn default_train() -> TrainConfig {
-    toml::from_str("").unwrap_or(TrainConfig {
-        batch_size: 64,
-        lr: 1e-4,
-        epochs: 49,
-        patience: None,
-        seed: 0,
-        train_fraction: 1.0,
-    })
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            batch_size: default_batch(),
+            lr: default_lr(),
+            epochs: default_epochs(),
+            patience: None,
+            seed: 0,
+            train_fraction: default_fraction(),
+        }
+    }
 }
 
 impl Experiment {

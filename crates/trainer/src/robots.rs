@@ -59,16 +59,3 @@ pub fn load_robot(name_or_path: &str, urdf: Option<&Path>) -> Result<Robot> {
     Robot::from_symmetry_file(&path, urdf)
         .with_context(|| format!("loading robot \"{name_or_path}\""))
 }
-
-/// Resolves a path given in a config file: absolute, relative to the current folder, or relative
-/// to the config file's folder.
-pub fn resolve_near(path: &str, anchor: &Path) -> PathBuf {
-    let p = Path::new(path);
-    if p.is_absolute() || p.exists() {
-        return p.to_path_buf();
-    }
-    anchor
-        .parent()
-        .map(|d| d.join(p))
-        .unwrap_or_else(|| p.to_path_buf())
-}
