@@ -31,6 +31,8 @@ pub enum Command {
     Eval(commands::eval::EvalArgs),
     /// Training and inference speed on random data of an experiment's shapes.
     Bench(commands::bench::BenchArgs),
+    /// Simulate a robot (stand or trot on flat ground) and write a .mat recording.
+    Simulate(commands::simulate::SimulateArgs),
 }
 
 impl Cli {
@@ -45,6 +47,7 @@ impl Cli {
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
             Command::Bench(a) => commands::bench::run(a),
+            Command::Simulate(a) => commands::simulate::run(a),
         }
     }
 }

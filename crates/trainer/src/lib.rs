@@ -13,5 +13,6 @@ pub mod metrics;
 pub mod output;
 pub mod robots;
 pub mod run_info;
+pub mod sim;
 pub mod standardize;
 pub mod train;

@@ -7,4 +7,5 @@ pub mod graph;
 pub mod params;
 pub mod preprocess;
 pub mod robot;
+pub mod simulate;
 pub mod train;
