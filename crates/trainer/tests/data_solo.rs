@@ -5,7 +5,7 @@ use mshgnn_trainer::data::solo::{
     build_solo_store, ensure_solo_store, generate_solo, largest_group, orbit_defect, orbit_extend,
     split_indices, split_sizes, write_solo_store, SOLO_COM_FILE,
 };
-use mshgnn_trainer::data::store::{load_store, read_npz_f64};
+use mshgnn_trainer::data::store::{load_store, read_npz};
 use mshgnn_trainer::robots::load_robot;
 
 #[test]
@@ -91,8 +91,8 @@ fn split_sizes_and_orbit_extension() {
     // The store's train rows are the shuffled samples of solo-com.npz.
     let (_, seqs) = load_store(dir.path()).unwrap();
     let bytes = std::fs::read(dir.path().join(SOLO_COM_FILE)).unwrap();
-    let x = read_npz_f64(&dir.path().join(SOLO_COM_FILE), &bytes, "X").unwrap();
-    let y = read_npz_f64(&dir.path().join(SOLO_COM_FILE), &bytes, "Y").unwrap();
+    let x = read_npz::<f64>(&dir.path().join(SOLO_COM_FILE), &bytes, "X").unwrap();
+    let y = read_npz::<f64>(&dir.path().join(SOLO_COM_FILE), &bytes, "Y").unwrap();
     assert_eq!(x.shape(), &[1000, 24]);
     assert_eq!(y.shape(), &[1000, 6]);
     for (row, &i) in split.train.iter().enumerate().take(50) {
@@ -154,7 +154,7 @@ fn columns_follow_robot_joint_order() {
         .collect();
     assert_eq!(ch, vec![("q", 0, 12), ("dq", 12, 12)]);
     let bytes = std::fs::read(dir.path().join(SOLO_COM_FILE)).unwrap();
-    let x = read_npz_f64(&dir.path().join(SOLO_COM_FILE), &bytes, "X").unwrap();
+    let x = read_npz::<f64>(&dir.path().join(SOLO_COM_FILE), &bytes, "X").unwrap();
     let first = generate_solo(&robot, 20, 5).unwrap();
     let (q, dq, _) = first.sample(0);
     assert_eq!(x.row(0).to_vec(), [q, dq].concat());

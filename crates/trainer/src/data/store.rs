@@ -220,32 +220,20 @@ fn finish_npz(path: &Path, npz: NpzWriter<Cursor<Vec<u8>>>) -> Result<Vec<u8>, D
         })
 }
 
-/// Reads a 2-D f32 array `key` from npz `bytes`.
-pub fn read_npz_f32(path: &Path, bytes: &[u8], key: &str) -> Result<Array2<f32>, DataError> {
-    let mut npz = NpzReader::new(Cursor::new(bytes)).map_err(|e| DataError::Npz {
-        path: path.to_path_buf(),
-        key: "*".into(),
-        problem: format!("not a readable .npz file: {e}"),
-    })?;
-    npz.by_name(key).map_err(|e| DataError::Npz {
-        path: path.to_path_buf(),
-        key: key.to_string(),
-        problem: e.to_string(),
-    })
-}
-
-/// Reads a 2-D f64 array `key` from npz `bytes`.
-pub fn read_npz_f64(path: &Path, bytes: &[u8], key: &str) -> Result<Array2<f64>, DataError> {
-    let mut npz = NpzReader::new(Cursor::new(bytes)).map_err(|e| DataError::Npz {
-        path: path.to_path_buf(),
-        key: "*".into(),
-        problem: format!("not a readable .npz file: {e}"),
-    })?;
-    npz.by_name(key).map_err(|e| DataError::Npz {
+/// Reads a 2-D array `key` of one element type (f32 or f64) from npz `bytes`.
+pub fn read_npz<T: ndarray_npy::ReadableElement>(
+    path: &Path,
+    bytes: &[u8],
+    key: &str,
+) -> Result<Array2<T>, DataError> {
+    let npz_error = |key: &str, problem: String| DataError::Npz {
         path: path.to_path_buf(),
         key: key.to_string(),
-        problem: e.to_string(),
-    })
+        problem,
+    };
+    let mut npz = NpzReader::new(Cursor::new(bytes))
+        .map_err(|e| npz_error("*", format!("not a readable .npz file: {e}")))?;
+    npz.by_name(key).map_err(|e| npz_error(key, e.to_string()))
 }
 
 fn invalid(what: impl Into<String>, problem: impl Into<String>) -> DataError {
@@ -581,7 +569,7 @@ fn read_checked(
     key: &str,
     expected: [usize; 2],
 ) -> Result<Vec<f32>, DataError> {
-    let a = read_npz_f32(path, bytes, key)?;
+    let a = read_npz::<f32>(path, bytes, key)?;
     let shape = a.shape().to_vec();
     if shape != expected {
         return Err(DataError::StoreShape {
