@@ -263,16 +263,17 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         bar.finish_and_clear();
         let train_loss = total / order.len().max(1) as f64;
         let inference = model.valid();
+        // Without validation windows (tiny data sets) the training windows stand in.
         let val = if data.val.is_empty() {
-            data.train.clone()
+            &data.train
         } else {
-            data.val.clone()
+            &data.val
         };
-        let p = predict(&net, &inference, &data, &val, 256, &device);
+        let p = predict(&net, &inference, &data, val, 256, &device);
         let metric = primary_metric(&metrics_json(
             &net,
             &data,
-            &val,
+            val,
             &p,
             &robot.tree.foot_names(),
         ));
