@@ -46,3 +46,41 @@ fn unimplemented_options_say_not_yet() {
     assert!(run(&a).unwrap_err().to_string().contains("not yet"));
     assert!(!out.exists());
 }
+
+#[test]
+fn shipped_simulated_samples_are_what_the_simulator_makes() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = tempfile::tempdir().unwrap();
+    for (robot, speed, file) in [
+        ("mini_cheetah", "0.4", "mini_cheetah-trot.mat"),
+        ("a1", "0.3", "a1-trot.mat"),
+    ] {
+        let out = dir.path().join(file);
+        let o = assert_cmd::Command::cargo_bin("mshgnn")
+            .unwrap()
+            .current_dir(&root)
+            .args([
+                "simulate",
+                "--robot",
+                robot,
+                "--gait",
+                "trot",
+                "--seconds",
+                "3",
+                "--speed",
+                speed,
+                "--seed",
+                "1",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let shipped = std::fs::read(root.join("datasets/sim").join(file)).unwrap();
+        assert!(
+            std::fs::read(&out).unwrap() == shipped,
+            "{file} differs from a fresh simulation"
+        );
+    }
+}

@@ -218,3 +218,66 @@ fn sequences_shorter_than_a_window_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn shipped_simulated_samples_train_contact_and_grf_models() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = tempfile::tempdir().unwrap();
+    for (format, file, task, robot, group, inputs, metric) in [
+        (
+            "umich-contact",
+            "mini_cheetah-trot.mat",
+            "contact",
+            "mini_cheetah",
+            "k4",
+            r#"["imu_acc", "imu_omega", "q", "dq", "p", "v"]"#,
+            "f1_avg",
+        ),
+        (
+            "quadsdk-grf",
+            "a1-trot.mat",
+            "grf",
+            "a1",
+            "c2",
+            r#"["imu_acc", "imu_omega", "q", "dq", "tau"]"#,
+            "rmse",
+        ),
+    ] {
+        let store = dir.path().join(format!("store-{task}"));
+        let input = root.join("datasets/sim").join(file);
+        ok(mshgnn().args([
+            "preprocess",
+            "--format",
+            format,
+            "--input",
+            input.to_str().unwrap(),
+            "--output",
+            store.to_str().unwrap(),
+        ]));
+        let cfg = config(
+            dir.path(),
+            &format!(
+                "[model]\ntask = \"{task}\"\nrobot = \"{robot}\"\nkind = \"ms-hgnn\"\ngroup = \"{group}\"\ninputs = {inputs}\nhistory = 20\nhidden = 8\nlayers = 2\nwindow_norm = \"per-channel\"\n[data]\nstore = {store:?}\nstride = 10\n[train]\nbatch_size = 32\nlr = 1e-3\nepochs = 1\n"
+            ),
+        );
+        let run = dir.path().join(format!("run-{task}"));
+        ok(mshgnn().args([
+            "train",
+            "--quiet",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+        ]));
+        let v: Value = serde_json::from_slice(&ok(mshgnn().args([
+            "eval",
+            "--json",
+            "--checkpoint",
+            run.to_str().unwrap(),
+            "--data",
+            store.to_str().unwrap(),
+        ])))
+        .unwrap();
+        assert!(v[metric].as_f64().unwrap().is_finite(), "{task}: {v}");
+    }
+}
