@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: train the quickstart experiment (MS-HGNN C2 on Solo centroidal momentum, data the
-# tool generates itself) and evaluate it on its test split. About 10 minutes on 2 cores.
+# tool generates itself) and evaluate it on its test split. On 2 cores: about 8 minutes for the
+# first release build, then under 5 minutes of training.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p mshgnn-trainer
