@@ -269,11 +269,7 @@ pub fn to_svg(graph: &HeteroGraph, tree: &KinematicTree) -> String {
     let paths = edge_paths(graph, &lay);
     for (k, et) in graph.edge_types.iter().enumerate() {
         let colour = &colours[k];
-        let marker = if is_symmetric(et) {
-            String::new()
-        } else {
-            format!(" marker-end=\"url(#arrow{k})\"")
-        };
+        let marker = marker_attr(et, k);
         let name = escape_xml(&et.name);
         for (e, &(a, b)) in et.edges.iter().enumerate() {
             let (ia, ib) = (node_id(et.src, a), node_id(et.dst, b));
@@ -490,11 +486,7 @@ fn legend(out: &mut String, graph: &HeteroGraph, colours: &[String]) {
     heading(s, &mut y, "Colour: edge type (edges, aggregation)");
     for (k, et) in graph.edge_types.iter().enumerate() {
         let colour = &colours[k];
-        let marker = if is_symmetric(et) {
-            String::new()
-        } else {
-            format!(" marker-end=\"url(#arrow{k})\"")
-        };
+        let marker = marker_attr(et, k);
         let name = escape_xml(&et.name);
         let _ = writeln!(
             s,
@@ -550,4 +542,13 @@ fn legend(out: &mut String, graph: &HeteroGraph, colours: &[String]) {
     );
     out.push_str(&body);
     out.push_str("</g>\n");
+}
+
+/// The arrowhead attribute of edge type `k`: none for types that hold both directions.
+fn marker_attr(et: &crate::EdgeType, k: usize) -> String {
+    if is_symmetric(et) {
+        String::new()
+    } else {
+        format!(" marker-end=\"url(#arrow{k})\"")
+    }
 }
