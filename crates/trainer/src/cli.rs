@@ -31,7 +31,8 @@ pub enum Command {
     Eval(commands::eval::EvalArgs),
     /// Training and inference speed on random data of an experiment's shapes.
     Bench(commands::bench::BenchArgs),
-    /// Simulate a robot (stand or trot on flat ground) and write a .mat recording.
+    /// Simulate a robot (stand, walk, trot, pace, bound, pronk; flat or rough ground) and write a
+    /// .mat recording.
     Simulate(commands::simulate::SimulateArgs),
 }
 

@@ -1,5 +1,5 @@
-//! `commands::simulate::run` (not yet wired into the CLI): writes a `.mat`, the same bytes for the
-//! same seed, and refuses what is not implemented yet.
+//! `commands::simulate::run`: writes a `.mat`, the same bytes for the same seed, refuses bad
+//! options, and the shipped samples are what it makes.
 
 use mshgnn_trainer::commands::simulate::{run, SimulateArgs};
 use std::path::PathBuf;
@@ -31,20 +31,42 @@ fn simulate_writes_the_same_bytes_for_the_same_seed() {
     assert_eq!(a, b);
 }
 
+/// A change to the arguments.
+type Edit = fn(&mut SimulateArgs);
+
 #[test]
-fn unimplemented_options_say_not_yet() {
+fn bad_options_are_refused_with_a_message_and_nothing_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.mat");
-    let mut a = args(out.clone());
-    a.gait = "bound".into();
-    assert!(run(&a).unwrap_err().to_string().contains("not yet"));
-    let mut a = args(out.clone());
-    a.terrain = "rough".into();
-    assert!(run(&a).unwrap_err().to_string().contains("not yet"));
-    let mut a = args(out.clone());
-    a.noise = true;
-    assert!(run(&a).unwrap_err().to_string().contains("not yet"));
+    let cases: [(&str, Edit); 6] = [
+        ("--gait gallop", |a| a.gait = "gallop".into()),
+        ("--terrain hilly", |a| a.terrain = "hilly".into()),
+        ("--seconds", |a| a.seconds = -1.0),
+        ("--seconds", |a| a.seconds = f64::NAN),
+        ("--friction", |a| a.friction = 0.0),
+        ("--speed", |a| a.speed = f64::INFINITY),
+    ];
+    for (needle, edit) in cases {
+        let mut a = args(out.clone());
+        edit(&mut a);
+        let msg = run(&a).unwrap_err().to_string();
+        assert!(msg.contains(needle), "{needle}: {msg}");
+    }
     assert!(!out.exists());
+}
+
+#[test]
+fn every_gait_terrain_and_noise_runs_from_the_command() {
+    let dir = tempfile::tempdir().unwrap();
+    for gait in ["walk", "pace", "bound", "pronk"] {
+        let mut a = args(dir.path().join(format!("{gait}.mat")));
+        a.gait = gait.into();
+        a.seconds = 0.05;
+        a.terrain = "rough".into();
+        a.noise = true;
+        run(&a).unwrap();
+        assert!(a.out.exists());
+    }
 }
 
 #[test]

@@ -1,16 +1,16 @@
 //! Physical checks of the simulator: force balance, joint torques against J^T f, the IMU at rest,
-//! a steady trot's forces, contacts and duty factor, and the `.mat` output read back through the
-//! project's umich-contact reader.
+//! every gait's forces, contacts and duty factor, rough terrain, sensor noise, the mirror symmetry
+//! of the data, and the `.mat` output read back through the project's readers.
 
-use mshgnn_morphology::{Motion, Robot};
+use mshgnn_morphology::{Motion, Representation, Robot};
 use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
 use mshgnn_trainer::data::formats::{QUADSDK_GRF, UMICH_CONTACT};
 use mshgnn_trainer::robots::load_robot;
 use mshgnn_trainer::sim::world::GRAVITY;
 use mshgnn_trainer::sim::{
-    recording_mat_bytes, simulate, write_recording, Gait, Recording, SimConfig,
+    recording_mat_bytes, simulate, write_recording, Gait, HeightMap, Recording, SimConfig, Terrain,
 };
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Quaternion, UnitQuaternion, Vector3};
 
 fn robot() -> Robot {
     load_robot("mini_cheetah", None).unwrap()
@@ -310,4 +310,344 @@ fn a1_stands_at_500_hz_and_reads_back_through_the_quadsdk_grf_reader() {
             );
         }
     }
+}
+
+/// Runs `gait` on `robot` for 2 s at 0.4 m/s and checks, over the whole cycles after the first
+/// second: no fall, weight carried within 5 %, and the contact duty factor near the schedule.
+fn check_gait(robot: &Robot, gait: Gait) {
+    let rec = simulate(
+        robot,
+        &SimConfig {
+            gait,
+            seconds: 2.0,
+            speed: 0.4,
+            seed: 5,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let s = rec.summary(1.0);
+    let commanded = gait.timing().duty;
+    let mean_duty = s.duty.iter().sum::<f64>() / s.duty.len() as f64;
+    println!(
+        "{} {}: falls {}, fallen fraction {:.3}, weight ratio {:.4}, duty {:?} (mean {:.3}, \
+         commanded {commanded}), speed {:.3}, {:.0} steps/s",
+        robot.name(),
+        gait.name(),
+        rec.falls,
+        rec.fallen_fraction,
+        s.weight_ratio,
+        s.duty
+            .iter()
+            .map(|d| (d * 1000.0).round() / 1000.0)
+            .collect::<Vec<_>>(),
+        mean_duty,
+        s.speed,
+        rec.steps_per_second
+    );
+    let name = format!("{} {}", robot.name(), gait.name());
+    assert_eq!(rec.falls, 0, "{name}");
+    assert!((s.weight_ratio - 1.0).abs() < 0.05, "{name}: {s:?}");
+    for d in &s.scheduled_duty {
+        assert!((d - commanded).abs() < 0.02, "{name}: schedule {s:?}");
+    }
+    // Feet touch down a little early and lift off late (soft joint PD, see datasets/README.md);
+    // in the bound and the pronk the body pitches, so the rear feet stay down longer than the
+    // front ones. The mean over the feet stays close to the schedule.
+    assert!((mean_duty - commanded).abs() < 0.1, "{name}: {s:?}");
+    for d in &s.duty {
+        assert!((d - commanded).abs() < 0.3, "{name}: {s:?}");
+    }
+    // A foot in the air carries no force; one in contact carries some most of the time.
+    let nf = rec.n_feet;
+    let (mut on, mut loaded) = (0, 0);
+    for r in s.from..s.to {
+        for f in 0..nf {
+            let fz = rec.force[r * 3 * nf + 3 * f + 2];
+            if rec.contacts[r * nf + f] == 1.0 {
+                on += 1;
+                loaded += usize::from(fz > 1.0);
+            } else {
+                assert_eq!(fz, 0.0, "{name}: force on a foot in the air");
+            }
+        }
+    }
+    assert!(loaded as f64 >= 0.8 * on as f64, "{name}: {loaded} of {on}");
+}
+
+#[test]
+fn every_gait_carries_its_weight_on_mini_cheetah() {
+    let r = robot();
+    for gait in [Gait::Walk, Gait::Pace, Gait::Bound, Gait::Pronk] {
+        check_gait(&r, gait);
+    }
+}
+
+#[test]
+fn every_gait_carries_its_weight_on_a1() {
+    let r = load_robot("a1", None).unwrap();
+    for gait in [Gait::Walk, Gait::Trot, Gait::Pace, Gait::Bound, Gait::Pronk] {
+        check_gait(&r, gait);
+    }
+}
+
+#[test]
+fn rough_terrain_is_walkable_uneven_and_deterministic() {
+    let robot = robot();
+    let config = SimConfig {
+        gait: Gait::Trot,
+        seconds: 2.0,
+        speed: 0.5,
+        terrain: Terrain::Rough,
+        seed: 4,
+        ..Default::default()
+    };
+    let rec = simulate(&robot, &config).unwrap();
+    let s = rec.summary(1.0);
+    println!(
+        "rough trot: falls {}, weight ratio {:.4}, duty {:?}, speed {:.3}, {:.0} steps/s",
+        rec.falls, s.weight_ratio, s.duty, s.speed, rec.steps_per_second
+    );
+    assert_eq!(rec.falls, 0);
+    assert!((s.weight_ratio - 1.0).abs() < 0.05);
+    // The ground under the feet in contact is really uneven: world foot heights spread by
+    // centimetres (flat ground: all at the foot radius).
+    let nf = rec.n_feet;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for r in (0..rec.len()).step_by(5) {
+        let o = &rec.base_quat[r * 4..r * 4 + 4];
+        let rot = UnitQuaternion::from_quaternion(Quaternion::new(o[3], o[0], o[1], o[2]));
+        let base = Vector3::new(
+            rec.base_pos[3 * r],
+            rec.base_pos[3 * r + 1],
+            rec.base_pos[3 * r + 2],
+        );
+        for f in 0..nf {
+            if rec.contacts[r * nf + f] == 1.0 {
+                let p = Vector3::new(
+                    rec.p[r * 3 * nf + 3 * f],
+                    rec.p[r * 3 * nf + 3 * f + 1],
+                    rec.p[r * 3 * nf + 3 * f + 2],
+                );
+                let z = (base + rot * p).z;
+                lo = lo.min(z);
+                hi = hi.max(z);
+            }
+        }
+    }
+    println!("rough: contact foot heights {lo:.4} .. {hi:.4} m");
+    assert!(hi - lo > 0.01 && hi - lo < 0.06, "{lo} .. {hi}");
+    // Same seed, same bytes; another seed, another ground.
+    let short = SimConfig {
+        seconds: 1.0,
+        ..config
+    };
+    let layout = mshgnn_trainer::sim::layout_for(&robot);
+    let bytes = |c: &SimConfig| recording_mat_bytes(&simulate(&robot, c).unwrap(), &robot, layout);
+    let a = bytes(&short).unwrap();
+    assert_eq!(a, bytes(&short).unwrap());
+    assert_ne!(a, bytes(&SimConfig { seed: 5, ..short }).unwrap());
+    let map = HeightMap::rough(4, 3.0);
+    assert_eq!(map.height(0.1, -0.2), 0.0, "level start");
+    assert_ne!(
+        map.height(1.3, 0.7),
+        HeightMap::rough(5, 3.0).height(1.3, 0.7)
+    );
+}
+
+#[test]
+fn noise_perturbs_the_sensor_channels_by_the_documented_sigma_only() {
+    let robot = load_robot("a1", None).unwrap();
+    let config = SimConfig {
+        gait: Gait::Trot,
+        seconds: 1.0,
+        speed: 0.3,
+        seed: 2,
+        ..Default::default()
+    };
+    let clean = simulate(&robot, &config).unwrap();
+    let noisy = simulate(
+        &robot,
+        &SimConfig {
+            noise: true,
+            ..config
+        },
+    )
+    .unwrap();
+    assert_eq!(clean.tau, clean.tau_est);
+    for (name, a, b) in [
+        ("contacts", &clean.contacts, &noisy.contacts),
+        ("F", &clean.force, &noisy.force),
+        ("tau", &clean.tau, &noisy.tau),
+        ("r_p", &clean.base_pos, &noisy.base_pos),
+        ("r_o", &clean.base_quat, &noisy.base_quat),
+    ] {
+        assert_eq!(a, b, "{name} must stay clean");
+    }
+    use mshgnn_trainer::sim::noise::*;
+    for (name, a, b, sigma) in [
+        ("imu_acc", &clean.imu_acc, &noisy.imu_acc, SIGMA_ACC),
+        ("imu_omega", &clean.imu_omega, &noisy.imu_omega, SIGMA_GYRO),
+        ("q", &clean.q, &noisy.q, SIGMA_Q),
+        ("qd", &clean.dq, &noisy.dq, SIGMA_DQ),
+        ("tau_est", &clean.tau_est, &noisy.tau_est, SIGMA_TAU_EST),
+    ] {
+        let n = a.len() as f64;
+        let d: Vec<f64> = a.iter().zip(b.iter()).map(|(x, y)| y - x).collect();
+        let mean = d.iter().sum::<f64>() / n;
+        let sd = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+        println!("{name}: noise mean {mean:.2e}, sd {sd:.4e} (documented {sigma})");
+        // n >= 1,500 draws: the sample sd is within 5 % of sigma with overwhelming probability.
+        assert!(
+            (sd / sigma - 1.0).abs() < 0.05,
+            "{name}: sd {sd} vs {sigma}"
+        );
+        assert!(mean.abs() < 0.2 * sigma, "{name}: mean {mean}");
+    }
+    // Foot positions and velocities follow the noisy encoders through forward kinematics.
+    assert_ne!(clean.p, noisy.p);
+    assert_ne!(clean.v, noisy.v);
+}
+
+/// One recorded channel of both runs: name, run a, run b, row width, the mirror map.
+type Channel<'a> = (
+    &'a str,
+    &'a [f64],
+    &'a [f64],
+    usize,
+    &'a dyn Fn(&[f64]) -> Vec<f64>,
+);
+
+/// Deviation of `b` from `map(a)` over samples `0..n`, relative to the RMS of `a`: the largest
+/// and the RMS deviation.
+fn mirror_error(
+    a: &[f64],
+    b: &[f64],
+    width: usize,
+    n: usize,
+    map: &dyn Fn(&[f64]) -> Vec<f64>,
+) -> (f64, f64) {
+    let (mut worst, mut ss, mut dd) = (0.0_f64, 0.0, 0.0);
+    for r in 0..n {
+        let row = &a[r * width..(r + 1) * width];
+        ss += row.iter().map(|x| x * x).sum::<f64>();
+        let m = map(row);
+        for (x, y) in m.iter().zip(&b[r * width..(r + 1) * width]) {
+            worst = worst.max((x - y).abs());
+            dd += (x - y).powi(2);
+        }
+    }
+    let rms = (ss / (n * width) as f64).sqrt().max(1e-12);
+    (worst / rms, (dd / (n * width) as f64).sqrt() / rms)
+}
+
+#[test]
+fn mirrored_command_gives_mirrored_data() {
+    // Turning left and turning right, from the same exactly level start, are each other's
+    // sagittal mirror images: the C2 generator of the robot maps one recording onto the other
+    // (left and right legs swapped, joint signs from the symmetry file, y of polar vectors and
+    // x, z of the angular velocity negated). A trot's mirror image is the trot half a cycle on.
+    let robot = robot();
+    let tree = &robot.tree;
+    let group = robot.group("c2").unwrap();
+    let rep = Representation::new(&group.elements[1].action, tree);
+    let base = SimConfig {
+        gait: Gait::Trot,
+        seconds: 1.0,
+        speed: 0.4,
+        turn: 0.5,
+        yaw_jitter: 0.0,
+        seed: 1,
+        ..Default::default()
+    };
+    let a = simulate(&robot, &base).unwrap();
+    let b = simulate(
+        &robot,
+        &SimConfig {
+            turn: -0.5,
+            phase: 0.5,
+            ..base
+        },
+    )
+    .unwrap();
+    assert_eq!((a.falls, b.falls), (0, 0));
+    let (nj, nf) = (a.n_joints, a.n_feet);
+    let joints = |x: &[f64]| {
+        rep.act_joints(&DVector::from_column_slice(x))
+            .as_slice()
+            .to_vec()
+    };
+    let feet3 = |x: &[f64]| {
+        (&rep.foot_vectors * DVector::from_column_slice(x))
+            .as_slice()
+            .to_vec()
+    };
+    let feet1 = |x: &[f64]| {
+        (&rep.foot_labels * DVector::from_column_slice(x))
+            .as_slice()
+            .to_vec()
+    };
+    let vector = |x: &[f64]| {
+        (rep.vector * Vector3::new(x[0], x[1], x[2]))
+            .as_slice()
+            .to_vec()
+    };
+    let pseudo = |x: &[f64]| {
+        (rep.pseudo_vector * Vector3::new(x[0], x[1], x[2]))
+            .as_slice()
+            .to_vec()
+    };
+    let channels: [Channel; 10] = [
+        ("imu_acc", &a.imu_acc, &b.imu_acc, 3, &vector),
+        ("imu_omega", &a.imu_omega, &b.imu_omega, 3, &pseudo),
+        ("q", &a.q, &b.q, nj, &joints),
+        ("qd", &a.dq, &b.dq, nj, &joints),
+        ("tau", &a.tau, &b.tau, nj, &joints),
+        ("p", &a.p, &b.p, 3 * nf, &feet3),
+        ("v", &a.v, &b.v, 3 * nf, &feet3),
+        ("F", &a.force, &b.force, 3 * nf, &feet3),
+        ("contacts", &a.contacts, &b.contacts, nf, &feet1),
+        ("r_p", &a.base_pos, &b.base_pos, 3, &vector),
+    ];
+    // The mirror error grows from round-off: rapier's solver is f32 and visits contacts and links
+    // in a fixed order that is not mirror-symmetric, and the controller feeds the differences
+    // back. Measured (printed below, RMS of the deviation over the RMS of the signal, first
+    // 0.5 s): q, p, r_p ~1e-4; qd, tau, v, imu_omega ~5e-3..9e-3; imu_acc 3.6e-2 and F 6.3e-2
+    // (per-step contact impulses, where the solver's split between feet chatters); contact labels
+    // identical. A wrong sign or leg swap would give errors of order 1 (the unmirrored
+    // comparison below). Tolerances: 3-10 times the measured values.
+    let tolerance = |name: &str| match name {
+        "q" | "p" | "r_p" => 1e-3,
+        "qd" | "tau" | "v" | "imu_omega" => 3e-2,
+        _ => 0.2,
+    };
+    let mut errors = Vec::new();
+    for (name, x, y, w, map) in channels {
+        let e = [50, 100, 250, 500, a.len()].map(|n| mirror_error(x, y, w, n, map));
+        let f = |v: &[(f64, f64); 5], k: usize| {
+            v.iter()
+                .map(|p| format!("{:.1e}", if k == 0 { p.0 } else { p.1 }))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        println!(
+            "mirror {name:9}: over 0.05 0.1 0.25 0.5 1 s, max/RMS {} | rms/RMS {}",
+            f(&e, 0),
+            f(&e, 1)
+        );
+        errors.push((name, e));
+    }
+    for (name, e) in &errors {
+        let (_, rms_05) = e[3];
+        if *name == "contacts" {
+            // 0/1 labels: rms/RMS < 0.1 means under 1 % of the foot samples differ.
+            assert!(rms_05 < 0.1, "contacts: {rms_05}");
+        } else {
+            assert!(rms_05 < tolerance(name), "{name}: {rms_05}");
+        }
+    }
+    // Negative control: without the mirror map the runs disagree at order one.
+    let (_, unmirrored) = mirror_error(&a.q, &b.q, nj, 500, &|x: &[f64]| x.to_vec());
+    println!("unmirrored q: rms/RMS {unmirrored:.2e}");
+    assert!(unmirrored > 0.1, "{unmirrored}");
 }

@@ -1,10 +1,11 @@
-//! `mshgnn simulate`: run the physics simulator (stand or trot on flat ground) and write a `.mat`
-//! recording that the umich-contact and quadsdk-grf readers accept.
+//! `mshgnn simulate`: run the physics simulator (stand, walk, trot, pace, bound, pronk; flat or
+//! rough ground; optional sensor noise) and write a `.mat` recording that the umich-contact and
+//! quadsdk-grf readers accept.
 
 use crate::output::print_json;
 use crate::robots::load_robot;
-use crate::sim::{layout_for, simulate, write_recording, Gait, SimConfig};
-use anyhow::{bail, Result};
+use crate::sim::{layout_for, simulate, write_recording, Gait, SimConfig, Terrain};
+use anyhow::Result;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -14,28 +15,32 @@ pub struct SimulateArgs {
     /// Robot NAME|PATH (e.g. mini_cheetah, a1).
     #[arg(long)]
     pub robot: String,
-    /// Gait: stand or trot.
+    /// Gait: stand, walk (duty 0.75), trot (0.6), pace (0.6), bound (0.5) or pronk (0.6, short
+    /// flight).
     #[arg(long, default_value = "stand")]
     pub gait: String,
     /// Simulated seconds.
     #[arg(long, default_value_t = 10.0)]
     pub seconds: f64,
-    /// Forward speed command (m/s, trot).
-    #[arg(long, default_value_t = 0.0)]
+    /// Forward speed command (m/s), within [-3, 3].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub speed: f64,
-    /// Turn rate command (rad/s, trot).
-    #[arg(long, default_value_t = 0.0)]
+    /// Turn rate command (rad/s, positive = left), within [-3, 3].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub turn: f64,
     /// Ground friction coefficient.
     #[arg(long, default_value_t = 0.8)]
     pub friction: f64,
-    /// Terrain: flat (rough terrain is not implemented yet).
+    /// Terrain: flat, or rough (seeded heightfield, heights within +-2 cm on a 0.25 m random
+    /// lattice, level within 0.6 m of the start).
     #[arg(long, default_value = "flat")]
     pub terrain: String,
-    /// Sensor noise (not implemented yet).
+    /// Add seeded Gaussian sensor noise: imu_acc 0.05 m/s^2, imu_omega 0.005 rad/s, q 0.001 rad,
+    /// qd 0.02 rad/s, tau_est 0.1 N m (p, v from the noisy q, qd); tau, contacts, F, r_p, r_o
+    /// stay clean.
     #[arg(long)]
     pub noise: bool,
-    /// Seed of the initial-state jitter.
+    /// Seed of the initial-state jitter, the rough terrain and the noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Output `.mat` file.
@@ -46,14 +51,7 @@ pub struct SimulateArgs {
 /// Runs `mshgnn simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let gait = Gait::parse(&args.gait)?;
-    match args.terrain.as_str() {
-        "flat" => {}
-        "rough" => bail!("--terrain rough: not yet (terrains so far: flat)"),
-        other => bail!("--terrain {other}: unknown (terrains: flat)"),
-    }
-    if args.noise {
-        bail!("--noise: not yet");
-    }
+    let terrain = Terrain::parse(&args.terrain)?;
     let robot = load_robot(&args.robot, None)?;
     let config = SimConfig {
         gait,
@@ -61,7 +59,10 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         speed: args.speed,
         turn: args.turn,
         friction: args.friction,
+        terrain,
+        noise: args.noise,
         seed: args.seed,
+        ..SimConfig::default()
     };
     let rec = simulate(&robot, &config)?;
     write_recording(&args.out, &rec, &robot)?;
@@ -70,11 +71,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         "out": args.out.display().to_string(),
         "robot": args.robot,
         "gait": gait.name(),
+        "terrain": terrain.name(),
+        "noise": args.noise,
         "samples": rec.len(),
         "rate_hz": rec.rate_hz,
         "leg_order": layout.legs,
         "falls": rec.falls,
         "fallen_fraction": rec.fallen_fraction,
         "steps_per_second": rec.steps_per_second,
+        "summary": rec.summary(config.seconds.min(2.0) / 2.0),
+        "foot_names": robot.tree.foot_names(),
     }))
 }

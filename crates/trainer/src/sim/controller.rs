@@ -2,7 +2,7 @@
 //! feed-forward, torque-limited by the URDF effort; foot targets for standing and trotting
 //! (Raibert-style foot placement from the velocity error).
 
-use super::gait::{swing_point, trot_offset, Gait, GaitTiming, LegPhase};
+use super::gait::{swing_point, Gait, GaitTiming, LegPhase};
 use super::world::GRAVITY;
 use anyhow::{Context, Result};
 use mshgnn_morphology::{KinematicTree, Motion};
@@ -90,9 +90,14 @@ pub struct ControlParams {
     pub turn: f64,
     /// Raibert gain on the velocity error (s).
     pub raibert: f64,
+    /// Attitude stiffness (N m / rad) of the roll / pitch moment.
+    pub attitude_kp: f64,
+    /// Attitude damping (N m s / rad).
+    pub attitude_kd: f64,
 }
 
-/// Stand and trot controller.
+/// Gait controller: stance feet move against the commanded body velocity, swing feet follow
+/// [`swing_point`] to a Raibert-style touchdown point.
 #[derive(Debug, Clone)]
 pub struct Controller {
     /// Gait.
@@ -107,10 +112,23 @@ pub struct Controller {
     pub height: f64,
     /// Total robot mass (kg).
     pub mass: f64,
+    /// Gait phase at `t = 0` (cycles), added to every leg's offset.
+    pub phase: f64,
     offsets: Vec<f64>,
     effort: Vec<f64>,
     q_des: Vec<f64>,
     swing_start: Vec<Option<[f64; 2]>>,
+}
+
+/// The base's measured motion (world frame).
+#[derive(Debug, Clone, Copy)]
+pub struct BaseMotion {
+    /// Orientation, base to world.
+    pub orientation: UnitQuaternion<f64>,
+    /// Velocity of the base frame origin.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity.
+    pub angular: Vector3<f64>,
 }
 
 /// One control step's outputs.
@@ -120,6 +138,53 @@ pub struct Command {
     pub tau: Vec<f64>,
     /// Whether each foot is scheduled in stance.
     pub stance: Vec<bool>,
+}
+
+/// Vertical stance-foot loads that carry `weight` and apply the roll / pitch `moment` (world x, y)
+/// about the centre of mass: the regularised least-squares solution of `sum f = W`,
+/// `sum f r_i x e_z = M` (feet `r_i` relative to the CoM, world axes), clamped at zero and rescaled to
+/// sum to `W`. Where the stance feet cannot
+/// balance the moment (a pair on one axle in a bound), the residual moment is the pitch the gait
+/// is known for; an equal split would leave the PD loop to correct an off-centre CoM (the
+/// legs' mass sits behind the hips with knees backward), so feet behind the CoM were pressed
+/// into the ground and touched down early.
+pub fn stance_loads(
+    feet: &[Vector3<f64>],
+    stance: &[bool],
+    weight: f64,
+    moment: [f64; 2],
+) -> Vec<f64> {
+    let n = feet.len();
+    let mut out = vec![0.0; n];
+    let on: Vec<usize> = (0..n).filter(|&i| stance[i]).collect();
+    if on.is_empty() {
+        return out;
+    }
+    // A vertical force f at r gives the moment (r_y f, -r_x f, 0): rows A = [1; y; -x],
+    // b = (W, M_x, M_y); f = A^T (A A^T + eps I)^-1 b.
+    let mut aat = Matrix3::identity() * 1e-6;
+    for &i in &on {
+        let a = Vector3::new(1.0, feet[i].y, -feet[i].x);
+        aat += a * a.transpose();
+    }
+    let lam = aat
+        .lu()
+        .solve(&Vector3::new(weight, moment[0], moment[1]))
+        .unwrap_or_else(Vector3::zeros);
+    let mut total = 0.0;
+    for &i in &on {
+        let f = (lam.x + lam.y * feet[i].y - lam.z * feet[i].x).max(0.0);
+        out[i] = f;
+        total += f;
+    }
+    for &i in &on {
+        out[i] = if total > 0.0 {
+            out[i] * weight / total
+        } else {
+            weight / on.len() as f64
+        };
+    }
+    out
 }
 
 /// Knee-backward initial guesses and IK for the nominal stance.
@@ -174,11 +239,10 @@ impl Controller {
         let nominal: Vec<Vector3<f64>> =
             p0.iter().map(|p| Vector3::new(p.x, p.y, -height)).collect();
         let q_des = stand_posture(tree, &nominal)?;
-        let names = tree.foot_names();
-        let offsets = tree
-            .branches
+        // Front / rear and left / right from where the feet stand (gait module docs).
+        let offsets = nominal
             .iter()
-            .map(|b| trot_offset(names[b.foot]))
+            .map(|n| gait.offset(n.x > 0.0, n.y > 0.0))
             .collect();
         let effort = tree
             .joints
@@ -198,6 +262,7 @@ impl Controller {
             nominal,
             height,
             mass: tree.total_mass(),
+            phase: 0.0,
             offsets,
             effort,
             q_des,
@@ -212,27 +277,29 @@ impl Controller {
 
     /// The scheduled phase of every foot at time `t`.
     pub fn phases(&self, t: f64) -> Vec<LegPhase> {
-        match self.gait {
-            Gait::Stand => vec![LegPhase::Stance(0.5); self.nominal.len()],
-            Gait::Trot => self
-                .offsets
-                .iter()
-                .map(|&o| self.timing.phase(t, o))
-                .collect(),
+        if !self.gait.moves() {
+            return vec![LegPhase::Stance(0.5); self.nominal.len()];
         }
+        self.offsets
+            .iter()
+            .map(|&o| self.timing.phase(t, o + self.phase))
+            .collect()
     }
 
-    /// Joint torques at time `t` from the measured state: joint `q`, `dq`, base orientation and
-    /// base velocity (world).
+    /// Joint torques at time `t` from the measured state: joint `q`, `dq` and the base's motion.
     pub fn command(
         &mut self,
         tree: &KinematicTree,
         t: f64,
         q: &[f64],
         dq: &[f64],
-        orientation: &UnitQuaternion<f64>,
-        base_velocity: &Vector3<f64>,
+        base: &BaseMotion,
     ) -> Result<Command> {
+        let BaseMotion {
+            orientation,
+            velocity: base_velocity,
+            angular: base_angular,
+        } = base;
         let phases = self.phases(t);
         let (_, _, yaw) = orientation.euler_angles();
         let heading = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
@@ -279,13 +346,26 @@ impl Controller {
         solve_ik(tree, &mut self.q_des, &targets, 2)?;
         let (_, jacs) = leg_jacobians(tree, &self.q_des)?;
         let (_, jacs_now) = leg_jacobians(tree, q)?;
-        let n_stance = stance.iter().filter(|&&s| s).count().max(1) as f64;
-        let f_world = Vector3::new(0.0, 0.0, self.mass * GRAVITY / n_stance);
-        let f_base = orientation.inverse() * f_world;
+        let (feet_now, _) = leg_jacobians(tree, q)?;
+        let com = tree.center_of_mass(q).context("centre of mass")?.coords;
+        // Attitude feedback (the legs' own PD holds the posture only softly): a roll / pitch moment
+        // from a PD on the tilt, realised by shifting the vertical loads between stance feet.
+        let att = heading * tilt.scaled_axis();
+        let moment = -(att * p.attitude_kp + base_angular * p.attitude_kd);
+        let loads = stance_loads(
+            &feet_now
+                .iter()
+                .map(|p| orientation * (p - com))
+                .collect::<Vec<_>>(),
+            &stance,
+            self.mass * GRAVITY,
+            [moment.x, moment.y],
+        );
         let mut tau = vec![0.0; q.len()];
         for (b, branch) in tree.branches.iter().enumerate() {
             let dq_des = jacs[b].lu().solve(&vels[b]).unwrap_or_else(Vector3::zeros);
             let ff = if stance[b] {
+                let f_base = orientation.inverse() * Vector3::new(0.0, 0.0, loads[b]);
                 -(jacs_now[b].transpose() * f_base)
             } else {
                 Vector3::zeros()

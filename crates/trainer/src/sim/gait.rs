@@ -1,4 +1,25 @@
 //! Gaits: which legs are in stance when, and the swing trajectory.
+//!
+//! A periodic gait is a cycle period, a duty factor (the fraction of the cycle a foot is on the
+//! ground) and one phase offset per leg. Legs are told apart by where their feet stand, not by
+//! their names: a foot ahead of the base origin (`x > 0`) is a front foot, one to its left (`y > 0`)
+//! a left foot, so any quadruped description works whatever it calls its branches. The offsets are
+//! the textbook footfall patterns of quadrupeds (Hildebrand 1965; Alexander, "Principles of Animal
+//! Locomotion", 2003, ch. 7), the ones the MIT Mini-Cheetah and Unitree controllers schedule
+//! (Di Carlo et al., IROS 2018, table I: trot, pace, bound, pronk):
+//!
+//! | gait | FL | FR | RL | RR | duty | period |
+//! | --- | --- | --- | --- | --- | --- | --- |
+//! | walk (lateral sequence) | 0.25 | 0.75 | 0 | 0.5 | 0.75 | 0.6 s |
+//! | trot (diagonal pairs) | 0 | 0.5 | 0.5 | 0 | 0.6 | 0.4 s |
+//! | pace (lateral pairs) | 0 | 0.5 | 0 | 0.5 | 0.6 | 0.4 s |
+//! | bound (front / rear pairs) | 0 | 0 | 0.5 | 0.5 | 0.5 | 0.36 s |
+//! | pronk (all together) | 0 | 0 | 0 | 0 | 0.6 | 0.3 s |
+//!
+//! An offset `o` means the leg's cycle starts (touches down) at `t / period + o = 0 (mod 1)`, i.e.
+//! a leg with offset 0.25 touches down a quarter of a cycle before one with offset 0. The pronk
+//! holds duty 0.6 with a short period: the joint-PD controller has no ballistic planner, so the
+//! flight phase (all four feet up, 0.12 s) is kept short enough that the legs catch the body.
 
 use serde::Serialize;
 
@@ -8,29 +29,117 @@ use serde::Serialize;
 pub enum Gait {
     /// All feet on the ground under the hips.
     Stand,
+    /// Lateral-sequence walk: one foot at a time (rear left, front left, rear right, front right),
+    /// three on the ground at most times.
+    Walk,
     /// Diagonal pairs alternate.
     Trot,
+    /// Lateral (same-side) pairs alternate.
+    Pace,
+    /// Front pair and rear pair alternate.
+    Bound,
+    /// All four feet together, with a short flight phase.
+    Pronk,
 }
 
+/// Every gait, in the order `--help` lists them.
+pub const GAITS: [Gait; 6] = [
+    Gait::Stand,
+    Gait::Walk,
+    Gait::Trot,
+    Gait::Pace,
+    Gait::Bound,
+    Gait::Pronk,
+];
+
 impl Gait {
-    /// Parses `stand` or `trot`; other gaits are not implemented yet.
+    /// Parses a gait name (`stand, walk, trot, pace, bound, pronk`).
     pub fn parse(s: &str) -> anyhow::Result<Self> {
-        match s {
-            "stand" => Ok(Gait::Stand),
-            "trot" => Ok(Gait::Trot),
-            "walk" | "pace" | "bound" | "gallop" | "pronk" => {
-                anyhow::bail!("--gait {s}: not yet (gaits so far: stand, trot)")
-            }
-            _ => anyhow::bail!("--gait {s}: unknown (gaits: stand, trot)"),
-        }
+        GAITS
+            .iter()
+            .copied()
+            .find(|g| g.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = GAITS.iter().map(|g| g.name()).collect();
+                anyhow::anyhow!("--gait {s}: unknown (gaits: {})", names.join(", "))
+            })
     }
 
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Gait::Stand => "stand",
+            Gait::Walk => "walk",
             Gait::Trot => "trot",
+            Gait::Pace => "pace",
+            Gait::Bound => "bound",
+            Gait::Pronk => "pronk",
         }
+    }
+
+    /// The gait's default timing (module table). Standing uses the trot timing but never swings.
+    pub fn timing(self) -> GaitTiming {
+        let lift = 0.06;
+        match self {
+            Gait::Stand | Gait::Trot | Gait::Pace => GaitTiming {
+                period: 0.4,
+                duty: 0.6,
+                lift,
+            },
+            Gait::Walk => GaitTiming {
+                period: 0.6,
+                duty: 0.75,
+                lift,
+            },
+            Gait::Bound => GaitTiming {
+                period: 0.36,
+                duty: 0.5,
+                lift,
+            },
+            Gait::Pronk => GaitTiming {
+                period: 0.3,
+                duty: 0.6,
+                lift: 0.04,
+            },
+        }
+    }
+
+    /// Phase offset (fraction of a cycle) of the leg whose foot stands `front` of the base origin
+    /// (or behind it) and to its `left` (or right); module table. Zero for standing.
+    pub fn offset(self, front: bool, left: bool) -> f64 {
+        match (self, front, left) {
+            (Gait::Stand | Gait::Pronk, _, _) => 0.0,
+            (Gait::Walk, false, true) => 0.0,
+            (Gait::Walk, true, true) => 0.25,
+            (Gait::Walk, false, false) => 0.5,
+            (Gait::Walk, true, false) => 0.75,
+            (Gait::Trot, f, l) => {
+                if f == l {
+                    0.0
+                } else {
+                    0.5
+                }
+            }
+            (Gait::Pace, _, l) => {
+                if l {
+                    0.0
+                } else {
+                    0.5
+                }
+            }
+            (Gait::Bound, f, _) => {
+                if f {
+                    0.0
+                } else {
+                    0.5
+                }
+            }
+        }
+    }
+
+    /// Whether the gait ever lifts a foot.
+    pub fn moves(self) -> bool {
+        self != Gait::Stand
     }
 }
 
@@ -47,11 +156,7 @@ pub struct GaitTiming {
 
 impl Default for GaitTiming {
     fn default() -> Self {
-        Self {
-            period: 0.4,
-            duty: 0.6,
-            lift: 0.06,
-        }
+        Gait::Trot.timing()
     }
 }
 
@@ -86,17 +191,6 @@ impl GaitTiming {
     }
 }
 
-/// Trot offsets for feet named `FL, FR, RL, RR, ...`: diagonal pairs share an offset.
-pub fn trot_offset(foot_name: &str) -> f64 {
-    let front = foot_name.starts_with('F');
-    let left = foot_name.get(1..2) == Some("L");
-    if front == left {
-        0.0
-    } else {
-        0.5
-    }
-}
-
 /// Swing trajectory: horizontal cubic blend from `start` to `end`, height
 /// `lift * (1 - cos(2 pi s)) / 2` (zero vertical speed at lift-off and touchdown);
 /// returns the position offset and its rate (per second, given the swing time).
@@ -123,4 +217,32 @@ pub fn swing_point(
             lift * pi * (2.0 * pi * s).sin() / swing_time,
         ],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_gait_parses_back_from_its_name() {
+        for g in GAITS {
+            assert_eq!(Gait::parse(g.name()).unwrap(), g);
+        }
+        assert!(Gait::parse("gallop").is_err());
+    }
+
+    #[test]
+    fn pairs_share_offsets() {
+        let o = |g: Gait, f, l| g.offset(f, l);
+        assert_eq!(o(Gait::Trot, true, true), o(Gait::Trot, false, false));
+        assert_ne!(o(Gait::Trot, true, true), o(Gait::Trot, true, false));
+        assert_eq!(o(Gait::Pace, true, true), o(Gait::Pace, false, true));
+        assert_eq!(o(Gait::Bound, true, true), o(Gait::Bound, true, false));
+        let mut walk: Vec<f64> = [(true, true), (true, false), (false, true), (false, false)]
+            .iter()
+            .map(|&(f, l)| o(Gait::Walk, f, l))
+            .collect();
+        walk.sort_by(f64::total_cmp);
+        assert_eq!(walk, vec![0.0, 0.25, 0.5, 0.75]);
+    }
 }

@@ -1,20 +1,27 @@
-//! A physics simulator for the legged robots (rapier3d multibodies): standing and trotting on
-//! flat ground, recording what the real data sets hold (IMU, joints, torques, feet, contacts and
-//! ground reaction forces) so that simulated sequences go through the same readers.
+//! A physics simulator for the legged robots (rapier3d multibodies): stand, walk, trot, pace,
+//! bound and pronk on flat or rough ground, recording what the real data sets hold (IMU, joints,
+//! torques, feet, contacts and ground reaction forces), optionally with sensor noise, so that
+//! simulated sequences go through the same readers.
 //!
 //! - [`world`]: robot -> rapier3d multibody, ground, contact forces;
-//! - [`controller`]: leg IK, joint PD with stance feed-forward, foot targets;
-//! - [`gait`]: gait timing and swing trajectories;
+//! - [`controller`]: leg IK, joint PD with stance feed-forward and attitude feedback, foot targets;
+//! - [`gait`]: gait timing, per-leg phase offsets and swing trajectories;
+//! - [`terrain`]: flat ground or a seeded rough heightfield;
+//! - [`noise`]: the optional sensor noise and its levels;
 //! - [`record`]: the recording and its `.mat` layout.
 
 pub mod controller;
 pub mod gait;
+pub mod noise;
 pub mod record;
+pub mod terrain;
 pub mod world;
 
-pub use controller::{ControlParams, Controller};
-pub use gait::{Gait, GaitTiming};
-pub use record::{layout_for, recording_mat_bytes, write_recording, Recording};
+pub use controller::{BaseMotion, ControlParams, Controller};
+pub use gait::{Gait, GaitTiming, GAITS};
+pub use noise::SensorNoise;
+pub use record::{layout_for, recording_mat_bytes, write_recording, Recording, Summary};
+pub use terrain::{HeightMap, Terrain};
 pub use world::{SimWorld, WorldOptions};
 
 use anyhow::Result;
@@ -26,6 +33,11 @@ use std::time::Instant;
 
 /// Physics step (s): 1 kHz, recorded every step at 1000 Hz or every second step at 500 Hz.
 pub const PHYSICS_DT: f64 = 0.001;
+
+/// Attitude gains per kg of robot: mass scales the body inertia, so the attitude loop keeps about
+/// the same bandwidth (~15 rad/s) on the 9 kg Mini-Cheetah and the 12 kg A1.
+const ATT_KP: f64 = 6.0;
+const ATT_KD: f64 = 0.4;
 
 /// What to simulate.
 #[derive(Debug, Clone, Copy)]
@@ -40,7 +52,19 @@ pub struct SimConfig {
     pub turn: f64,
     /// Ground friction coefficient.
     pub friction: f64,
-    /// Seed of the initial-state jitter (same seed, same recording).
+    /// Ground shape.
+    pub terrain: Terrain,
+    /// Gait phase at `t = 0` (cycles). The sagittal mirror image of a trot, pace or walk is the
+    /// same gait half a cycle later (left and right legs swap phases), so a mirrored run needs
+    /// `phase = 0.5`; bound, pronk and stand are their own mirror images.
+    pub phase: f64,
+    /// Amplitude of the seeded initial yaw jitter (rad); zero for runs that must start exactly
+    /// (mirror checks).
+    pub yaw_jitter: f64,
+    /// Whether to add sensor noise to the recorded sensor channels ([`noise`]).
+    pub noise: bool,
+    /// Seed of the initial-state jitter, the rough terrain and the noise (same seed, same
+    /// recording).
     pub seed: u64,
 }
 
@@ -52,6 +76,10 @@ impl Default for SimConfig {
             speed: 0.0,
             turn: 0.0,
             friction: 0.8,
+            terrain: Terrain::Flat,
+            noise: false,
+            phase: 0.0,
+            yaw_jitter: 0.02,
             seed: 0,
         }
     }
@@ -63,8 +91,10 @@ pub fn rate_for(robot: &Robot) -> f64 {
 }
 
 /// Default controller gains and commands for `config`.
-pub fn control_params(config: &SimConfig) -> ControlParams {
+pub fn control_params(config: &SimConfig, mass: f64) -> ControlParams {
     ControlParams {
+        attitude_kp: ATT_KP * mass,
+        attitude_kd: ATT_KD * mass,
         kp: 60.0,
         kd: 1.5,
         speed: config.speed,
@@ -77,10 +107,13 @@ fn new_episode(
     robot: &Robot,
     controller: &Controller,
     config: &SimConfig,
+    terrain: &Option<HeightMap>,
     rng: &mut ChaCha8Rng,
 ) -> Result<SimWorld> {
     let tree = &robot.tree;
-    let yaw = rng.gen_range(-0.02..0.02);
+    // Drawn even when the amplitude is zero, so the stream (and the episodes after a fall) do not
+    // depend on it.
+    let yaw = rng.gen_range(-1.0..1.0) * config.yaw_jitter;
     let z = controller.height + world::FOOT_RADIUS + 0.002;
     let base = Isometry3::from_parts(
         Translation3::new(0.0, 0.0, z),
@@ -94,6 +127,7 @@ fn new_episode(
             dt: PHYSICS_DT,
             friction: config.friction,
             armature: 0.01,
+            terrain: terrain.clone(),
         },
     )
 }
@@ -107,14 +141,37 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
     if !(config.friction.is_finite() && config.friction > 0.0) {
         anyhow::bail!("--friction {}: must be positive", config.friction);
     }
+    if !(config.speed.is_finite() && config.speed.abs() <= 3.0) {
+        anyhow::bail!("--speed {}: must be within [-3, 3] m/s", config.speed);
+    }
+    if !(config.turn.is_finite() && config.turn.abs() <= 3.0) {
+        anyhow::bail!("--turn {}: must be within [-3, 3] rad/s", config.turn);
+    }
+    if config.seconds > 3600.0 {
+        anyhow::bail!("--seconds {}: at most 3600", config.seconds);
+    }
+    // The map reaches past where the commanded motion could take the robot (with margin for
+    // speed overshoot); walking off it would count as a fall.
+    let terrain = match config.terrain {
+        Terrain::Flat => None,
+        Terrain::Rough => Some(HeightMap::rough(
+            config.seed,
+            (1.5 * config.speed.abs() * config.seconds + 3.0).min(60.0),
+        )),
+    };
+    let mut noise = config.noise.then(|| SensorNoise::new(config.seed));
     let rate = rate_for(robot);
     let every = ((1.0 / rate) / PHYSICS_DT).round().max(1.0) as usize;
     let steps = (config.seconds / PHYSICS_DT).round() as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let params = control_params(config);
-    let mut controller = Controller::new(tree, config.gait, GaitTiming::default(), params)?;
+    let params = control_params(config, tree.total_mass());
+    if !(config.yaw_jitter.is_finite() && config.phase.is_finite()) {
+        anyhow::bail!("phase and yaw jitter must be finite");
+    }
+    let mut controller = Controller::new(tree, config.gait, config.gait.timing(), params)?;
+    controller.phase = config.phase;
     let fresh = controller.clone();
-    let mut sim = new_episode(robot, &controller, config, &mut rng)?;
+    let mut sim = new_episode(robot, &controller, config, &terrain, &mut rng)?;
     let nj = tree.joints.len();
     let nf = tree.feet.len();
     let mut rec = Recording {
@@ -123,6 +180,7 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
         n_joints: nj,
         n_feet: nf,
         mass: tree.total_mass(),
+        period: controller.timing.period,
         ..Default::default()
     };
     let g = Vector3::new(0.0, 0.0, -world::GRAVITY);
@@ -138,8 +196,13 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
     let started = Instant::now();
     for step in 0..steps {
         let (q, dq) = sim.joint_state();
-        let (pose, v, _) = sim.base_state();
-        let cmd = controller.command(tree, episode_t, &q, &dq, &pose.rotation, &v)?;
+        let (pose, v, w) = sim.base_state();
+        let base = BaseMotion {
+            orientation: pose.rotation,
+            velocity: v,
+            angular: w,
+        };
+        let cmd = controller.command(tree, episode_t, &q, &dq, &base)?;
         sim.set_torques(tree, &cmd.tau);
         sim.step();
         episode_t += PHYSICS_DT;
@@ -156,12 +219,23 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
             let f = r_inv * (acc - g);
             let omega = r_inv * w;
             rec.time.push(rec.time.len() as f64 / rate);
-            rec.imu_acc.extend_from_slice(&[f.x, f.y, f.z]);
-            rec.imu_omega
-                .extend_from_slice(&[omega.x, omega.y, omega.z]);
+            let mut acc = [f.x, f.y, f.z];
+            let mut gyro = [omega.x, omega.y, omega.z];
+            let (mut q, mut dq) = (q, dq);
+            let mut tau_est = cmd.tau.clone();
+            if let Some(n) = noise.as_mut() {
+                n.add(&mut acc, noise::SIGMA_ACC);
+                n.add(&mut gyro, noise::SIGMA_GYRO);
+                n.add(&mut q, noise::SIGMA_Q);
+                n.add(&mut dq, noise::SIGMA_DQ);
+                n.add(&mut tau_est, noise::SIGMA_TAU_EST);
+            }
+            rec.imu_acc.extend_from_slice(&acc);
+            rec.imu_omega.extend_from_slice(&gyro);
             rec.q.extend_from_slice(&q);
             rec.dq.extend_from_slice(&dq);
             rec.tau.extend_from_slice(&cmd.tau);
+            rec.tau_est.extend_from_slice(&tau_est);
             let (fp, fv) = tree.foot_kinematics(&q, &dq)?;
             for k in 0..nf {
                 rec.p.extend_from_slice(&[fp[k].x, fp[k].y, fp[k].z]);
@@ -195,7 +269,7 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
             fallen_samples += rec.len() - episode_start_sample;
             episode_start_sample = rec.len();
             controller = fresh.clone();
-            sim = new_episode(robot, &controller, config, &mut rng)?;
+            sim = new_episode(robot, &controller, config, &terrain, &mut rng)?;
             episode_t = 0.0;
             v_prev = sim.base_state().1;
             acc_force.iter_mut().for_each(|f| *f = Vector3::zeros());

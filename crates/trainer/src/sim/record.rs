@@ -31,6 +31,8 @@ pub struct Recording {
     pub dq: Vec<f64>,
     /// Applied joint torques, `[N, n_joints]`.
     pub tau: Vec<f64>,
+    /// Estimated joint torques (`tau` plus the sensor noise, if any), `[N, n_joints]`.
+    pub tau_est: Vec<f64>,
     /// Foot positions in the base frame by forward kinematics, `[N, 3 n_feet]`.
     pub p: Vec<f64>,
     /// Foot velocities in the base frame by forward kinematics, `[N, 3 n_feet]`.
@@ -53,6 +55,87 @@ pub struct Recording {
     pub fallen_fraction: f64,
     /// Physics steps per wall-clock second.
     pub steps_per_second: f64,
+    /// Gait cycle period (s), for averaging over whole cycles.
+    pub period: f64,
+}
+
+/// Averages of a recording over whole gait cycles (see [`Recording::summary`]).
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Summary {
+    /// First and one-past-last sample averaged over.
+    pub from: usize,
+    /// One past the last sample averaged over.
+    pub to: usize,
+    /// Mean total vertical ground force over m g.
+    pub weight_ratio: f64,
+    /// Fraction of samples in contact, per foot (robot foot order).
+    pub duty: Vec<f64>,
+    /// Fraction of samples scheduled in stance, per foot (robot foot order).
+    pub scheduled_duty: Vec<f64>,
+    /// Mean forward speed of the base, along its heading (m/s).
+    pub speed: f64,
+    /// Mean yaw rate (rad/s).
+    pub turn: f64,
+}
+
+impl Recording {
+    /// Averages over the largest whole number of gait cycles that ends at the last sample and
+    /// starts no earlier than `skip` seconds in (the start-up transient); all samples after `skip`
+    /// if not even one cycle fits.
+    pub fn summary(&self, skip: f64) -> Summary {
+        let n = self.len();
+        let nf = self.n_feet;
+        let start = ((skip * self.rate_hz).round() as usize).min(n.saturating_sub(1));
+        let per = (self.period * self.rate_hz).round() as usize;
+        let avail = n - start;
+        let span = if per > 0 && avail >= per {
+            avail / per * per
+        } else {
+            avail
+        };
+        let from = n - span;
+        let mut out = Summary {
+            from,
+            to: n,
+            duty: vec![0.0; nf],
+            scheduled_duty: vec![0.0; nf],
+            ..Default::default()
+        };
+        if span == 0 {
+            return out;
+        }
+        let m = span as f64;
+        let mut fz = 0.0;
+        for r in from..n {
+            for f in 0..nf {
+                fz += self.force[r * 3 * nf + 3 * f + 2];
+                out.duty[f] += self.contacts[r * nf + f] / m;
+                out.scheduled_duty[f] += self.stance[r * nf + f] / m;
+            }
+        }
+        let g = super::world::GRAVITY;
+        out.weight_ratio = fz / m / (self.mass * g);
+        // Distance along the heading and yaw change, from the base pose.
+        let yaw = |r: usize| {
+            let o = &self.base_quat[4 * r..4 * r + 4];
+            (2.0 * (o[3] * o[2] + o[0] * o[1])).atan2(1.0 - 2.0 * (o[1] * o[1] + o[2] * o[2]))
+        };
+        let (mut dist, mut dyaw) = (0.0, 0.0);
+        for r in from + 1..n {
+            let (y0, y1) = (yaw(r - 1), yaw(r));
+            let d = [
+                self.base_pos[3 * r] - self.base_pos[3 * r - 3],
+                self.base_pos[3 * r + 1] - self.base_pos[3 * r - 2],
+            ];
+            dist += d[0] * y0.cos() + d[1] * y0.sin();
+            dyaw += (y1 - y0 + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+        }
+        let secs = (span.max(2) - 1) as f64 / self.rate_hz;
+        out.speed = dist / secs;
+        out.turn = dyaw / secs;
+        out
+    }
 }
 
 impl Recording {
@@ -114,6 +197,7 @@ pub fn recording_mat_bytes(rec: &Recording, robot: &Robot, layout: &MatLayout) -
     let q = joints(&rec.q);
     let qd = joints(&rec.dq);
     let tau = joints(&rec.tau);
+    let tau_est = joints(&rec.tau_est);
     let p = feet3(&rec.p);
     let v = feet3(&rec.v);
     let contacts = feet1(&rec.contacts);
@@ -127,7 +211,7 @@ pub fn recording_mat_bytes(rec: &Recording, robot: &Robot, layout: &MatLayout) -
         MatArray::double("q", n, jw, &q),
         MatArray::double("qd", n, jw, &qd),
         MatArray::double("tau", n, jw, &tau),
-        MatArray::double("tau_est", n, jw, &tau),
+        MatArray::double("tau_est", n, jw, &tau_est),
         MatArray::double("p", n, 3 * fw, &p),
         MatArray::double("v", n, 3 * fw, &v),
         MatArray::double("contacts", n, fw, &contacts),

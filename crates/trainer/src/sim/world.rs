@@ -1,10 +1,12 @@
 //! The robot as a rapier3d reduced-coordinate multibody: a free-floating base, one revolute joint
 //! per actuated joint (with the URDF limits), the merged bodies' masses and inertias from the
-//! morphology crate, a sphere per foot, a box for the trunk, flat ground, gravity -Z.
+//! morphology crate, a sphere per foot, a box for the trunk, flat ground or a heightfield
+//! ([`super::terrain`]), gravity -Z.
 //!
 //! rapier works in `f32` glam types; everything here converts at the boundary and hands out
 //! nalgebra `f64` values.
 
+use super::terrain::{HeightMap, ROUGH_CELL};
 use ::nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use anyhow::{bail, Context, Result};
 use mshgnn_morphology::{KinematicTree, Motion};
@@ -16,8 +18,10 @@ pub const GRAVITY: f64 = 9.81;
 pub const FOOT_RADIUS: f64 = 0.02;
 
 /// Options of the physical world.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct WorldOptions {
+    /// Rough ground (a rapier heightfield of this map), or `None` for the flat ground plane.
+    pub terrain: Option<HeightMap>,
     /// Physics step (s).
     pub dt: f64,
     /// Coulomb friction coefficient of ground and feet.
@@ -109,14 +113,43 @@ impl SimWorld {
         world.integration_parameters.dt = options.dt as f32;
         let mu = options.friction as f32;
 
-        // Ground: a fixed box whose top face is z = 0.
-        let ground =
-            world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
-        world.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(100.0, 100.0, 0.5).friction(mu),
-            ground,
-            &mut world.bodies,
-        );
+        if let Some(map) = &options.terrain {
+            // parry's heightfield is y-up: rows advance along local z, columns along local x. A
+            // quarter turn about x maps local (x, h, z) to world (x, -z, h).
+            let cells = map.cells();
+            let side = 2.0 * map.half_extent;
+            let step = side / cells as f64;
+            let k = cells + 1;
+            let mut heights = Vec::with_capacity(k * k);
+            for j in 0..k {
+                for i in 0..k {
+                    // column-major: index i + j * nrows; row i is local z = world -y.
+                    let x = -map.half_extent + j as f64 * step;
+                    let y = map.half_extent - i as f64 * step;
+                    heights.push(map.height(x, y) as f32);
+                }
+            }
+            debug_assert!((step - ROUGH_CELL).abs() < 0.5 * ROUGH_CELL);
+            let field = ColliderBuilder::heightfield(
+                rapier3d::parry::utils::Array2::new(k, k, heights),
+                Vector::new(side as f32, 1.0, side as f32),
+            )
+            .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
+            .friction(mu);
+            let ground = world.insert_body(RigidBodyBuilder::fixed());
+            world
+                .colliders
+                .insert_with_parent(field, ground, &mut world.bodies);
+        } else {
+            // Ground: a fixed box whose top face is z = 0.
+            let ground = world
+                .insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.5)));
+            world.colliders.insert_with_parent(
+                ColliderBuilder::cuboid(100.0, 100.0, 0.5).friction(mu),
+                ground,
+                &mut world.bodies,
+            );
+        }
 
         // Bodies at their forward-kinematics poses.
         let zeros = vec![0.0; q0.len()];
