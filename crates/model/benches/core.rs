@@ -1,83 +1,128 @@
-//! Throughput of the MS-HGNN K4 core (hidden 128, 8 layers, in widths 900/300/900), release mode.
+//! Criterion benchmarks of the paths `mshgnn bench` measures, on the K4 contact net of the paper
+//! (2,144,642 parameters: hidden 128, 8 layers, 150 steps of history), random weights and windows:
 //!
-//! `cargo bench -p mshgnn-model` (plain timing loop, `harness = false`; no criterion).
-//! `MSHGNN_BENCH_SECS` sets the time per measurement (default 5 s).
+//! - `train_step/{ndarray,flex}`: forward, backward and an Adam step at batch 64;
+//! - `infer_batch64/{ndarray,flex,frozen}`: batched inference without autodiff, encoding included;
+//! - `latency/{ndarray,flex,frozen}`: one window, as a control loop calls it.
+//!
+//! `cargo bench -p mshgnn-model --bench core` (add `-- latency` to run one group).
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+// criterion's macros generate undocumented items.
+#![allow(missing_docs)]
 
-use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::{Device, Tensor};
-use common::{random_inputs, Rng, PAPER_IN_WIDTHS};
-use std::time::{Duration, Instant};
+use burn::tensor::{Device, Tensor, TensorData};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::{
+    backend, encode_batch, task_loss, Channel, FrozenNet, ModelKind, ModelSpec, Network, Task,
+    WindowNorm, Workspace,
+};
+use mshgnn_morphology::Robot;
+use std::path::PathBuf;
 
-/// Runs `step` repeatedly for about `budget` after one warm-up call; returns seconds per call.
-fn time_per_call(budget: Duration, mut step: impl FnMut()) -> f64 {
-    step();
-    let start = Instant::now();
-    let mut calls = 0u32;
-    while calls < 3 || start.elapsed() < budget {
-        step();
-        calls += 1;
+const BATCH: usize = 64;
+
+fn contact_k4() -> Network {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots/mini_cheetah/symmetry.toml");
+    let robot = Robot::from_symmetry_file(&path, None).expect("shipped robot loads");
+    let spec = ModelSpec {
+        task: Task::Contact,
+        robot: "mini_cheetah".into(),
+        kind: ModelKind::MsHgnn,
+        group: Some("k4".into()),
+        inputs: vec![
+            Channel::ImuAcc,
+            Channel::ImuOmega,
+            Channel::JointPos,
+            Channel::JointVel,
+            Channel::FootPos,
+            Channel::FootVel,
+        ],
+        history: 150,
+        hidden: 128,
+        layers: 8,
+        grf_dims: 3,
+        window_norm: WindowNorm::PerChannel,
+        paper_literal_encoder: false,
+    };
+    Network::new(&spec, &robot).expect("paper spec is valid")
+}
+
+fn backends() -> Vec<(&'static str, Device)> {
+    backend::BACKENDS
+        .iter()
+        .map(|name| (*name, backend::device(name).expect("compiled-in backend")))
+        .collect()
+}
+
+fn train_step(c: &mut Criterion) {
+    let net = contact_k4();
+    let windows = random_windows(&net, BATCH, 1);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let mut group = c.benchmark_group("train_step");
+    group.throughput(Throughput::Elements(BATCH as u64));
+    group.sample_size(10);
+    for (name, device) in backends() {
+        let ad = device.autodiff();
+        let mut model = Some(net.init(&ad).expect("init"));
+        let mut optim = AdamConfig::new().init();
+        let inputs = encode_batch(&net.encoder, &refs, &ad);
+        let target =
+            Tensor::<2>::from_data(TensorData::new(vec![1.0f32; BATCH * 4], [BATCH, 4]), &ad);
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                let m = model.take().expect("model");
+                let out = m.forward(inputs.clone());
+                let loss = task_loss(Task::Contact, &out, target.clone());
+                let grads = GradientsParams::from_grads(loss.backward(), &m);
+                let m = optim.step(1e-4, m, grads);
+                let _ = ad.sync();
+                model = Some(m);
+            })
+        });
     }
-    start.elapsed().as_secs_f64() / f64::from(calls)
+    group.finish();
 }
 
-fn main() {
-    let secs: f64 = std::env::var("MSHGNN_BENCH_SECS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5.0);
-    let budget = Duration::from_secs_f64(secs);
-    let batch = 64;
-    let device = Device::default();
-    let (name, topology, config) = common::variants(PAPER_IN_WIDTHS, 128, 8).remove(1);
-    let mut rng = Rng::new(1);
-
-    // Training: forward + backward + Adam step, autodiff device.
-    let ad = device.clone().autodiff();
-    let mut model = config.init(&topology, &ad).expect("valid config");
-    println!("{name}: {} parameters, batch {batch}", model.num_params());
-    let (_, inputs) = random_inputs(&mut rng, &topology, PAPER_IN_WIDTHS, batch, &ad);
-    let target = Tensor::<3>::zeros([batch, topology.counts[2], 2], &ad);
-    let mut optim = AdamConfig::new().init();
-    let mut slot = Some(model.clone());
-    let train = time_per_call(budget, || {
-        let m = slot.take().expect("model");
-        let d = m.forward(inputs.clone()) - target.clone();
-        let loss = (d.clone() * d).mean();
-        let grads = GradientsParams::from_grads(loss.backward(), &m);
-        let m = optim.step(1e-3, m, grads);
-        // NdArray is eager; the sync only matters for a lazy backend.
-        let _ = ad.sync();
-        slot = Some(m);
+fn inference(c: &mut Criterion, group_name: &str, samples: usize) {
+    let net = contact_k4();
+    let windows = random_windows(&net, samples, 2);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let mut group = c.benchmark_group(group_name);
+    group.throughput(Throughput::Elements(samples as u64));
+    let mut frozen = None;
+    for (name, device) in backends() {
+        let model = net.init(&device).expect("init");
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                model
+                    .forward(encode_batch(&net.encoder, &refs, &device))
+                    .prediction
+                    .try_into_vec_as::<f32>()
+                    .expect("readable")
+            })
+        });
+        if frozen.is_none() {
+            frozen = Some(FrozenNet::new(&model, &net.encoder).expect("freezes"));
+        }
+    }
+    let frozen = frozen.expect("at least one backend");
+    let mut ws = Workspace::default();
+    group.bench_function(BenchmarkId::from_parameter("frozen"), |b| {
+        b.iter(|| frozen.predict(&refs, &mut ws).expect("valid windows").len())
     });
-    model = slot.take().expect("model");
-    println!(
-        "train  (fwd+bwd+adam, batch {batch}): {:8.2} ms/step, {:8.1} samples/s",
-        train * 1e3,
-        batch as f64 / train
-    );
-
-    // Inference without autodiff.
-    let inference = model.valid();
-    let (_, inputs) = random_inputs(&mut rng, &topology, PAPER_IN_WIDTHS, batch, &device);
-    let infer = time_per_call(budget, || {
-        let _ = inference.forward(inputs.clone()).into_data();
-    });
-    println!(
-        "infer  (no autodiff, batch {batch}):   {:8.2} ms/batch, {:8.1} samples/s",
-        infer * 1e3,
-        batch as f64 / infer
-    );
-
-    let (_, single) = random_inputs(&mut rng, &topology, PAPER_IN_WIDTHS, 1, &device);
-    let latency = time_per_call(budget, || {
-        let _ = inference.forward(single.clone()).into_data();
-    });
-    println!(
-        "latency (no autodiff, batch 1):       {:8.3} ms/sample",
-        latency * 1e3
-    );
+    group.finish();
 }
+
+fn infer_batch64(c: &mut Criterion) {
+    inference(c, "infer_batch64", BATCH);
+}
+
+fn latency(c: &mut Criterion) {
+    inference(c, "latency", 1);
+}
+
+criterion_group!(benches, train_step, infer_batch64, latency);
+criterion_main!(benches);

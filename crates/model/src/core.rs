@@ -6,9 +6,9 @@
 //!
 //! - No backend type parameter anywhere: `Tensor<D>` (float), `Tensor<D, Int>`, `Linear`,
 //!   modules are plain `#[derive(Module, Debug)]` structs. The backend is chosen at run time by
-//!   the [`Device`]: `Device::default()` picks an enabled backend (here NdArray, the only one the
-//!   workspace enables; `BURN_DEVICE` overrides). `Device::ndarray()` exists but is
-//!   `#[deprecated]` (Burn prefers `flex`), so we use `Device::default()`.
+//!   the [`Device`]: `Device::default()` picks the first enabled backend in Burn's order (Flex
+//!   before NdArray; `BURN_DEVICE` overrides), so callers name theirs through
+//!   [`crate::backend`]. `Device::ndarray()` is `#[deprecated]` (Burn prefers `flex`).
 //! - Autodiff is a property of the device: `device.clone().autodiff()` gives a device whose
 //!   tensors and freshly initialised parameters track gradients; `loss.backward()` returns
 //!   `Gradients`, `param.grad(&grads)` (through `Param`'s `Deref` to `Tensor`) a parameter's

@@ -61,8 +61,19 @@ pub fn check_equivariance(
     seed: u64,
     device: &Device,
 ) -> EquivarianceReport {
+    check_equivariance_with(net, samples, seed, |x| predict(net, model, x, device))
+}
+
+/// [`check_equivariance`] of any predictor of `net`'s shapes (e.g. a [`crate::FrozenNet`]):
+/// `predict` maps windows to their `[samples, n_out]` predictions, row-major.
+pub fn check_equivariance_with(
+    net: &Network,
+    samples: usize,
+    seed: u64,
+    mut predict: impl FnMut(&[Vec<f32>]) -> Vec<f32>,
+) -> EquivarianceReport {
     let x = random_windows(net, samples.max(1), seed);
-    let fx = predict(net, model, &x, device);
+    let fx = predict(&x);
     let scale = fx
         .iter()
         .fold(0.0f64, |m, v| m.max(f64::from(v.abs())))
@@ -74,7 +85,7 @@ pub fn check_equivariance(
         let a = net.encoder.layout.action(rep);
         let b = net.decoder.action(rep);
         let gx: Vec<Vec<f32>> = x.iter().map(|win| apply(&a, w, win)).collect();
-        let fgx = predict(net, model, &gx, device);
+        let fgx = predict(&gx);
         let gfx = apply(&b, n_out, &fx);
         let err = fgx
             .iter()

@@ -103,6 +103,24 @@ pub enum ModelError {
     /// The batch is empty.
     #[error("batch size must be positive")]
     EmptyBatch,
+    /// A backend name that is not compiled in.
+    #[error("unknown backend \"{name}\" (available: {available})")]
+    UnknownBackend {
+        /// The name asked for.
+        name: String,
+        /// The names that work.
+        available: String,
+    },
+    /// A window handed to the frozen path has the wrong number of values.
+    #[error("window {index} has {actual} values, expected {expected} (history x columns)")]
+    WindowLength {
+        /// Position of the window in the batch.
+        index: usize,
+        /// `history * width`.
+        expected: usize,
+        /// What was given.
+        actual: usize,
+    },
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
     TensorRead(String),

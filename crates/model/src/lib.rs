@@ -5,8 +5,11 @@
 //! - [`conv`]: [`RelationConv`], PyG's `GraphConv` for one relation;
 //! - [`core`](mod@core): [`HgnnCore`], encoder, `L` message-passing layers and decoder, batched and
 //!   dense (the Burn 0.22 API notes are at the top of that module);
+//! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
+//!   fast CPU inference (a control loop's path);
 //! - `reference`: a plain `f64` per-edge implementation to test against (not API).
 
+pub mod backend;
 pub mod batch;
 pub mod channels;
 pub mod conv;
@@ -16,6 +19,8 @@ mod dense;
 pub mod encoder;
 pub mod equivariance;
 pub mod error;
+pub mod frozen;
+pub mod kernel;
 pub mod loss;
 pub mod model;
 pub mod network;
@@ -34,7 +39,8 @@ pub use crate::batch::encode_batch;
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};
-pub use crate::equivariance::{check_equivariance, EquivarianceReport};
+pub use crate::equivariance::{check_equivariance, check_equivariance_with, EquivarianceReport};
+pub use crate::frozen::{FrozenNet, Workspace};
 pub use crate::loss::task_loss;
 pub use crate::model::{ModelOutput, MsHgnn};
 pub use crate::network::Network;

@@ -17,11 +17,11 @@ pub struct MsHgnn {
     /// Encoders, message passing and the output `Linear`.
     pub core: HgnnCore,
     /// `rho(g_p)` per output node, transposed for a right product: `[N, N]`, `N = nodes * width`.
-    per_instance_t: Tensor<2>,
+    pub(crate) per_instance_t: Tensor<2>,
     /// Averaging onto physical outputs, transposed: `[N, n_out]`.
-    pool_t: Tensor<2>,
-    nodes: usize,
-    node_width: usize,
+    pub(crate) pool_t: Tensor<2>,
+    pub(crate) nodes: usize,
+    pub(crate) node_width: usize,
 }
 
 /// What one forward pass gives.

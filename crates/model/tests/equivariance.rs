@@ -1,7 +1,6 @@
 //! `f(g . x) = g . f(x)` for every model, head and group element, on random inputs through random
 //! weights; and the checks that show it can fail.
 
-use burn::tensor::Device;
 use mshgnn_model::{check_equivariance, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::Robot;
 use std::path::PathBuf;
@@ -56,7 +55,7 @@ const HEADS: [(Task, usize); 4] = [
 ];
 
 fn max_error(spec: &ModelSpec, robot: &Robot, seed: u64) -> f64 {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let net = Network::new(spec, robot).unwrap_or_else(|e| panic!("{e}"));
     let model = net.init(&device).unwrap();
     let report = check_equivariance(&net, &model, 4, seed, &device);
@@ -127,7 +126,7 @@ fn paper_literal_encoder_agrees_with_ours_on_involutive_groups() {
 fn a_corrupted_encoder_fails_the_check_on_k4() {
     let r = robot("mini_cheetah");
     let s = spec("mini_cheetah", "k4", Task::Contact, 3);
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut net = Network::new(&s, &r).unwrap();
     // Flip the sign a single joint node applies: the encoder no longer inverts rho(g_p).
     let joint_rows = &mut net.encoder.types[1].rows;

@@ -3,7 +3,6 @@
 mod common;
 
 use burn::module::Module;
-use burn::tensor::Device;
 use common::PAPER_IN_WIDTHS;
 use mshgnn_model::RelationConvConfig;
 
@@ -12,7 +11,9 @@ fn count(name: &str) -> (usize, usize) {
         .into_iter()
         .find(|(n, _, _)| *n == name)
         .unwrap();
-    let model = config.init(&topology, &Device::default()).unwrap();
+    let model = config
+        .init(&topology, &mshgnn_model::backend::ndarray())
+        .unwrap();
     (
         model.num_params(),
         config.expected_num_params(&topology).unwrap(),
@@ -36,7 +37,7 @@ fn ms_hgnn_c2_has_2_407_810_parameters() {
 
 #[test]
 fn relation_conv_has_2hh_plus_h_parameters() {
-    let conv = RelationConvConfig::new(128).init(&Device::default());
+    let conv = RelationConvConfig::new(128).init(&mshgnn_model::backend::ndarray());
     assert_eq!(conv.num_params(), 2 * 128 * 128 + 128);
     assert!(conv.root.bias.is_none());
     assert!(conv.rel.bias.is_some());

@@ -4,14 +4,13 @@ mod common;
 
 use burn::module::Module;
 use burn::store::ModuleRecord;
-use burn::tensor::Device;
 use common::{random_inputs, to_vec, Rng};
 
 const IN: [usize; 3] = [6, 4, 5];
 
 #[test]
 fn record_file_round_trip_gives_identical_outputs() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut rng = Rng::new(11);
     for (name, topology, config) in common::variants(IN, 16, 2) {
         let model = config.init(&topology, &device).unwrap();
@@ -40,7 +39,7 @@ fn record_file_round_trip_gives_identical_outputs() {
 
 #[test]
 fn record_bytes_round_trip_gives_identical_outputs() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut rng = Rng::new(12);
     let (_, topology, config) = common::variants(IN, 16, 2).remove(1);
     let model = config.init(&topology, &device).unwrap();
@@ -59,7 +58,7 @@ fn record_bytes_round_trip_gives_identical_outputs() {
 
 #[test]
 fn record_holds_parameters_only_not_adjacency() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     for (name, topology, config) in common::variants(IN, 16, 2) {
         let model = config.init(&topology, &device).unwrap();
         let relations = topology.relations.len();
@@ -73,7 +72,7 @@ fn record_holds_parameters_only_not_adjacency() {
 
 #[test]
 fn record_of_another_topology_is_refused() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut variants = common::variants(IN, 16, 2);
     let (_, k4, k4_config) = variants.remove(1);
     let (_, mi, mi_config) = variants.remove(0);

@@ -2,7 +2,7 @@
 
 mod common;
 
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::tensor::{Tensor, TensorData};
 use common::{random_inputs, to_vec, Rng, PAPER_IN_WIDTHS};
 use mshgnn_model::reference::ReferenceModel;
 use mshgnn_model::RelationConvConfig;
@@ -20,7 +20,7 @@ fn relative_error(dense: &[f32], reference: &[f64]) -> f64 {
 }
 
 fn check(in_widths: [usize; 3], hidden: usize, layers: usize, batch: usize, seed: u64) {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut rng = Rng::new(seed);
     for (name, topology, config) in common::variants(in_widths, hidden, layers) {
         let model = config.init(&topology, &device).unwrap();
@@ -58,7 +58,7 @@ fn dense_core_matches_reference_hidden_128_paper_widths() {
 
 #[test]
 fn relation_conv_forward_matches_per_edge_formula() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let (h, batch, n_src, n_dst) = (5, 2, 3, 4);
     let conv = RelationConvConfig::new(h).init(&device);
     let mut rng = Rng::new(9);

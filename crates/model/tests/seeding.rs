@@ -3,12 +3,11 @@
 
 mod common;
 
-use burn::tensor::Device;
 use mshgnn_model::reference::ReferenceModel;
 
 #[test]
 fn same_seed_gives_same_weights_different_seed_different_weights() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     for (name, topology, config) in common::variants([6, 4, 5], 16, 2) {
         let weights = |seed: u64| {
             device.seed(seed);

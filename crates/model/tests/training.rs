@@ -5,7 +5,7 @@ mod common;
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::{Device, Gradients, Tensor};
+use burn::tensor::{Gradients, Tensor};
 use common::{random_inputs, to_vec, Rng};
 use mshgnn_graph::NodeType;
 use mshgnn_model::{HgnnCore, Topology};
@@ -105,7 +105,7 @@ fn loss(model: &HgnnCore, inputs: [Tensor<3>; 3], target: Tensor<3>) -> Tensor<1
 
 #[test]
 fn backward_gives_a_nonzero_gradient_to_every_parameter_that_reaches_the_output() {
-    let device = Device::default().autodiff();
+    let device = mshgnn_model::backend::ndarray().autodiff();
     let mut rng = Rng::new(21);
     for layers in [2, 3, 6, 8] {
         for (name, topology, config) in common::variants(IN, 16, layers) {
@@ -145,7 +145,7 @@ fn live_parameter_prediction_is_not_vacuous_at_six_layers() {
 
 #[test]
 fn adam_training_lowers_the_loss_on_a_toy_target() {
-    let device = Device::default().autodiff();
+    let device = mshgnn_model::backend::ndarray().autodiff();
     let mut rng = Rng::new(22);
     let batch = 32;
     for (name, topology, config) in common::variants(IN, 16, 2) {
@@ -182,7 +182,7 @@ fn adam_training_lowers_the_loss_on_a_toy_target() {
 
 #[test]
 fn inference_module_matches_the_autodiff_one() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut rng = Rng::new(23);
     for (name, topology, config) in common::variants(IN, 16, 2) {
         let model = config.init(&topology, &device.clone().autodiff()).unwrap();

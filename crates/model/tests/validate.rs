@@ -2,7 +2,7 @@
 
 mod common;
 
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Tensor;
 use mshgnn_graph::{Aggregation, NodeType};
 use mshgnn_model::{HgnnCoreConfig, ModelError, Relation, Topology, TopologyError};
 
@@ -109,7 +109,7 @@ fn config() -> HgnnCoreConfig {
 
 #[test]
 fn init_rejects_bad_configurations() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let t = common::mi_hgnn();
     let err = |c: HgnnCoreConfig, t: &Topology| c.init(t, &device).err();
     assert_eq!(
@@ -145,7 +145,7 @@ fn init_rejects_bad_configurations() {
 
 #[test]
 fn empty_node_type_is_skipped_and_its_input_ignored() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let mut t = common::mi_hgnn();
     t.counts[0] = 0;
     t.relations
@@ -167,7 +167,7 @@ fn empty_node_type_is_skipped_and_its_input_ignored() {
 
 #[test]
 fn try_forward_rejects_bad_input_shapes() {
-    let device = Device::default();
+    let device = mshgnn_model::backend::ndarray();
     let model = config().init(&common::mi_hgnn(), &device).unwrap();
     let inputs = |joint: [usize; 3]| {
         [

@@ -1,12 +1,9 @@
 //! Choosing the compute backend from `--backend`.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use burn::tensor::Device;
 
-/// The device of a backend name. NdArray is the default CPU backend.
+/// The device of a backend name (`ndarray`, the default, or `flex`).
 pub fn device(name: &str) -> Result<Device> {
-    match name {
-        "ndarray" => Ok(Device::default()),
-        other => bail!("backend \"{other}\" is not built into this binary (available: ndarray)"),
-    }
+    Ok(mshgnn_model::backend::device(name)?)
 }

@@ -12,7 +12,6 @@ use anyhow::{bail, Context, Result};
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::store::ModuleRecord;
-use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
 use mshgnn_model::{task_loss, MsHgnn, Network};
 use rand::seq::SliceRandom;
@@ -36,6 +35,8 @@ pub struct TrainOptions {
     pub resume: bool,
     /// Hide the progress bar.
     pub quiet: bool,
+    /// Backend name (`ndarray` or `flex`, see [`mshgnn_model::backend`]).
+    pub backend: String,
 }
 
 /// Progress of a run, saved beside the last checkpoint.
@@ -170,7 +171,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         data_checksum: data.manifest.checksum.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: git_commit(),
-        backend: "ndarray".into(),
+        backend: opts.backend.clone(),
         params: net.num_params()?,
         started: now_utc(),
         finished: None,
@@ -185,13 +186,16 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         serde_json::to_string_pretty(&info)?.as_bytes(),
     )?;
 
-    let device = Device::default();
+    let device = crate::backend::device(&opts.backend)?;
     device.seed(experiment.train.seed);
     let ad = device.clone().autodiff();
     let mut model: MsHgnn = net.init(&ad)?;
     let mut optim = AdamConfig::new().init();
     if opts.resume {
-        let record = ModuleRecord::load(run_dir.join(files::LAST))
+        // Read into memory: a lazily file-backed record is not accepted by every backend.
+        let bytes = std::fs::read(run_dir.join(files::LAST))
+            .with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
+        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
             .with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
         model = model.try_load_record(record).map_err(|e| {
             anyhow::anyhow!(
@@ -200,7 +204,13 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
                 files::LAST
             )
         })?;
-        if let Ok(record) = burn::optim::OptimizerRecord::load(run_dir.join(files::LAST_OPTIM)) {
+        let optim_record = std::fs::read(run_dir.join(files::LAST_OPTIM))
+            .ok()
+            .and_then(|b| {
+                burn::optim::OptimizerRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(b))
+                    .ok()
+            });
+        if let Some(record) = optim_record {
             optim = optim.load_record(record);
         }
     }

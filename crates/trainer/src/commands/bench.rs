@@ -8,7 +8,7 @@ use anyhow::Result;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_model::equivariance::random_windows;
-use mshgnn_model::{encode_batch, task_loss, Network, Task};
+use mshgnn_model::{encode_batch, task_loss, FrozenNet, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -28,7 +28,7 @@ pub struct BenchArgs {
     /// Timed single-sample calls.
     #[arg(long, default_value_t = 1000)]
     pub calls: usize,
-    /// Backend (ndarray).
+    /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Print one JSON object.
@@ -54,6 +54,43 @@ pub fn peak_rss_mb() -> Option<f64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb / 1024.0)
+}
+
+/// Samples per second of `rounds` calls of `call` on `batch` samples, after one warm-up call.
+fn batch_rate(rounds: usize, batch: usize, mut call: impl FnMut()) -> f64 {
+    call();
+    let t = Instant::now();
+    for _ in 0..rounds {
+        call();
+    }
+    (rounds * batch) as f64 / t.elapsed().as_secs_f64()
+}
+
+/// Median and 99th percentile of one call, in ms.
+struct Latency {
+    p50: f64,
+    p99: f64,
+}
+
+/// Times `calls` single-sample calls after 20 warm-up calls, as a control loop would make them
+/// (normalise, encode, forward, read back).
+fn latencies(calls: usize, mut call: impl FnMut()) -> Latency {
+    for _ in 0..20 {
+        call();
+    }
+    let mut lat: Vec<f64> = (0..calls.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            call();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    lat.sort_by(f64::total_cmp);
+    let pct = |p: f64| lat[((lat.len() as f64 - 1.0) * p).round() as usize];
+    Latency {
+        p50: pct(0.5),
+        p99: pct(0.99),
+    }
 }
 
 /// Runs `mshgnn bench`.
@@ -89,46 +126,39 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let train_s = t.elapsed().as_secs_f64();
     let train_rate = (args.steps.max(1) * batch) as f64 / train_s;
 
-    // Batched inference without autodiff, encoding included.
+    // Batched inference without autodiff, encoding included: Burn on the backend, then the
+    // frozen path (weights read out and folded, buffers reused).
     let inference = net.init(&device)?;
     let rounds = args.steps.max(1);
-    let _ = inference.forward(encode_batch(&net.encoder, &refs, &device));
-    let t = Instant::now();
-    for _ in 0..rounds {
-        let out = inference.forward(encode_batch(&net.encoder, &refs, &device));
-        let _ = out.prediction.try_into_vec_as::<f32>();
-    }
-    let infer_rate = (rounds * batch) as f64 / t.elapsed().as_secs_f64();
-
-    // Single-sample latency: normalise, encode, forward, read back, as a control loop would.
-    let one = [refs[0]];
-    for _ in 0..20 {
+    let burn_predict = |windows: &[&[f32]]| {
         let _ = inference
-            .forward(encode_batch(&net.encoder, &one, &device))
+            .forward(encode_batch(&net.encoder, windows, &device))
             .prediction
             .try_into_vec_as::<f32>();
-    }
-    let mut lat: Vec<f64> = (0..args.calls.max(1))
-        .map(|_| {
-            let t = Instant::now();
-            let _ = inference
-                .forward(encode_batch(&net.encoder, &one, &device))
-                .prediction
-                .try_into_vec_as::<f32>();
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    lat.sort_by(f64::total_cmp);
-    let pct = |p: f64| lat[((lat.len() as f64 - 1.0) * p).round() as usize];
+    };
+    let backend_infer = batch_rate(rounds, batch, || burn_predict(&refs));
+    let backend_lat = latencies(args.calls, || burn_predict(&refs[..1]));
+
+    let frozen = FrozenNet::new(&inference, &net.encoder)?;
+    let mut ws = Workspace::default();
+    let mut frozen_predict = |windows: &[&[f32]]| {
+        let _ = frozen.predict(windows, &mut ws);
+    };
+    let frozen_infer = batch_rate(rounds, batch, || frozen_predict(&refs));
+    let frozen_lat = latencies(args.calls, || frozen_predict(&refs[..1]));
+
     let report = json!({
         "experiment": e.name(),
         "backend": args.backend,
         "params": net.num_params()?,
         "batch": batch,
         "train_samples_per_s": train_rate,
-        "infer_samples_per_s": infer_rate,
-        "latency_ms_p50": pct(0.5),
-        "latency_ms_p99": pct(0.99),
+        "infer_samples_per_s": frozen_infer,
+        "latency_ms_p50": frozen_lat.p50,
+        "latency_ms_p99": frozen_lat.p99,
+        "backend_infer_samples_per_s": backend_infer,
+        "backend_latency_ms_p50": backend_lat.p50,
+        "backend_latency_ms_p99": backend_lat.p99,
         "peak_rss_mb": peak_rss_mb(),
     });
     if args.json {
@@ -141,17 +171,23 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             args.backend
         );
         println!(
-            "  training      {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam)"
+            "  training             {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam)"
         );
-        println!("  inference     {infer_rate:8.0} samples/s (batch {batch}, no autodiff)");
+        println!("  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch})");
         println!(
-            "  latency       p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls)",
-            pct(0.5),
-            pct(0.99),
-            lat.len()
+            "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",
+            args.backend
+        );
+        println!(
+            "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls)",
+            frozen_lat.p50, frozen_lat.p99, args.calls
+        );
+        println!(
+            "  latency, {:<11} p50 {:.3} ms, p99 {:.3} ms (batch 1, Burn)",
+            args.backend, backend_lat.p50, backend_lat.p99
         );
         if let Some(m) = peak_rss_mb() {
-            println!("  peak RSS      {m:.0} MiB");
+            println!("  peak RSS             {m:.0} MiB");
         }
         Ok(())
     }

@@ -28,7 +28,7 @@ pub struct CheckArgs {
     /// Seed of the random weights and inputs.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Backend (ndarray).
+    /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Print one JSON object.

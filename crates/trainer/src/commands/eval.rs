@@ -20,7 +20,7 @@ pub struct EvalArgs {
     /// Preprocessed data sets to evaluate on instead of the run's test split.
     #[arg(long, num_args = 1..)]
     pub data: Vec<PathBuf>,
-    /// Backend (ndarray).
+    /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Print one JSON object.

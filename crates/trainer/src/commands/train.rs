@@ -25,7 +25,7 @@ pub struct TrainArgs {
     /// Continue the run folder's last checkpoint.
     #[arg(long)]
     pub resume: bool,
-    /// Backend (ndarray).
+    /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// No progress bar.
@@ -45,6 +45,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             seed: args.seed,
             resume: args.resume,
             quiet: args.quiet,
+            backend: args.backend.clone(),
         },
     )?;
     println!("{}", dir.display());

@@ -1,0 +1,470 @@
+//! The small dense kernels of the frozen inference path ([`crate::frozen`]).
+//!
+//! Why our own: at batch 1 the K4 contact net is about 110 products of `[rows <= 12, 128] x
+//! [128, 128]` (and three encoder products with 300 or 900 inputs). Through Burn every product,
+//! reshape and add is a dispatched op with its own allocation, and the BLAS-style GEMM repacks
+//! the weight on every call; profiled on NdArray (`perf record` of `mshgnn bench`), packing and
+//! dispatch took longer than the FMAs. Here each weight is packed once, when the network is
+//! frozen, into column panels that the kernel streams front to back, and the output block stays
+//! in registers while the inner dimension runs. At batch 1 the 6.4 MB of weights come from L3
+//! on every call, so a sequential stream is what matters.
+//!
+//! - [`PackedWeight`]: a `[k, n]` weight in panels of the widest vector unit the CPU has;
+//! - [`gemm_acc`]: `y += x w`, AVX-512, AVX2+FMA or portable, as the weight was packed for;
+//! - [`relu_inplace`], [`add_inplace`], [`axpy`]: the element-wise steps.
+
+/// The instruction set a weight is packed for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// 64-column panels, four 16-lane registers per row of the block.
+    Avx512,
+    /// 16-column panels, two 8-lane registers per row of the block.
+    Avx2,
+    /// No panels: row-major, a loop the compiler vectorises.
+    Portable,
+}
+
+impl Isa {
+    /// The best the running CPU supports.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Portable
+    }
+
+    /// Whether the running CPU can execute this path.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    fn panel(self) -> usize {
+        match self {
+            Isa::Avx512 => 64,
+            Isa::Avx2 => 16,
+            Isa::Portable => 0,
+        }
+    }
+}
+
+/// A `[k, n]` row-major weight repacked for [`gemm_acc`]: the first `n / p * p` columns as
+/// panels `[k, p]` stored one after the other (`p` the ISA's panel width), the remaining columns
+/// as a row-major `[k, n % p]` tail.
+#[derive(Debug, Clone)]
+pub struct PackedWeight {
+    k: usize,
+    n: usize,
+    isa: Isa,
+    panels: Vec<f32>,
+    tail: Vec<f32>,
+}
+
+impl PackedWeight {
+    /// Packs `w` (`[k, n]` row-major) for the running CPU.
+    ///
+    /// # Panics
+    ///
+    /// If `w` does not hold `k n` values (a bug of the caller).
+    pub fn new(w: &[f32], k: usize, n: usize) -> Self {
+        Self::for_isa(w, k, n, Isa::detect())
+    }
+
+    /// Packs `w` for `isa`, falling back to [`Isa::Portable`] if the CPU lacks it.
+    ///
+    /// # Panics
+    ///
+    /// If `w` does not hold `k n` values.
+    pub fn for_isa(w: &[f32], k: usize, n: usize, isa: Isa) -> Self {
+        assert_eq!(
+            w.len(),
+            k * n,
+            "weight of {} values is not [{k}, {n}]",
+            w.len()
+        );
+        let isa = if isa.available() { isa } else { Isa::Portable };
+        let p = isa.panel();
+        let full = n.checked_div(p).map_or(0, |q| q * p);
+        let mut panels = Vec::with_capacity(k * full);
+        for j in (0..full).step_by(p.max(1)) {
+            for kk in 0..k {
+                panels.extend_from_slice(&w[kk * n + j..kk * n + j + p]);
+            }
+        }
+        let mut tail = Vec::with_capacity(k * (n - full));
+        for kk in 0..k {
+            tail.extend_from_slice(&w[kk * n + full..(kk + 1) * n]);
+        }
+        Self {
+            k,
+            n,
+            isa,
+            panels,
+            tail,
+        }
+    }
+
+    /// Rows (inputs).
+    pub fn k(&self) -> usize {
+        self.k
+    }
+
+    /// Columns (outputs).
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// The path it was packed for.
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    fn full(&self) -> usize {
+        self.n - self.tail.len() / self.k.max(1)
+    }
+}
+
+/// `y[m, n] += x[m, k] w[k, n]`, `x` and `y` row-major and contiguous.
+///
+/// # Panics
+///
+/// If `x` or `y` is shorter than its shape says (a bug of the caller, not of user data).
+pub fn gemm_acc(x: &[f32], m: usize, w: &PackedWeight, y: &mut [f32]) {
+    let (k, n) = (w.k, w.n);
+    assert!(x.len() >= m * k && y.len() >= m * n);
+    if m == 0 || n == 0 || k == 0 {
+        return;
+    }
+    let full = w.full();
+    if full > 0 {
+        match w.isa {
+            // SAFETY: a weight is packed for an ISA only when the CPU has it
+            // (`PackedWeight::for_isa`); the shapes are asserted above.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { avx512::panels(x, m, k, &w.panels, full, n, y) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { avx2::panels(x, m, k, &w.panels, full, n, y) },
+            _ => {}
+        }
+    }
+    tail_acc(x, m, k, &w.tail, n - full, y, n, full);
+}
+
+/// `y[:, n0..n0 + nt] += x w_tail` for a row-major `[k, nt]` tail; rows of `y` accumulate rows of
+/// the weight scaled by `x`, so the inner loop is contiguous and the compiler vectorises it.
+#[allow(clippy::too_many_arguments)]
+fn tail_acc(
+    x: &[f32],
+    m: usize,
+    k: usize,
+    w: &[f32],
+    nt: usize,
+    y: &mut [f32],
+    n: usize,
+    n0: usize,
+) {
+    if nt == 0 {
+        return;
+    }
+    for i in 0..m {
+        let xi = &x[i * k..(i + 1) * k];
+        let yi = &mut y[i * n + n0..i * n + n0 + nt];
+        for (kk, &a) in xi.iter().enumerate() {
+            if a == 0.0 {
+                continue;
+            }
+            for (o, &b) in yi.iter_mut().zip(&w[kk * nt..(kk + 1) * nt]) {
+                *o += a * b;
+            }
+        }
+    }
+}
+
+/// Rows per register block of the SIMD paths: 6 rows of 4 (AVX-512) or 2 (AVX2) accumulators,
+/// leaving registers for the weight row and the broadcast.
+#[cfg(target_arch = "x86_64")]
+const MB: usize = 6;
+
+/// Calls `block::<R>` for every row block of up to [`MB`] rows of every panel.
+#[cfg(target_arch = "x86_64")]
+macro_rules! for_each_block {
+    ($block:ident, $x:expr, $m:expr, $k:expr, $panels:expr, $full:expr, $n:expr, $y:expr, $p:expr) => {{
+        let mut j = 0;
+        while j < $full {
+            let panel = &$panels[j * $k..(j + $p) * $k];
+            let mut i = 0;
+            while i < $m {
+                let rows = ($m - i).min(MB);
+                // SAFETY: rows i..i + rows, columns j..j + p and the panel lie inside the shapes
+                // the caller asserted; the ISA is present (the caller's contract).
+                unsafe {
+                    match rows {
+                        6 => $block::<6>($x, i, $k, panel, $n, j, $y),
+                        5 => $block::<5>($x, i, $k, panel, $n, j, $y),
+                        4 => $block::<4>($x, i, $k, panel, $n, j, $y),
+                        3 => $block::<3>($x, i, $k, panel, $n, j, $y),
+                        2 => $block::<2>($x, i, $k, panel, $n, j, $y),
+                        _ => $block::<1>($x, i, $k, panel, $n, j, $y),
+                    }
+                }
+                i += rows;
+            }
+            j += $p;
+        }
+    }};
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::MB;
+    use std::arch::x86_64::{
+        __m512, _mm512_add_ps, _mm512_fmadd_ps, _mm512_loadu_ps, _mm512_set1_ps, _mm512_setzero_ps,
+        _mm512_storeu_ps,
+    };
+
+    const P: usize = 64;
+
+    /// The panel columns `0..full` of [`super::gemm_acc`].
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX-512F; `x` holds `m k`, `panels` `k full`, `y` `m n` values.
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn panels(
+        x: &[f32],
+        m: usize,
+        k: usize,
+        panels: &[f32],
+        full: usize,
+        n: usize,
+        y: &mut [f32],
+    ) {
+        for_each_block!(block, x, m, k, panels, full, n, y, P);
+    }
+
+    /// `y[i..i+R, j..j+64] += x[i..i+R, :] panel` with the block in registers.
+    ///
+    /// # Safety
+    ///
+    /// AVX-512F; the block must lie inside the shapes.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn block<const R: usize>(
+        x: &[f32],
+        i: usize,
+        k: usize,
+        panel: &[f32],
+        n: usize,
+        j: usize,
+        y: &mut [f32],
+    ) {
+        let mut acc: [[__m512; 4]; R] = [[_mm512_setzero_ps(); 4]; R];
+        let xp = x.as_ptr();
+        let wp = panel.as_ptr();
+        for kk in 0..k {
+            // SAFETY: kk < k, so the panel row kk * 64..+64 is inside; rows i + r < m.
+            unsafe {
+                let row = wp.add(kk * P);
+                let wv = [
+                    _mm512_loadu_ps(row),
+                    _mm512_loadu_ps(row.add(16)),
+                    _mm512_loadu_ps(row.add(32)),
+                    _mm512_loadu_ps(row.add(48)),
+                ];
+                for (r, a) in acc.iter_mut().enumerate() {
+                    let xb = _mm512_set1_ps(*xp.add((i + r) * k + kk));
+                    for (q, v) in a.iter_mut().zip(&wv) {
+                        *q = _mm512_fmadd_ps(xb, *v, *q);
+                    }
+                }
+            }
+        }
+        let yp = y.as_mut_ptr();
+        for (r, a) in acc.iter().enumerate() {
+            for (c, v) in a.iter().enumerate() {
+                // SAFETY: row i + r < m and columns j..j + 64 <= n lie inside `y`.
+                unsafe {
+                    let p = yp.add((i + r) * n + j + 16 * c);
+                    _mm512_storeu_ps(p, _mm512_add_ps(_mm512_loadu_ps(p), *v));
+                }
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::MB;
+    use std::arch::x86_64::{
+        __m256, _mm256_add_ps, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_set1_ps, _mm256_setzero_ps,
+        _mm256_storeu_ps,
+    };
+
+    const P: usize = 16;
+
+    /// The panel columns `0..full` of [`super::gemm_acc`].
+    ///
+    /// # Safety
+    ///
+    /// The CPU must support AVX2 and FMA; `x` holds `m k`, `panels` `k full`, `y` `m n` values.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn panels(
+        x: &[f32],
+        m: usize,
+        k: usize,
+        panels: &[f32],
+        full: usize,
+        n: usize,
+        y: &mut [f32],
+    ) {
+        for_each_block!(block, x, m, k, panels, full, n, y, P);
+    }
+
+    /// `y[i..i+R, j..j+16] += x[i..i+R, :] panel` with the block in registers.
+    ///
+    /// # Safety
+    ///
+    /// AVX2 and FMA; the block must lie inside the shapes.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    unsafe fn block<const R: usize>(
+        x: &[f32],
+        i: usize,
+        k: usize,
+        panel: &[f32],
+        n: usize,
+        j: usize,
+        y: &mut [f32],
+    ) {
+        let mut acc: [[__m256; 2]; R] = [[_mm256_setzero_ps(); 2]; R];
+        let xp = x.as_ptr();
+        let wp = panel.as_ptr();
+        for kk in 0..k {
+            // SAFETY: kk < k, so the panel row kk * 16..+16 is inside; rows i + r < m.
+            unsafe {
+                let w0 = _mm256_loadu_ps(wp.add(kk * P));
+                let w1 = _mm256_loadu_ps(wp.add(kk * P + 8));
+                for (r, a) in acc.iter_mut().enumerate() {
+                    let xb = _mm256_set1_ps(*xp.add((i + r) * k + kk));
+                    a[0] = _mm256_fmadd_ps(xb, w0, a[0]);
+                    a[1] = _mm256_fmadd_ps(xb, w1, a[1]);
+                }
+            }
+        }
+        let yp = y.as_mut_ptr();
+        for (r, a) in acc.iter().enumerate() {
+            // SAFETY: row i + r < m and columns j..j + 16 <= n lie inside `y`.
+            unsafe {
+                let p = yp.add((i + r) * n + j);
+                _mm256_storeu_ps(p, _mm256_add_ps(_mm256_loadu_ps(p), a[0]));
+                _mm256_storeu_ps(p.add(8), _mm256_add_ps(_mm256_loadu_ps(p.add(8)), a[1]));
+            }
+        }
+    }
+}
+
+/// `x = max(x, 0)` element-wise.
+pub fn relu_inplace(x: &mut [f32]) {
+    for v in x {
+        *v = v.max(0.0);
+    }
+}
+
+/// `y += x` element-wise.
+pub fn add_inplace(y: &mut [f32], x: &[f32]) {
+    for (a, b) in y.iter_mut().zip(x) {
+        *a += b;
+    }
+}
+
+/// `y += a x` element-wise.
+pub fn axpy(a: f32, x: &[f32], y: &mut [f32]) {
+    for (o, v) in y.iter_mut().zip(x) {
+        *o += a * v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn naive(x: &[f32], m: usize, k: usize, w: &[f32], n: usize, y0: &[f32]) -> Vec<f64> {
+        let mut y: Vec<f64> = y0.iter().map(|&v| f64::from(v)).collect();
+        for i in 0..m {
+            for kk in 0..k {
+                for j in 0..n {
+                    y[i * n + j] += f64::from(x[i * k + kk]) * f64::from(w[kk * n + j]);
+                }
+            }
+        }
+        y
+    }
+
+    fn values(len: usize, seed: u32) -> Vec<f32> {
+        (0..len)
+            .map(|i| {
+                let h = (i as u32)
+                    .wrapping_mul(2_654_435_761)
+                    .wrapping_add(seed * 97);
+                (h % 2001) as f32 / 1000.0 - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_packing_matches_a_naive_product_on_ragged_shapes() {
+        let shapes = [
+            (1, 1, 1),
+            (1, 128, 128),
+            (4, 900, 128),
+            (7, 33, 37),
+            (13, 5, 16),
+            (20, 128, 8),
+            // Two 64-column panels, then a 16-column panel (AVX2) or a 22-column tail.
+            (9, 64, 150),
+        ];
+        for isa in [Isa::Avx512, Isa::Avx2, Isa::Portable] {
+            for &(m, k, n) in &shapes {
+                let x = values(m * k, 1);
+                let w = values(k * n, 2);
+                let y0 = values(m * n, 3);
+                let packed = PackedWeight::for_isa(&w, k, n, isa);
+                assert!(packed.isa() == isa || !isa.available());
+                let mut y = y0.clone();
+                gemm_acc(&x, m, &packed, &mut y);
+                let want = naive(&x, m, k, &w, n, &y0);
+                for (a, b) in y.iter().zip(&want) {
+                    assert!(
+                        (f64::from(*a) - b).abs() <= 1e-4 * (1.0 + b.abs()),
+                        "{isa:?} {m}x{k}x{n}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_detected_isa_is_available() {
+        assert!(Isa::detect().available());
+        assert_eq!(PackedWeight::new(&[1.0; 6], 2, 3).n(), 3);
+    }
+}

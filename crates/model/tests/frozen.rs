@@ -1,0 +1,226 @@
+//! The frozen inference path computes the same function as Burn's: against `MsHgnn::forward` on
+//! random weights and windows to 1e-5, on every head and shipped group (C3 included), at the
+//! paper's size too; it is equivariant by itself; and it refuses malformed windows.
+
+use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::{
+    check_equivariance_with, encode_batch, Channel, FrozenNet, ModelError, ModelKind, ModelSpec,
+    Network, Task, WindowNorm, Workspace,
+};
+use mshgnn_morphology::Robot;
+use std::path::PathBuf;
+
+fn robot(name: &str) -> Robot {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots")
+        .join(name)
+        .join("symmetry.toml");
+    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn spec(robot: &str, group: &str, task: Task, grf_dims: usize, hidden: usize) -> ModelSpec {
+    ModelSpec {
+        task,
+        robot: robot.into(),
+        kind: ModelKind::MsHgnn,
+        group: Some(group.into()),
+        inputs: if task == Task::Com {
+            vec![Channel::JointPos, Channel::JointVel]
+        } else {
+            vec![
+                Channel::ImuAcc,
+                Channel::ImuOmega,
+                Channel::JointPos,
+                Channel::JointVel,
+                Channel::JointTorque,
+                Channel::FootPos,
+                Channel::FootVel,
+            ]
+        },
+        history: if task == Task::Com { 1 } else { 4 },
+        hidden,
+        layers: 3,
+        grf_dims,
+        window_norm: if task == Task::Com {
+            WindowNorm::None
+        } else {
+            WindowNorm::PerVector
+        },
+        paper_literal_encoder: false,
+    }
+}
+
+const HEADS: [(Task, usize); 4] = [
+    (Task::Contact, 3),
+    (Task::Grf, 1),
+    (Task::Grf, 3),
+    (Task::Com, 3),
+];
+
+/// Largest `|frozen - burn|` relative to `max |burn|`, at batch `batch`.
+fn frozen_vs_burn(s: &ModelSpec, r: &Robot, batch: usize, seed: u64) -> f64 {
+    let device = mshgnn_model::backend::ndarray();
+    device.seed(seed);
+    let net = Network::new(s, r).unwrap_or_else(|e| panic!("{e}"));
+    let model = net.init(&device).unwrap();
+    let frozen = FrozenNet::new(&model, &net.encoder).unwrap();
+    let windows = random_windows(&net, batch, seed);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let burn: Vec<f32> = model
+        .forward(encode_batch(&net.encoder, &refs, &device))
+        .prediction
+        .try_into_vec_as::<f32>()
+        .unwrap();
+    let mut ws = Workspace::default();
+    let fast = frozen.predict(&refs, &mut ws).unwrap().to_vec();
+    assert_eq!(fast.len(), burn.len());
+    assert_eq!(fast.len(), batch * frozen.n_out());
+    let scale = burn.iter().fold(1e-12f64, |m, v| m.max(f64::from(v.abs())));
+    let err = fast
+        .iter()
+        .zip(&burn)
+        .fold(0.0f64, |m, (a, b)| m.max(f64::from((a - b).abs())));
+    err / scale
+}
+
+fn every_head_agrees(robot_name: &str, group: &str) {
+    let r = robot(robot_name);
+    for (task, dims) in HEADS {
+        for (hidden, batch) in [(16, 1), (20, 3)] {
+            let e = frozen_vs_burn(&spec(robot_name, group, task, dims, hidden), &r, batch, 7);
+            assert!(
+                e < 1e-5,
+                "{robot_name} {group} {task:?} {dims} hidden {hidden} batch {batch}: {e:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn frozen_path_matches_burn_on_every_head_under_mini_cheetah_k4() {
+    every_head_agrees("mini_cheetah", "k4");
+}
+
+#[test]
+fn frozen_path_matches_burn_on_every_head_under_mini_cheetah_c2() {
+    every_head_agrees("mini_cheetah", "c2");
+}
+
+#[test]
+fn frozen_path_matches_burn_on_every_head_under_a1_c2_and_solo_k4() {
+    every_head_agrees("a1", "c2");
+    every_head_agrees("solo", "k4");
+}
+
+#[test]
+fn frozen_path_matches_burn_on_every_head_under_tripod_c3() {
+    every_head_agrees("tripod", "c3");
+}
+
+#[test]
+fn frozen_path_matches_burn_for_mi_hgnn() {
+    let r = robot("mini_cheetah");
+    for (task, dims) in HEADS {
+        let mut s = spec("mini_cheetah", "k4", task, dims, 16);
+        s.kind = ModelKind::MiHgnn;
+        let e = frozen_vs_burn(&s, &r, 2, 3);
+        assert!(e < 1e-5, "{task:?} {dims}: {e:e}");
+    }
+}
+
+#[test]
+fn frozen_path_matches_burn_at_the_paper_size_of_the_k4_contact_net() {
+    // 2,144,642 parameters: hidden 128, 8 layers, 150 steps of history, per-channel std.
+    let mut s = spec("mini_cheetah", "k4", Task::Contact, 3, 128);
+    s.layers = 8;
+    s.history = 150;
+    s.inputs = vec![
+        Channel::ImuAcc,
+        Channel::ImuOmega,
+        Channel::JointPos,
+        Channel::JointVel,
+        Channel::FootPos,
+        Channel::FootVel,
+    ];
+    s.window_norm = WindowNorm::PerChannel;
+    let r = robot("mini_cheetah");
+    assert_eq!(
+        Network::new(&s, &r).unwrap().num_params().unwrap(),
+        2_144_642
+    );
+    for batch in [1, 2] {
+        let e = frozen_vs_burn(&s, &r, batch, 11);
+        assert!(e < 1e-5, "batch {batch}: {e:e}");
+    }
+}
+
+fn frozen_equivariance(robot_name: &str, group: &str) {
+    let r = robot(robot_name);
+    let device = mshgnn_model::backend::ndarray();
+    for (task, dims) in HEADS {
+        device.seed(5);
+        let net = Network::new(&spec(robot_name, group, task, dims, 16), &r).unwrap();
+        let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+        let mut ws = Workspace::default();
+        let report = check_equivariance_with(&net, 4, 9, |x| {
+            let refs: Vec<&[f32]> = x.iter().map(|w| w.as_slice()).collect();
+            frozen.predict(&refs, &mut ws).unwrap().to_vec()
+        });
+        assert_eq!(report.per_element.len(), net.symmetries.len());
+        assert!(
+            report.max_rel_error < 1e-4,
+            "{robot_name} {group} {task:?} {dims}: {:?}",
+            report.per_element
+        );
+    }
+}
+
+#[test]
+fn frozen_path_is_equivariant_under_k4_c2_and_c3() {
+    frozen_equivariance("mini_cheetah", "k4");
+    frozen_equivariance("a1", "c2");
+    frozen_equivariance("tripod", "c3");
+}
+
+#[test]
+fn frozen_path_refuses_an_empty_batch_and_a_short_window() {
+    let device = mshgnn_model::backend::ndarray();
+    let net = Network::new(
+        &spec("mini_cheetah", "k4", Task::Contact, 3, 16),
+        &robot("mini_cheetah"),
+    )
+    .unwrap();
+    let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+    let mut ws = Workspace::default();
+    assert!(matches!(
+        frozen.predict(&[], &mut ws),
+        Err(ModelError::EmptyBatch)
+    ));
+    let good = vec![0.5f32; frozen.window_len()];
+    let short = vec![0.5f32; frozen.window_len() - 1];
+    match frozen.predict(&[&good, &short], &mut ws) {
+        Err(ModelError::WindowLength {
+            index, expected, ..
+        }) => {
+            assert_eq!(index, 1);
+            assert_eq!(expected, frozen.window_len());
+        }
+        other => panic!("expected a window-length error, got {other:?}"),
+    }
+}
+
+#[test]
+fn workspace_reuse_gives_the_same_prediction() {
+    let device = mshgnn_model::backend::ndarray();
+    device.seed(2);
+    let s = spec("solo", "k4", Task::Grf, 3, 16);
+    let net = Network::new(&s, &robot("solo")).unwrap();
+    let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+    let windows = random_windows(&net, 3, 4);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let mut ws = Workspace::default();
+    let first = frozen.predict(&refs, &mut ws).unwrap().to_vec();
+    let _ = frozen.predict(&refs[..1], &mut ws).unwrap();
+    let again = frozen.predict(&refs, &mut ws).unwrap().to_vec();
+    assert_eq!(first, again);
+}
