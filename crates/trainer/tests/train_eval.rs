@@ -193,3 +193,47 @@ fn a_missing_data_set_is_a_clear_error() {
         "{err}"
     );
 }
+
+#[test]
+fn flex_backend_trains_resumes_and_evaluates() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 1);
+    let run = dir.path().join("run");
+    train(&config, &run, &["--backend", "flex"]);
+    train(&config, &run, &["--backend", "flex", "--resume", "--epochs", "2"]);
+    let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    let info: Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["backend"], "flex");
+    let o = mshgnn()
+        .args(["eval", "--json", "--backend", "flex", "--checkpoint"])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["lin_cos"].as_f64().unwrap().is_finite());
+    // The checkpoint is backend-independent: NdArray evaluates it too.
+    assert!(eval(&run)["lin_cos"].as_f64().unwrap().is_finite());
+}
+
+#[test]
+fn an_unknown_backend_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 1);
+    let o = mshgnn()
+        .args(["train", "--quiet", "--backend", "cuda", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(dir.path().join("run"))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("cuda") && err.contains("ndarray, flex") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(!dir.path().join("run").exists());
+}
