@@ -614,8 +614,8 @@ fn mirrored_command_gives_mirrored_data() {
     // back. Measured (printed below, RMS of the deviation over the RMS of the signal, first
     // 0.5 s): q, p, r_p ~1e-4; qd, tau, v, imu_omega ~5e-3..9e-3; imu_acc 3.6e-2 and F 6.3e-2
     // (per-step contact impulses, where the solver's split between feet chatters); contact labels
-    // identical. A wrong sign or leg swap would give errors of order 1 (the unmirrored
-    // comparison below). Tolerances: 3-10 times the measured values.
+    // identical. Comparing without the mirror map gives 0.15 for q, a thousand times more (the
+    // negative control below). Tolerances: 3-10 times the measured values.
     let tolerance = |name: &str| match name {
         "q" | "p" | "r_p" => 1e-3,
         "qd" | "tau" | "v" | "imu_omega" => 3e-2,
@@ -646,7 +646,7 @@ fn mirrored_command_gives_mirrored_data() {
             assert!(rms_05 < tolerance(name), "{name}: {rms_05}");
         }
     }
-    // Negative control: without the mirror map the runs disagree at order one.
+    // Negative control: without the mirror map the runs disagree (measured 0.15).
     let (_, unmirrored) = mirror_error(&a.q, &b.q, nj, 500, &|x: &[f64]| x.to_vec());
     println!("unmirrored q: rms/RMS {unmirrored:.2e}");
     assert!(unmirrored > 0.1, "{unmirrored}");
