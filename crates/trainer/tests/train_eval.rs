@@ -200,7 +200,11 @@ fn flex_backend_trains_resumes_and_evaluates() {
     let config = tiny_config(dir.path(), "ms-hgnn", "k4", 1);
     let run = dir.path().join("run");
     train(&config, &run, &["--backend", "flex"]);
-    train(&config, &run, &["--backend", "flex", "--resume", "--epochs", "2"]);
+    train(
+        &config,
+        &run,
+        &["--backend", "flex", "--resume", "--epochs", "2"],
+    );
     let csv = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
     let info: Value =
