@@ -1,16 +1,39 @@
 //! From physical windows to the network's per-node-type input tensors.
+//!
+//! Encoding is split in two so that a trainer can prepare the next batch on another thread while
+//! the current one trains: [`encode_host`] (normalise and encode, plain vectors, no device) and
+//! [`HostBatch::into_tensors`] (the device tensors).
 
 use crate::encoder::InputEncoder;
 use crate::normalize::normalize_window;
 use burn::tensor::{Device, Tensor, TensorData};
 
+/// A batch of encoded inputs on the host: per node type `[batch, n_t, in_width_t]` row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HostBatch {
+    /// Values per node type ([`mshgnn_graph::NodeType::index`] order).
+    pub data: [Vec<f32>; 3],
+    /// Shape per node type.
+    pub shapes: [[usize; 3]; 3],
+}
+
+impl HostBatch {
+    /// The network's input tensors on `device`.
+    pub fn into_tensors(self, device: &Device) -> [Tensor<3>; 3] {
+        let [a, b, c] = self.data;
+        let [sa, sb, sc] = self.shapes;
+        [(a, sa), (b, sb), (c, sc)]
+            .map(|(data, shape)| Tensor::<3>::from_data(TensorData::new(data, shape), device))
+    }
+}
+
 /// Normalises (per window, as the encoder's spec says) and encodes a batch of windows
-/// `[history, width]` each, into `[batch, n_t, in_width_t]` tensors.
-pub fn encode_batch(encoder: &InputEncoder, windows: &[&[f32]], device: &Device) -> [Tensor<3>; 3] {
-    let mut out: [Vec<f32>; 3] = Default::default();
+/// `[history, width]` each, on the host.
+pub fn encode_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostBatch {
+    let mut data: [Vec<f32>; 3] = Default::default();
     let widths = encoder.in_widths();
-    for (o, w) in out.iter_mut().zip(widths) {
-        o.reserve(windows.len() * w * 4);
+    for ((o, w), t) in data.iter_mut().zip(widths).zip(&encoder.types) {
+        o.reserve(windows.len() * w * t.nodes);
     }
     let mut buffer = Vec::new();
     for w in windows {
@@ -22,15 +45,14 @@ pub fn encode_batch(encoder: &InputEncoder, windows: &[&[f32]], device: &Device)
             &encoder.layout,
             encoder.window_norm,
         );
-        encoder.encode_into(&buffer, &mut out);
+        encoder.encode_into(&buffer, &mut data);
     }
     let batch = windows.len();
-    let mut i = 0;
-    out.map(|data| {
-        let t = i;
-        i += 1;
-        let n = encoder.types[t].nodes;
-        let shape = [batch, n, widths[t]];
-        Tensor::<3>::from_data(TensorData::new(data, shape), device)
-    })
+    let shapes = [0, 1, 2].map(|t| [batch, encoder.types[t].nodes, widths[t]]);
+    HostBatch { data, shapes }
+}
+
+/// [`encode_host`] then [`HostBatch::into_tensors`]: `[batch, n_t, in_width_t]` tensors.
+pub fn encode_batch(encoder: &InputEncoder, windows: &[&[f32]], device: &Device) -> [Tensor<3>; 3] {
+    encode_host(encoder, windows).into_tensors(device)
 }

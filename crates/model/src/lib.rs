@@ -35,7 +35,7 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
-pub use crate::batch::encode_batch;
+pub use crate::batch::{encode_batch, encode_host, HostBatch};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};

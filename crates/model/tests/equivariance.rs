@@ -175,5 +175,6 @@ fn vertical_force_head_is_refused_when_a_group_element_moves_z() {
     let mut s = spec("x", "c2", Task::Grf, 1);
     s.inputs = vec![Channel::JointPos];
     let e = Network::new(&s, &r).unwrap_err().to_string();
+    let _ = std::fs::remove_dir_all(&dir);
     assert!(e.contains("1-D") && e.contains("roll"), "{e}");
 }

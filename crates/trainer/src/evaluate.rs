@@ -3,7 +3,7 @@
 use crate::dataset::{Dataset, WindowRef};
 use crate::metrics::{contact_metrics, mean_cosine, mse, rmse};
 use burn::tensor::{Device, Tensor, TensorData};
-use mshgnn_model::{encode_batch, task_loss, MsHgnn, Network, Task};
+use mshgnn_model::{encode_host, task_loss, HostBatch, MsHgnn, Network, Task};
 use serde_json::{json, Value};
 
 /// Predictions and targets of a set of windows, with the mean loss.
@@ -17,6 +17,55 @@ pub struct Predictions {
     pub loss: f64,
 }
 
+/// A batch prepared on the host: encoded inputs and `[batch, target_width]` targets.
+#[derive(Debug, Clone)]
+pub struct HostData {
+    /// Encoded inputs.
+    pub inputs: HostBatch,
+    /// Targets, row-major.
+    pub targets: Vec<f32>,
+    /// Target columns.
+    pub target_width: usize,
+}
+
+impl HostData {
+    /// The input and target tensors on `device`.
+    pub fn into_tensors(self, device: &Device) -> ([Tensor<3>; 3], Tensor<2>) {
+        let rows = self.targets.len() / self.target_width.max(1);
+        let targets = Tensor::<2>::from_data(
+            TensorData::new(self.targets, [rows, self.target_width]),
+            device,
+        );
+        (self.inputs.into_tensors(device), targets)
+    }
+}
+
+/// Assembles, normalises and encodes a batch of windows on the host (no device work, so a
+/// second thread can prepare the next batch while one trains).
+pub fn batch_host(
+    net: &Network,
+    data: &Dataset,
+    windows: &[WindowRef],
+    buf: &mut Vec<f32>,
+) -> HostData {
+    buf.clear();
+    let per = data.history * data.width();
+    for w in windows {
+        data.window_into(*w, buf);
+    }
+    let refs: Vec<&[f32]> = buf.chunks(per).collect();
+    let inputs = encode_host(&net.encoder, &refs);
+    let mut targets = Vec::with_capacity(windows.len() * data.target_width());
+    for w in windows {
+        data.target_into(*w, &mut targets);
+    }
+    HostData {
+        inputs,
+        targets,
+        target_width: data.target_width(),
+    }
+}
+
 /// Builds the input and target tensors of a batch of windows.
 pub fn batch_tensors(
     net: &Network,
@@ -25,22 +74,7 @@ pub fn batch_tensors(
     device: &Device,
     buf: &mut Vec<f32>,
 ) -> ([Tensor<3>; 3], Tensor<2>) {
-    buf.clear();
-    let per = data.history * data.width();
-    for w in windows {
-        data.window_into(*w, buf);
-    }
-    let refs: Vec<&[f32]> = buf.chunks(per).collect();
-    let inputs = encode_batch(&net.encoder, &refs, device);
-    let mut t = Vec::with_capacity(windows.len() * data.target_width());
-    for w in windows {
-        data.target_into(*w, &mut t);
-    }
-    let targets = Tensor::<2>::from_data(
-        TensorData::new(t, [windows.len(), data.target_width()]),
-        device,
-    );
-    (inputs, targets)
+    batch_host(net, data, windows, buf).into_tensors(device)
 }
 
 /// Runs an inference model over `windows` in batches.

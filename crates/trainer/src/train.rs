@@ -2,7 +2,7 @@
 //! checkpoints written atomically, `metrics.csv`, and `--resume` from the last checkpoint.
 
 use crate::dataset::Dataset;
-use crate::evaluate::{batch_tensors, metrics_json, predict};
+use crate::evaluate::{batch_host, metrics_json, predict};
 use crate::experiment::Experiment;
 use crate::output::write_atomic;
 use crate::robots::load_robot;
@@ -38,6 +38,9 @@ pub struct TrainOptions {
     /// Backend name (`ndarray` or `flex`, see [`mshgnn_model::backend`]).
     pub backend: String,
 }
+
+/// Batches prepared ahead of the one training.
+const PREFETCH: usize = 2;
 
 /// Progress of a run, saved beside the last checkpoint.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -225,7 +228,6 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let header = "epoch,train_loss,val_loss,val_metric,seconds";
     let t = &experiment.train;
     let mut since_best = progress.best_epoch.map(|b| progress.epoch - b).unwrap_or(0);
-    let mut buf = Vec::new();
     let mut stopped = "epochs";
     for epoch in progress.epoch..t.epochs {
         let started = std::time::Instant::now();
@@ -248,28 +250,47 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         );
         bar.set_prefix(format!("{}/{}", epoch + 1, t.epochs));
         let mut total = 0.0;
-        for (b, chunk) in order.chunks(t.batch_size).enumerate() {
-            let (inputs, targets) = batch_tensors(&net, &data, chunk, &ad, &mut buf);
-            let out = model.forward(inputs);
-            let loss = task_loss(net.spec.task, &out, targets);
-            let value: f64 = loss.clone().into_scalar::<f32>() as f64;
-            if !value.is_finite() {
-                bail!(
-                    "training diverged: loss is {value} at epoch {} batch {b}",
-                    epoch + 1
-                );
+        let train_started = std::time::Instant::now();
+        // A second thread assembles, normalises and encodes the next batches while this one
+        // trains (DESIGN.md: data loading must not be the bottleneck).
+        model = std::thread::scope(|scope| -> Result<MsHgnn> {
+            let mut model = model;
+            let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH);
+            let (net, data, order) = (&net, &data, &order);
+            scope.spawn(move || {
+                let mut buf = Vec::new();
+                for chunk in order.chunks(t.batch_size) {
+                    if tx.send(batch_host(net, data, chunk, &mut buf)).is_err() {
+                        break;
+                    }
+                }
+            });
+            for (b, host) in rx.iter().enumerate() {
+                let rows = host.targets.len() / host.target_width.max(1);
+                let (inputs, targets) = host.into_tensors(&ad);
+                let out = model.forward(inputs);
+                let loss = task_loss(net.spec.task, &out, targets);
+                let value: f64 = loss.clone().into_scalar::<f32>() as f64;
+                if !value.is_finite() {
+                    bail!(
+                        "training diverged: loss is {value} at epoch {} batch {b}",
+                        epoch + 1
+                    );
+                }
+                total += value * rows as f64;
+                let grads = GradientsParams::from_grads(loss.backward(), &model);
+                model = optim.step(t.lr, model, grads);
+                bar.inc(1);
+                if b % 10 == 0 {
+                    bar.set_message(format!(
+                        "{:.4}",
+                        total / ((b * t.batch_size + rows) as f64)
+                    ));
+                }
             }
-            total += value * chunk.len() as f64;
-            let grads = GradientsParams::from_grads(loss.backward(), &model);
-            model = optim.step(t.lr, model, grads);
-            bar.inc(1);
-            if b % 10 == 0 {
-                bar.set_message(format!(
-                    "{:.4}",
-                    total / ((b * t.batch_size + chunk.len()) as f64)
-                ));
-            }
-        }
+            Ok(model)
+        })?;
+        let train_seconds = train_started.elapsed().as_secs_f64();
         bar.finish_and_clear();
         let train_loss = total / order.len().max(1) as f64;
         let inference = model.valid();
@@ -320,10 +341,11 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             + "\n";
         write_atomic(&run_dir.join(files::METRICS), csv.as_bytes())?;
         eprintln!(
-            "epoch {}/{}: train loss {train_loss:.5}, val loss {:.5}, val metric {metric:.4} ({seconds:.1} s){}",
+            "epoch {}/{}: train loss {train_loss:.5}, val loss {:.5}, val metric {metric:.4} ({seconds:.1} s; training {:.0} windows/s){}",
             epoch + 1,
             t.epochs,
             p.loss,
+            order.len() as f64 / train_seconds.max(1e-9),
             if improved { ", best" } else { "" }
         );
         if t.patience.is_some_and(|pat| since_best >= pat) {
