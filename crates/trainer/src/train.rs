@@ -282,10 +282,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
                 model = optim.step(t.lr, model, grads);
                 bar.inc(1);
                 if b % 10 == 0 {
-                    bar.set_message(format!(
-                        "{:.4}",
-                        total / ((b * t.batch_size + rows) as f64)
-                    ));
+                    bar.set_message(format!("{:.4}", total / ((b * t.batch_size + rows) as f64)));
                 }
             }
             Ok(model)
