@@ -268,8 +268,17 @@ impl InputEncoder {
     /// Appends the node features of one (already normalised) window `[history, width]` to `out`:
     /// per node type, `[nodes, per_node * history]` row-major, channel-major within a node
     /// (`c * history + t`).
+    ///
+    /// The window is transposed to columns first, so each node channel is a few scaled column
+    /// sums over contiguous memory (this runs once per window in a control loop).
     pub fn encode_into(&self, window: &[f32], out: &mut [Vec<f32>; 3]) {
         let (h, w) = (self.history, self.layout.width);
+        let mut columns = vec![0.0f32; h * w];
+        for (step, row) in window.chunks_exact(w).take(h).enumerate() {
+            for (col, &v) in row.iter().enumerate() {
+                columns[col * h + step] = v;
+            }
+        }
         for (t, enc) in self.types.iter().enumerate() {
             let dst = &mut out[t];
             if enc.per_node == 0 {
@@ -277,9 +286,13 @@ impl InputEncoder {
                 continue;
             }
             for row in &enc.rows {
-                for step in 0..h {
-                    let x = &window[step * w..(step + 1) * w];
-                    dst.push(row.iter().map(|&(col, k)| k * x[col]).sum());
+                let at = dst.len();
+                dst.resize(at + h, 0.0);
+                let target = &mut dst[at..];
+                for &(col, k) in row {
+                    for (o, &x) in target.iter_mut().zip(&columns[col * h..(col + 1) * h]) {
+                        *o += k * x;
+                    }
                 }
             }
         }

@@ -66,6 +66,12 @@ impl Isa {
     }
 }
 
+/// One 64-byte cache line of weights: panels are stored in these so that every vector load is
+/// aligned to a line (an unaligned 64-byte load touches two).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Line([f32; 16]);
+
 /// A `[k, n]` row-major weight repacked for [`gemm_acc`]: the first `n / p * p` columns as
 /// panels `[k, p]` stored one after the other (`p` the ISA's panel width), the remaining columns
 /// as a row-major `[k, n % p]` tail.
@@ -74,7 +80,7 @@ pub struct PackedWeight {
     k: usize,
     n: usize,
     isa: Isa,
-    panels: Vec<f32>,
+    panels: Vec<Line>,
     tail: Vec<f32>,
 }
 
@@ -103,12 +109,21 @@ impl PackedWeight {
         let isa = if isa.available() { isa } else { Isa::Portable };
         let p = isa.panel();
         let full = n.checked_div(p).map_or(0, |q| q * p);
-        let mut panels = Vec::with_capacity(k * full);
+        let mut flat = Vec::with_capacity(k * full);
         for j in (0..full).step_by(p.max(1)) {
             for kk in 0..k {
-                panels.extend_from_slice(&w[kk * n + j..kk * n + j + p]);
+                flat.extend_from_slice(&w[kk * n + j..kk * n + j + p]);
             }
         }
+        // Panel widths are multiples of 16, so the panels fill whole lines.
+        let panels = flat
+            .chunks_exact(16)
+            .map(|c| {
+                let mut line = [0.0; 16];
+                line.copy_from_slice(c);
+                Line(line)
+            })
+            .collect();
         let mut tail = Vec::with_capacity(k * (n - full));
         for kk in 0..k {
             tail.extend_from_slice(&w[kk * n + full..(kk + 1) * n]);
@@ -140,6 +155,15 @@ impl PackedWeight {
     fn full(&self) -> usize {
         self.n - self.tail.len() / self.k.max(1)
     }
+
+    /// The panels as one slice of values.
+    fn panel_values(&self) -> &[f32] {
+        // SAFETY: `Line` is `repr(C)` over `[f32; 16]` with no padding (64 bytes, align 64), so
+        // `len` lines are `16 len` contiguous, initialised `f32`s.
+        unsafe {
+            std::slice::from_raw_parts(self.panels.as_ptr().cast::<f32>(), self.panels.len() * 16)
+        }
+    }
 }
 
 /// `y[m, n] += x[m, k] w[k, n]`, `x` and `y` row-major and contiguous.
@@ -159,10 +183,10 @@ pub fn gemm_acc(x: &[f32], m: usize, w: &PackedWeight, y: &mut [f32]) {
             // SAFETY: a weight is packed for an ISA only when the CPU has it
             // (`PackedWeight::for_isa`); the shapes are asserted above.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => unsafe { avx512::panels(x, m, k, &w.panels, full, n, y) },
+            Isa::Avx512 => unsafe { avx512::panels(x, m, k, w.panel_values(), full, n, y) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { avx2::panels(x, m, k, &w.panels, full, n, y) },
+            Isa::Avx2 => unsafe { avx2::panels(x, m, k, w.panel_values(), full, n, y) },
             _ => {}
         }
     }
@@ -237,11 +261,14 @@ macro_rules! for_each_block {
 mod avx512 {
     use super::MB;
     use std::arch::x86_64::{
-        __m512, _mm512_add_ps, _mm512_fmadd_ps, _mm512_loadu_ps, _mm512_set1_ps, _mm512_setzero_ps,
-        _mm512_storeu_ps,
+        __m512, _mm512_add_ps, _mm512_fmadd_ps, _mm512_load_ps, _mm512_loadu_ps, _mm512_set1_ps,
+        _mm512_setzero_ps, _mm512_storeu_ps, _mm_prefetch, _MM_HINT_T0,
     };
 
     const P: usize = 64;
+    /// Panel rows to prefetch ahead: the weights stream from L3 at batch 1, and the hardware
+    /// prefetcher stops at every 4 KiB page.
+    const AHEAD: usize = 8;
 
     /// The panel columns `0..full` of [`super::gemm_acc`].
     ///
@@ -281,14 +308,20 @@ mod avx512 {
         let xp = x.as_ptr();
         let wp = panel.as_ptr();
         for kk in 0..k {
-            // SAFETY: kk < k, so the panel row kk * 64..+64 is inside; rows i + r < m.
+            // SAFETY: kk < k, so the panel row kk * 64..+64 is inside and 64-byte aligned (panels
+            // are whole `Line`s); rows i + r < m. A prefetch never faults, and its address is
+            // formed with `wrapping_add`, so running past the panel is harmless.
             unsafe {
+                let ahead = wp.wrapping_add((kk + AHEAD) * P).cast::<i8>();
+                for line in 0..4 {
+                    _mm_prefetch::<_MM_HINT_T0>(ahead.wrapping_add(64 * line));
+                }
                 let row = wp.add(kk * P);
                 let wv = [
-                    _mm512_loadu_ps(row),
-                    _mm512_loadu_ps(row.add(16)),
-                    _mm512_loadu_ps(row.add(32)),
-                    _mm512_loadu_ps(row.add(48)),
+                    _mm512_load_ps(row),
+                    _mm512_load_ps(row.add(16)),
+                    _mm512_load_ps(row.add(32)),
+                    _mm512_load_ps(row.add(48)),
                 ];
                 for (r, a) in acc.iter_mut().enumerate() {
                     let xb = _mm512_set1_ps(*xp.add((i + r) * k + kk));
