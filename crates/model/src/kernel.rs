@@ -172,52 +172,87 @@ impl PackedWeight {
 ///
 /// If `x` or `y` is shorter than its shape says (a bug of the caller, not of user data).
 pub fn gemm_acc(x: &[f32], m: usize, w: &PackedWeight, y: &mut [f32]) {
-    let (k, n) = (w.k, w.n);
-    assert!(x.len() >= m * k && y.len() >= m * n);
-    if m == 0 || n == 0 || k == 0 {
+    assert!(x.len() >= m * w.k && y.len() >= m * w.n);
+    // SAFETY: `y` is an exclusive borrow holding `m` rows of `n` values.
+    unsafe { gemm_acc_cols(x, m, w, 0, w.n, y.as_mut_ptr(), w.n) }
+}
+
+/// Where columns may be split between threads: the first panel boundary at or after `n / 2`
+/// (0 when there is only one panel and no tail to split).
+pub fn split_point(w: &PackedWeight) -> usize {
+    let p = w.isa.panel();
+    let half = w.n / 2;
+    if p == 0 {
+        return half;
+    }
+    let full = w.full();
+    let at = half.div_ceil(p) * p;
+    if at < full {
+        at
+    } else if full < w.n {
+        full.max(half)
+    } else {
+        0
+    }
+}
+
+/// Columns `c0..c1` of `y += x w`: row `i` of the output block starts at `y + i * y_stride` and
+/// holds `c1 - c0` values (column `c0` first).
+///
+/// # Safety
+///
+/// `x` holds `m k` values; `c0 <= c1 <= n`, and `c0` is 0, [`split_point`] or the panel end;
+/// for every row `i < m`, `y + i * y_stride .. + (c1 - c0)` is valid for reads and writes and no
+/// other reference to it is alive (threads may write disjoint column ranges of one buffer).
+pub unsafe fn gemm_acc_cols(
+    x: &[f32],
+    m: usize,
+    w: &PackedWeight,
+    c0: usize,
+    c1: usize,
+    y: *mut f32,
+    y_stride: usize,
+) {
+    let k = w.k;
+    assert!(x.len() >= m * k && c0 <= c1 && c1 <= w.n);
+    if m == 0 || c0 == c1 || k == 0 {
         return;
     }
     let full = w.full();
-    if full > 0 {
+    let panel_end = c1.min(full);
+    if c0 < panel_end {
         match w.isa {
             // SAFETY: a weight is packed for an ISA only when the CPU has it
-            // (`PackedWeight::for_isa`); the shapes are asserted above.
+            // (`PackedWeight::for_isa`); the caller guarantees the output rows.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => unsafe { avx512::panels(x, m, k, w.panel_values(), full, n, y) },
+            Isa::Avx512 => unsafe {
+                avx512::panels(x, m, k, w.panel_values(), c0, panel_end, y, y_stride)
+            },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { avx2::panels(x, m, k, w.panel_values(), full, n, y) },
+            Isa::Avx2 => unsafe {
+                avx2::panels(x, m, k, w.panel_values(), c0, panel_end, y, y_stride)
+            },
             _ => {}
         }
     }
-    tail_acc(x, m, k, &w.tail, n - full, y, n, full);
-}
-
-/// `y[:, n0..n0 + nt] += x w_tail` for a row-major `[k, nt]` tail; rows of `y` accumulate rows of
-/// the weight scaled by `x`, so the inner loop is contiguous and the compiler vectorises it.
-#[allow(clippy::too_many_arguments)]
-fn tail_acc(
-    x: &[f32],
-    m: usize,
-    k: usize,
-    w: &[f32],
-    nt: usize,
-    y: &mut [f32],
-    n: usize,
-    n0: usize,
-) {
-    if nt == 0 {
-        return;
-    }
-    for i in 0..m {
-        let xi = &x[i * k..(i + 1) * k];
-        let yi = &mut y[i * n + n0..i * n + n0 + nt];
-        for (kk, &a) in xi.iter().enumerate() {
-            if a == 0.0 {
-                continue;
-            }
-            for (o, &b) in yi.iter_mut().zip(&w[kk * nt..(kk + 1) * nt]) {
-                *o += a * b;
+    let t0 = c0.max(full);
+    if t0 < c1 {
+        let nt = w.n - full;
+        for i in 0..m {
+            let xi = &x[i * k..(i + 1) * k];
+            // SAFETY: row i's block is valid and exclusively ours (the caller's contract);
+            // columns t0..c1 sit at offsets t0 - c0.. within it.
+            let yi =
+                unsafe { std::slice::from_raw_parts_mut(y.add(i * y_stride + t0 - c0), c1 - t0) };
+            for (kk, &a) in xi.iter().enumerate() {
+                if a == 0.0 {
+                    continue;
+                }
+                let wk = &w.tail[kk * nt + t0 - full..kk * nt + c1 - full];
+                for (o, &b) in yi.iter_mut().zip(wk) {
+                    *o += a * b;
+                }
             }
         }
     }
@@ -228,26 +263,27 @@ fn tail_acc(
 #[cfg(target_arch = "x86_64")]
 const MB: usize = 6;
 
-/// Calls `block::<R>` for every row block of up to [`MB`] rows of every panel.
+/// Calls `block::<R>` for every row block of up to [`MB`] rows of every panel in `c0..c1`.
 #[cfg(target_arch = "x86_64")]
 macro_rules! for_each_block {
-    ($block:ident, $x:expr, $m:expr, $k:expr, $panels:expr, $full:expr, $n:expr, $y:expr, $p:expr) => {{
-        let mut j = 0;
-        while j < $full {
+    ($block:ident, $x:expr, $m:expr, $k:expr, $panels:expr, $c0:expr, $c1:expr, $y:expr, $ys:expr, $p:expr) => {{
+        let mut j = $c0;
+        while j < $c1 {
             let panel = &$panels[j * $k..(j + $p) * $k];
             let mut i = 0;
             while i < $m {
                 let rows = ($m - i).min(MB);
-                // SAFETY: rows i..i + rows, columns j..j + p and the panel lie inside the shapes
-                // the caller asserted; the ISA is present (the caller's contract).
+                let yb = $y.wrapping_add(i * $ys + j - $c0);
+                // SAFETY: rows i..i + rows and the panel's columns lie inside the output block
+                // the caller vouched for; the ISA is present (the caller's contract).
                 unsafe {
                     match rows {
-                        6 => $block::<6>($x, i, $k, panel, $n, j, $y),
-                        5 => $block::<5>($x, i, $k, panel, $n, j, $y),
-                        4 => $block::<4>($x, i, $k, panel, $n, j, $y),
-                        3 => $block::<3>($x, i, $k, panel, $n, j, $y),
-                        2 => $block::<2>($x, i, $k, panel, $n, j, $y),
-                        _ => $block::<1>($x, i, $k, panel, $n, j, $y),
+                        6 => $block::<6>($x, i, $k, panel, yb, $ys),
+                        5 => $block::<5>($x, i, $k, panel, yb, $ys),
+                        4 => $block::<4>($x, i, $k, panel, yb, $ys),
+                        3 => $block::<3>($x, i, $k, panel, yb, $ys),
+                        2 => $block::<2>($x, i, $k, panel, yb, $ys),
+                        _ => $block::<1>($x, i, $k, panel, yb, $ys),
                     }
                 }
                 i += rows;
@@ -270,22 +306,25 @@ mod avx512 {
     /// prefetcher stops at every 4 KiB page.
     const AHEAD: usize = 8;
 
-    /// The panel columns `0..full` of [`super::gemm_acc`].
+    /// The panel columns `c0..c1` of [`super::gemm_acc_cols`].
     ///
     /// # Safety
     ///
-    /// The CPU must support AVX-512F; `x` holds `m k`, `panels` `k full`, `y` `m n` values.
+    /// The CPU must support AVX-512F; `c0`, `c1` are panel boundaries; the output block is as
+    /// [`super::gemm_acc_cols`] requires.
     #[target_feature(enable = "avx512f")]
+    #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn panels(
         x: &[f32],
         m: usize,
         k: usize,
         panels: &[f32],
-        full: usize,
-        n: usize,
-        y: &mut [f32],
+        c0: usize,
+        c1: usize,
+        y: *mut f32,
+        ys: usize,
     ) {
-        for_each_block!(block, x, m, k, panels, full, n, y, P);
+        for_each_block!(block, x, m, k, panels, c0, c1, y, ys, P);
     }
 
     /// `y[i..i+R, j..j+64] += x[i..i+R, :] panel` with the block in registers.
@@ -300,9 +339,8 @@ mod avx512 {
         i: usize,
         k: usize,
         panel: &[f32],
-        n: usize,
-        j: usize,
-        y: &mut [f32],
+        yp: *mut f32,
+        ys: usize,
     ) {
         let mut acc: [[__m512; 4]; R] = [[_mm512_setzero_ps(); 4]; R];
         let xp = x.as_ptr();
@@ -331,12 +369,11 @@ mod avx512 {
                 }
             }
         }
-        let yp = y.as_mut_ptr();
         for (r, a) in acc.iter().enumerate() {
             for (c, v) in a.iter().enumerate() {
-                // SAFETY: row i + r < m and columns j..j + 64 <= n lie inside `y`.
+                // SAFETY: row r of the block and its 64 columns lie in the output block.
                 unsafe {
-                    let p = yp.add((i + r) * n + j + 16 * c);
+                    let p = yp.add(r * ys + 16 * c);
                     _mm512_storeu_ps(p, _mm512_add_ps(_mm512_loadu_ps(p), *v));
                 }
             }
@@ -354,22 +391,25 @@ mod avx2 {
 
     const P: usize = 16;
 
-    /// The panel columns `0..full` of [`super::gemm_acc`].
+    /// The panel columns `c0..c1` of [`super::gemm_acc_cols`].
     ///
     /// # Safety
     ///
-    /// The CPU must support AVX2 and FMA; `x` holds `m k`, `panels` `k full`, `y` `m n` values.
+    /// The CPU must support AVX2 and FMA; `c0`, `c1` are panel boundaries; the output block is
+    /// as [`super::gemm_acc_cols`] requires.
     #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn panels(
         x: &[f32],
         m: usize,
         k: usize,
         panels: &[f32],
-        full: usize,
-        n: usize,
-        y: &mut [f32],
+        c0: usize,
+        c1: usize,
+        y: *mut f32,
+        ys: usize,
     ) {
-        for_each_block!(block, x, m, k, panels, full, n, y, P);
+        for_each_block!(block, x, m, k, panels, c0, c1, y, ys, P);
     }
 
     /// `y[i..i+R, j..j+16] += x[i..i+R, :] panel` with the block in registers.
@@ -384,9 +424,8 @@ mod avx2 {
         i: usize,
         k: usize,
         panel: &[f32],
-        n: usize,
-        j: usize,
-        y: &mut [f32],
+        yp: *mut f32,
+        ys: usize,
     ) {
         let mut acc: [[__m256; 2]; R] = [[_mm256_setzero_ps(); 2]; R];
         let xp = x.as_ptr();
@@ -403,11 +442,10 @@ mod avx2 {
                 }
             }
         }
-        let yp = y.as_mut_ptr();
         for (r, a) in acc.iter().enumerate() {
-            // SAFETY: row i + r < m and columns j..j + 16 <= n lie inside `y`.
+            // SAFETY: row r of the block and its 16 columns lie in the output block.
             unsafe {
-                let p = yp.add((i + r) * n + j);
+                let p = yp.add(r * ys);
                 _mm256_storeu_ps(p, _mm256_add_ps(_mm256_loadu_ps(p), a[0]));
                 _mm256_storeu_ps(p.add(8), _mm256_add_ps(_mm256_loadu_ps(p.add(8)), a[1]));
             }
@@ -491,6 +529,28 @@ mod tests {
                         "{isa:?} {m}x{k}x{n}: {a} vs {b}"
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn column_halves_at_the_split_point_add_up_to_the_whole_product() {
+        for isa in [Isa::Avx512, Isa::Avx2, Isa::Portable] {
+            for &(m, k, n) in &[(4, 128, 128), (12, 900, 128), (3, 16, 150), (2, 8, 20)] {
+                let x = values(m * k, 8);
+                let w = values(k * n, 9);
+                let packed = PackedWeight::for_isa(&w, k, n, isa);
+                let mut whole = vec![0.5; m * n];
+                gemm_acc(&x, m, &packed, &mut whole);
+                let mid = split_point(&packed);
+                assert!(mid > 0 && mid < n, "{isa:?} {n}: split at {mid}");
+                let mut halves = vec![0.5; m * n];
+                // SAFETY: both calls write disjoint columns of `halves`, one after the other.
+                unsafe {
+                    gemm_acc_cols(&x, m, &packed, 0, mid, halves.as_mut_ptr(), n);
+                    gemm_acc_cols(&x, m, &packed, mid, n, halves.as_mut_ptr().add(mid), n);
+                }
+                assert_eq!(whole, halves, "{isa:?} {m}x{k}x{n}");
             }
         }
     }

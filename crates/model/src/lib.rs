@@ -28,6 +28,7 @@ pub mod normalize;
 #[doc(hidden)]
 pub mod reference;
 pub mod spec;
+mod spin_barrier;
 pub mod topology;
 
 pub use crate::conv::{RelationConv, RelationConvConfig};

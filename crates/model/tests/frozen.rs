@@ -224,3 +224,37 @@ fn workspace_reuse_gives_the_same_prediction() {
     let again = frozen.predict(&refs, &mut ws).unwrap().to_vec();
     assert_eq!(first, again);
 }
+
+#[test]
+fn two_threads_give_bit_for_bit_the_prediction_of_one() {
+    let device = mshgnn_model::backend::ndarray();
+    let mut cases = vec![
+        (
+            spec("mini_cheetah", "k4", Task::Contact, 3, 128),
+            "mini_cheetah",
+        ),
+        (spec("tripod", "c3", Task::Grf, 3, 20), "tripod"),
+        (spec("solo", "k4", Task::Com, 3, 16), "solo"),
+    ];
+    let mut mi = spec("a1", "c2", Task::Grf, 1, 64);
+    mi.kind = ModelKind::MiHgnn;
+    cases.push((mi, "a1"));
+    for (s, name) in cases {
+        device.seed(6);
+        let net = Network::new(&s, &robot(name)).unwrap();
+        let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+        for batch in [1, 3] {
+            let windows = random_windows(&net, batch, 10);
+            let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+            let one = frozen
+                .predict(&refs, &mut Workspace::default())
+                .unwrap()
+                .to_vec();
+            let mut ws = Workspace::with_threads(2);
+            let two = frozen.predict(&refs, &mut ws).unwrap().to_vec();
+            assert_eq!(one, two, "{name} {:?} batch {batch}", s.task);
+            // And again on the same workspace (buffers reused across calls).
+            assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &one[..]);
+        }
+    }
+}

@@ -31,6 +31,9 @@ pub struct BenchArgs {
     /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray")]
     pub backend: String,
+    /// Threads of the frozen inference path (1 or 2: output columns split over two cores).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -140,7 +143,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let backend_lat = latencies(args.calls, || burn_predict(&refs[..1]));
 
     let frozen = FrozenNet::new(&inference, &net.encoder)?;
-    let mut ws = Workspace::default();
+    let mut ws = Workspace::with_threads(args.threads);
     let mut frozen_predict = |windows: &[&[f32]]| {
         let _ = frozen.predict(windows, &mut ws);
     };
@@ -150,6 +153,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let report = json!({
         "experiment": e.name(),
         "backend": args.backend,
+        "threads": args.threads,
         "params": net.num_params()?,
         "batch": batch,
         "train_samples_per_s": train_rate,
@@ -173,7 +177,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         println!(
             "  training             {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam)"
         );
-        println!("  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch})");
+        println!(
+            "  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch}, {} thread(s))",
+            args.threads
+        );
         println!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",
             args.backend
