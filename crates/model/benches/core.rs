@@ -10,44 +10,20 @@
 // criterion's macros generate undocumented items.
 #![allow(missing_docs)]
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mshgnn_model::equivariance::random_windows;
-use mshgnn_model::{
-    backend, encode_batch, task_loss, Channel, FrozenNet, ModelKind, ModelSpec, Network, Task,
-    WindowNorm, Workspace,
-};
-use mshgnn_morphology::Robot;
-use std::path::PathBuf;
+use mshgnn_model::{backend, encode_batch, task_loss, FrozenNet, Network, Task, Workspace};
 
 const BATCH: usize = 64;
 
 fn contact_k4() -> Network {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/robots/mini_cheetah/symmetry.toml");
-    let robot = Robot::from_symmetry_file(&path, None).expect("shipped robot loads");
-    let spec = ModelSpec {
-        task: Task::Contact,
-        robot: "mini_cheetah".into(),
-        kind: ModelKind::MsHgnn,
-        group: Some("k4".into()),
-        inputs: vec![
-            Channel::ImuAcc,
-            Channel::ImuOmega,
-            Channel::JointPos,
-            Channel::JointVel,
-            Channel::FootPos,
-            Channel::FootVel,
-        ],
-        history: 150,
-        hidden: 128,
-        layers: 8,
-        grf_dims: 3,
-        window_norm: WindowNorm::PerChannel,
-        paper_literal_encoder: false,
-    };
-    Network::new(&spec, &robot).expect("paper spec is valid")
+    let robot = common::shipped_robot("mini_cheetah");
+    Network::new(&common::paper_contact_spec("k4"), &robot).expect("paper spec is valid")
 }
 
 fn backends() -> Vec<(&'static str, Device)> {

@@ -2,6 +2,8 @@
 //! and Flex, the model is equivariant on Flex too (C3 included), records written on one backend
 //! load on the other, a training step runs on Flex, and an unknown backend name is refused.
 
+mod common;
+
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::store::ModuleRecord;
@@ -9,18 +11,13 @@ use burn::tensor::{Tensor, TensorData};
 use mshgnn_model::backend::{self, BACKENDS};
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::{
-    check_equivariance, encode_batch, task_loss, Channel, ModelError, ModelKind, ModelSpec,
-    Network, Task, WindowNorm,
+    check_equivariance, encode_batch, task_loss, ModelError, ModelKind, ModelSpec, Network, Task,
+    WindowNorm,
 };
 use mshgnn_morphology::Robot;
-use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/robots")
-        .join(name)
-        .join("symmetry.toml");
-    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+    common::shipped_robot(name)
 }
 
 fn spec(robot: &str, group: &str, task: Task) -> ModelSpec {
@@ -29,14 +26,7 @@ fn spec(robot: &str, group: &str, task: Task) -> ModelSpec {
         robot: robot.into(),
         kind: ModelKind::MsHgnn,
         group: Some(group.into()),
-        inputs: vec![
-            Channel::ImuAcc,
-            Channel::ImuOmega,
-            Channel::JointPos,
-            Channel::JointVel,
-            Channel::FootPos,
-            Channel::FootVel,
-        ],
+        inputs: common::contact_inputs(),
         history: 4,
         hidden: 16,
         layers: 3,

@@ -1,58 +1,21 @@
 //! `f(g . x) = g . f(x)` for every model, head and group element, on random inputs through random
 //! weights; and the checks that show it can fail.
 
+mod common;
+
 use mshgnn_model::{check_equivariance, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::Robot;
 use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/robots")
-        .join(name)
-        .join("symmetry.toml");
-    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+    common::shipped_robot(name)
 }
 
 fn spec(robot: &str, group: &str, task: Task, grf_dims: usize) -> ModelSpec {
-    let history = if task == Task::Com { 1 } else { 5 };
-    let inputs = if task == Task::Com {
-        vec![Channel::JointPos, Channel::JointVel]
-    } else {
-        vec![
-            Channel::ImuAcc,
-            Channel::ImuOmega,
-            Channel::JointPos,
-            Channel::JointVel,
-            Channel::JointTorque,
-            Channel::FootPos,
-            Channel::FootVel,
-        ]
-    };
-    ModelSpec {
-        task,
-        robot: robot.into(),
-        kind: ModelKind::MsHgnn,
-        group: Some(group.into()),
-        inputs,
-        history,
-        hidden: 16,
-        layers: 3,
-        grf_dims,
-        window_norm: if task == Task::Com {
-            WindowNorm::None
-        } else {
-            WindowNorm::PerVector
-        },
-        paper_literal_encoder: false,
-    }
+    common::small_spec(robot, group, (task, grf_dims), 16, 5)
 }
 
-const HEADS: [(Task, usize); 4] = [
-    (Task::Contact, 3),
-    (Task::Grf, 1),
-    (Task::Grf, 3),
-    (Task::Com, 3),
-];
+use common::HEADS;
 
 fn max_error(spec: &ModelSpec, robot: &Robot, seed: u64) -> f64 {
     let device = mshgnn_model::backend::ndarray();

@@ -2,60 +2,24 @@
 //! random weights and windows to 1e-5, on every head and shipped group (C3 included), at the
 //! paper's size too; it is equivariant by itself; and it refuses malformed windows.
 
+mod common;
+
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::{
-    check_equivariance_with, encode_batch, Channel, FrozenNet, ModelError, ModelKind, ModelSpec,
-    Network, Task, WindowNorm, Workspace,
+    check_equivariance_with, encode_batch, FrozenNet, ModelError, ModelKind, ModelSpec, Network,
+    Task, Workspace,
 };
 use mshgnn_morphology::Robot;
-use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/robots")
-        .join(name)
-        .join("symmetry.toml");
-    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+    common::shipped_robot(name)
 }
 
 fn spec(robot: &str, group: &str, task: Task, grf_dims: usize, hidden: usize) -> ModelSpec {
-    ModelSpec {
-        task,
-        robot: robot.into(),
-        kind: ModelKind::MsHgnn,
-        group: Some(group.into()),
-        inputs: if task == Task::Com {
-            vec![Channel::JointPos, Channel::JointVel]
-        } else {
-            vec![
-                Channel::ImuAcc,
-                Channel::ImuOmega,
-                Channel::JointPos,
-                Channel::JointVel,
-                Channel::JointTorque,
-                Channel::FootPos,
-                Channel::FootVel,
-            ]
-        },
-        history: if task == Task::Com { 1 } else { 4 },
-        hidden,
-        layers: 3,
-        grf_dims,
-        window_norm: if task == Task::Com {
-            WindowNorm::None
-        } else {
-            WindowNorm::PerVector
-        },
-        paper_literal_encoder: false,
-    }
+    common::small_spec(robot, group, (task, grf_dims), hidden, 4)
 }
 
-const HEADS: [(Task, usize); 4] = [
-    (Task::Contact, 3),
-    (Task::Grf, 1),
-    (Task::Grf, 3),
-    (Task::Com, 3),
-];
+use common::HEADS;
 
 /// Largest `|frozen - burn|` relative to `max |burn|`, at batch `batch`.
 fn frozen_vs_burn(s: &ModelSpec, r: &Robot, batch: usize, seed: u64) -> f64 {
@@ -131,18 +95,7 @@ fn frozen_path_matches_burn_for_mi_hgnn() {
 #[test]
 fn frozen_path_matches_burn_at_the_paper_size_of_the_k4_contact_net() {
     // 2,144,642 parameters: hidden 128, 8 layers, 150 steps of history, per-channel std.
-    let mut s = spec("mini_cheetah", "k4", Task::Contact, 3, 128);
-    s.layers = 8;
-    s.history = 150;
-    s.inputs = vec![
-        Channel::ImuAcc,
-        Channel::ImuOmega,
-        Channel::JointPos,
-        Channel::JointVel,
-        Channel::FootPos,
-        Channel::FootVel,
-    ];
-    s.window_norm = WindowNorm::PerChannel;
+    let s = common::paper_contact_spec("k4");
     let r = robot("mini_cheetah");
     assert_eq!(
         Network::new(&s, &r).unwrap().num_params().unwrap(),

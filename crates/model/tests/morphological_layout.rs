@@ -1,40 +1,16 @@
 //! Golden tests of the morphological encoder, decoder and normalisation on the shipped robots.
 
-use mshgnn_model::{
-    normalize_window, Channel, InputLayout, ModelKind, ModelSpec, Network, Task, WindowNorm,
-};
+mod common;
+
+use mshgnn_model::{normalize_window, Channel, InputLayout, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::{Representation, Robot};
-use std::path::PathBuf;
 
 fn robot(name: &str) -> Robot {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs/robots")
-        .join(name)
-        .join("symmetry.toml");
-    Robot::from_symmetry_file(&p, None).unwrap()
+    common::shipped_robot(name)
 }
 
 fn contact_spec(group: &str) -> ModelSpec {
-    ModelSpec {
-        task: Task::Contact,
-        robot: "mini_cheetah".into(),
-        kind: ModelKind::MsHgnn,
-        group: Some(group.into()),
-        inputs: vec![
-            Channel::ImuAcc,
-            Channel::ImuOmega,
-            Channel::JointPos,
-            Channel::JointVel,
-            Channel::FootPos,
-            Channel::FootVel,
-        ],
-        history: 150,
-        hidden: 128,
-        layers: 8,
-        grf_dims: 3,
-        window_norm: WindowNorm::PerChannel,
-        paper_literal_encoder: false,
-    }
+    common::paper_contact_spec(group)
 }
 
 #[test]

@@ -4,7 +4,100 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_graph::{Aggregation, NodeType};
-use mshgnn_model::{HgnnCoreConfig, Relation, Topology};
+use mshgnn_model::{
+    Channel, HgnnCoreConfig, ModelKind, ModelSpec, Relation, Task, Topology, WindowNorm,
+};
+use mshgnn_morphology::Robot;
+use std::path::PathBuf;
+
+/// A shipped robot by folder name (`configs/robots/NAME/symmetry.toml`).
+pub fn shipped_robot(name: &str) -> Robot {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots")
+        .join(name)
+        .join("symmetry.toml");
+    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The paper's contact inputs: IMU, joint positions and velocities, foot positions and velocities.
+pub fn contact_inputs() -> Vec<Channel> {
+    vec![
+        Channel::ImuAcc,
+        Channel::ImuOmega,
+        Channel::JointPos,
+        Channel::JointVel,
+        Channel::FootPos,
+        Channel::FootVel,
+    ]
+}
+
+/// Every head of the model: (task, GRF components).
+pub const HEADS: [(Task, usize); 4] = [
+    (Task::Contact, 3),
+    (Task::Grf, 1),
+    (Task::Grf, 3),
+    (Task::Com, 3),
+];
+
+/// A small MS-HGNN (3 layers) of `task` on a shipped robot: every proprioceptive channel over
+/// `history` steps with per-vector normalisation, or joint positions and velocities of one step
+/// for the momentum task.
+pub fn small_spec(
+    robot: &str,
+    group: &str,
+    (task, grf_dims): (Task, usize),
+    hidden: usize,
+    history: usize,
+) -> ModelSpec {
+    let com = task == Task::Com;
+    ModelSpec {
+        task,
+        robot: robot.into(),
+        kind: ModelKind::MsHgnn,
+        group: Some(group.into()),
+        inputs: if com {
+            vec![Channel::JointPos, Channel::JointVel]
+        } else {
+            vec![
+                Channel::ImuAcc,
+                Channel::ImuOmega,
+                Channel::JointPos,
+                Channel::JointVel,
+                Channel::JointTorque,
+                Channel::FootPos,
+                Channel::FootVel,
+            ]
+        },
+        history: if com { 1 } else { history },
+        hidden,
+        layers: 3,
+        grf_dims,
+        window_norm: if com {
+            WindowNorm::None
+        } else {
+            WindowNorm::PerVector
+        },
+        paper_literal_encoder: false,
+    }
+}
+
+/// The paper's Mini-Cheetah contact net under `group`: 150 steps of history, hidden 128, 8
+/// layers, per-channel std (2,144,642 parameters under K4).
+pub fn paper_contact_spec(group: &str) -> ModelSpec {
+    ModelSpec {
+        task: Task::Contact,
+        robot: "mini_cheetah".into(),
+        kind: ModelKind::MsHgnn,
+        group: Some(group.into()),
+        inputs: contact_inputs(),
+        history: 150,
+        hidden: 128,
+        layers: 8,
+        grf_dims: 3,
+        window_norm: WindowNorm::PerChannel,
+        paper_literal_encoder: false,
+    }
+}
 
 /// Legs, joints per leg.
 pub const LEGS: usize = 4;
