@@ -99,10 +99,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
                 r.finished.as_deref().unwrap_or("-")
             );
             println!(
-                "  trained on {} (checksum {}), best epoch {:?}",
+                "  trained on {} (checksum {}), best epoch {} of {}",
                 r.data,
                 &r.data_checksum[..r.data_checksum.len().min(16)],
-                r.best_epoch
+                r.best_epoch.map_or("-".to_string(), |e| e.to_string()),
+                r.epochs_run
             );
         }
         println!("checkpoint {}", c.weights.display());
