@@ -35,7 +35,7 @@ pub fn encode_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostBatch {
     for ((o, w), t) in data.iter_mut().zip(widths).zip(&encoder.types) {
         o.reserve(windows.len() * w * t.nodes);
     }
-    let mut buffer = Vec::new();
+    let (mut buffer, mut columns) = (Vec::new(), Vec::new());
     for w in windows {
         buffer.clear();
         buffer.extend_from_slice(w);
@@ -45,7 +45,7 @@ pub fn encode_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostBatch {
             &encoder.layout,
             encoder.window_norm,
         );
-        encoder.encode_into(&buffer, &mut data);
+        encoder.encode_into(&buffer, &mut columns, &mut data);
     }
     let batch = windows.len();
     let shapes = [0, 1, 2].map(|t| [batch, encoder.types[t].nodes, widths[t]]);

@@ -60,21 +60,18 @@ impl InputLayout {
     }
 
     /// Column groups that transform together: `(first column, size, kind)`; joint channels are
-    /// one group per joint, vectors one group of 3.
-    pub fn groups(&self) -> Vec<(usize, usize, ChannelKind)> {
-        let mut out = Vec::new();
-        for &(c, at) in &self.channels {
-            match c.kind() {
-                ChannelKind::JointScalar => {
-                    out.extend((0..self.n_joints).map(|j| (at + j, 1, c.kind())))
-                }
-                ChannelKind::FootVector => {
-                    out.extend((0..self.n_feet).map(|f| (at + 3 * f, 3, c.kind())))
-                }
-                k => out.push((at, 3, k)),
-            }
-        }
-        out
+    /// one group per joint, vectors one group of 3. An iterator, because per-window
+    /// normalisation walks it for every window of a control loop.
+    pub fn groups(&self) -> impl Iterator<Item = (usize, usize, ChannelKind)> + '_ {
+        self.channels.iter().flat_map(move |&(c, at)| {
+            let kind = c.kind();
+            let (count, stride, size) = match kind {
+                ChannelKind::JointScalar => (self.n_joints, 1, 1),
+                ChannelKind::FootVector => (self.n_feet, 3, 3),
+                _ => (1, 3, 3),
+            };
+            (0..count).map(move |i| (at + stride * i, size, kind))
+        })
     }
 
     /// The group action on one time step, as a dense `[width, width]` row-major matrix.
@@ -269,11 +266,13 @@ impl InputEncoder {
     /// per node type, `[nodes, per_node * history]` row-major, channel-major within a node
     /// (`c * history + t`).
     ///
-    /// The window is transposed to columns first, so each node channel is a few scaled column
-    /// sums over contiguous memory (this runs once per window in a control loop).
-    pub fn encode_into(&self, window: &[f32], out: &mut [Vec<f32>; 3]) {
+    /// The window is transposed into `columns` (a scratch buffer the caller keeps, so a control
+    /// loop allocates nothing) first, so each node channel is a few scaled column sums over
+    /// contiguous memory.
+    pub fn encode_into(&self, window: &[f32], columns: &mut Vec<f32>, out: &mut [Vec<f32>; 3]) {
         let (h, w) = (self.history, self.layout.width);
-        let mut columns = vec![0.0f32; h * w];
+        columns.clear();
+        columns.resize(h * w, 0.0);
         for (step, row) in window.chunks_exact(w).take(h).enumerate() {
             for (col, &v) in row.iter().enumerate() {
                 columns[col * h + step] = v;

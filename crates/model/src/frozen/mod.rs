@@ -127,6 +127,7 @@ pub struct Workspace {
     threads: usize,
     helper_tmp: Vec<f32>,
     window: Vec<f32>,
+    columns: Vec<f32>,
     encoded: [Vec<f32>; 3],
     input: [Vec<f32>; 3],
     h: [Vec<f32>; 3],
@@ -318,7 +319,8 @@ impl FrozenNet {
                 self.encoder.window_norm,
             );
             ws.encoded.iter_mut().for_each(Vec::clear);
-            self.encoder.encode_into(&ws.window, &mut ws.encoded);
+            self.encoder
+                .encode_into(&ws.window, &mut ws.columns, &mut ws.encoded);
             for t in 0..3 {
                 let width = self.in_widths[t];
                 for node in 0..self.counts[t] {
