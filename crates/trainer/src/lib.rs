@@ -1,7 +1,6 @@
 //! The `mshgnn` command: robots, graphs, parameter counts, equivariance checks, data sets,
 //! training and evaluation. `main.rs` only parses arguments and reports errors.
 
-pub mod backend;
 pub mod checkpoint;
 pub mod cli;
 pub mod commands;

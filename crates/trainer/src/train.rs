@@ -189,7 +189,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         serde_json::to_string_pretty(&info)?.as_bytes(),
     )?;
 
-    let device = crate::backend::device(&opts.backend)?;
+    let device = mshgnn_model::backend::device(&opts.backend)?;
     device.seed(experiment.train.seed);
     let ad = device.clone().autodiff();
     let mut model: MsHgnn = net.init(&ad)?;

@@ -101,7 +101,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let e = Experiment::from_file(&args.config)?;
     let robot = load_robot(&e.model.robot, None)?;
     let net = Network::new(&e.model, &robot)?;
-    let device = crate::backend::device(&args.backend)?;
+    let device = mshgnn_model::backend::device(&args.backend)?;
     device.seed(0);
     let batch = args.batch.max(1);
     let windows = random_windows(&net, batch, 1);

@@ -38,7 +38,7 @@ pub struct CheckArgs {
 
 /// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
 pub fn run(args: &CheckArgs) -> Result<()> {
-    let device = crate::backend::device(&args.backend)?;
+    let device = mshgnn_model::backend::device(&args.backend)?;
     device.seed(args.seed);
     let (net, model) = match (&args.checkpoint, &args.config) {
         (Some(dir), _) => {

@@ -30,7 +30,7 @@ pub struct EvalArgs {
 
 /// Runs `mshgnn eval`.
 pub fn run(args: &EvalArgs) -> Result<()> {
-    let device = crate::backend::device(&args.backend)?;
+    let device = mshgnn_model::backend::device(&args.backend)?;
     let c = load_checkpoint(&args.checkpoint, &device)?;
     let mut experiment = c.experiment.clone();
     let data = if args.data.is_empty() {

@@ -35,7 +35,7 @@ pub struct TrainArgs {
 
 /// Runs `mshgnn train`; prints the run folder on stdout.
 pub fn run(args: &TrainArgs) -> Result<()> {
-    crate::backend::device(&args.backend)?;
+    mshgnn_model::backend::device(&args.backend)?;
     let dir = train(
         &args.config,
         &TrainOptions {
