@@ -10,7 +10,7 @@
 // criterion's macros generate undocumented items.
 #![allow(missing_docs)]
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 use burn::optim::{AdamConfig, GradientsParams};

@@ -1,6 +1,6 @@
 //! Golden tests of the morphological encoder, decoder and normalisation on the shipped robots.
 
-mod common;
+use crate::common;
 
 use mshgnn_model::{normalize_window, Channel, InputLayout, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::{Representation, Robot};

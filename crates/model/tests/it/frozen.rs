@@ -2,7 +2,7 @@
 //! random weights and windows to 1e-5, on every head and shipped group (C3 included), at the
 //! paper's size too; it is equivariant by itself; and it refuses malformed windows.
 
-mod common;
+use crate::common;
 
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::{
@@ -19,7 +19,7 @@ fn spec(robot: &str, group: &str, task: Task, grf_dims: usize, hidden: usize) ->
     common::small_spec(robot, group, (task, grf_dims), hidden, 4)
 }
 
-use common::HEADS;
+use crate::common::HEADS;
 
 /// Largest `|frozen - burn|` relative to `max |burn|`, at batch `batch`.
 fn frozen_vs_burn(s: &ModelSpec, r: &Robot, batch: usize, seed: u64) -> f64 {

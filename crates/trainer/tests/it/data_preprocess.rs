@@ -2,12 +2,10 @@
 //!
 //! Also runs the built `mshgnn` binary once to check that `--json` prints exactly one JSON object.
 
-mod fixtures_data;
-
 use clap::Parser;
 use mshgnn_trainer::commands::preprocess;
 
-use fixtures_data::{quadsdk_arrays, umich_arrays, write};
+use crate::fixtures_data::{quadsdk_arrays, umich_arrays, write};
 use mshgnn_trainer::data::store::load_store;
 
 #[derive(Parser)]

@@ -1,12 +1,12 @@
 //! Autodiff: gradients reach every parameter, Adam lowers the loss, and the inference module
 //! computes the same function.
 
-mod common;
+use crate::common;
 
+use crate::common::{random_inputs, to_vec, Rng};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Gradients, Tensor};
-use common::{random_inputs, to_vec, Rng};
 use mshgnn_graph::NodeType;
 use mshgnn_model::{HgnnCore, Topology};
 use std::collections::BTreeMap;

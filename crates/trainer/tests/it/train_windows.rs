@@ -1,10 +1,8 @@
 //! Contact and GRF training end to end on small fixtures in the real layouts: preprocess, train
 //! on history windows, evaluate per leg and per test sequence.
 
-mod fixtures_data;
-
+use crate::fixtures_data::{quadsdk_arrays, umich_arrays, write};
 use assert_cmd::Command;
-use fixtures_data::{quadsdk_arrays, umich_arrays, write};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 

@@ -2,7 +2,7 @@
 //! and Flex, the model is equivariant on Flex too (C3 included), records written on one backend
 //! load on the other, a training step runs on Flex, and an unknown backend name is refused.
 
-mod common;
+use crate::common;
 
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};

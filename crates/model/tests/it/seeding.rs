@@ -1,7 +1,7 @@
 //! A seeded init is deterministic. One test only: the NdArray RNG is process-wide, so other
 //! tests drawing random numbers concurrently would interleave with it.
 
-mod common;
+use crate::common;
 
 use mshgnn_model::reference::ReferenceModel;
 

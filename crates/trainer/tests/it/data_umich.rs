@@ -1,8 +1,6 @@
 //! umich-contact: data columns (legs FR, FL, RR, RL) land on the robot's joints and feet by name.
 
-mod fixtures_data;
-
-use fixtures_data::{code, contact, umich_arrays, write, UMICH_BASES};
+use crate::fixtures_data::{code, contact, umich_arrays, write, UMICH_BASES};
 use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
 use mshgnn_trainer::data::formats::{Format, TargetKind, UMICH_CONTACT};
 use mshgnn_trainer::data::store::{load_store, write_store};

@@ -1,8 +1,6 @@
 //! Bad raw files and tampered stores end in clear errors naming the file and the array.
 
-mod fixtures_data;
-
-use fixtures_data::{encoded, quadsdk_arrays, set, umich_arrays, write, Arr};
+use crate::fixtures_data::{encoded, quadsdk_arrays, set, umich_arrays, write, Arr};
 use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
 use mshgnn_trainer::data::formats::{QUADSDK_GRF, UMICH_CONTACT};
 use mshgnn_trainer::data::store::{load_store, write_store};

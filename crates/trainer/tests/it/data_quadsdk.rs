@@ -1,8 +1,6 @@
 //! quadsdk-grf: legs FL, RL, FR, RR onto the A1 by name; forces from the world into the base frame.
 
-mod fixtures_data;
-
-use fixtures_data::{code, force, quadsdk_arrays, write, QUADSDK_BASES};
+use crate::fixtures_data::{code, force, quadsdk_arrays, write, QUADSDK_BASES};
 use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
 use mshgnn_trainer::data::formats::{TargetKind, QUADSDK_GRF};
 use mshgnn_trainer::robots::load_robot;

@@ -1,9 +1,9 @@
 //! Exact parameter counts of the paper's configurations (hidden 128, 8 layers, foot output 2).
 
-mod common;
+use crate::common;
 
+use crate::common::PAPER_IN_WIDTHS;
 use burn::module::Module;
-use common::PAPER_IN_WIDTHS;
 use mshgnn_model::RelationConvConfig;
 
 fn count(name: &str) -> (usize, usize) {

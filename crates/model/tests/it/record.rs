@@ -1,10 +1,10 @@
 //! Saving and loading a record (burnpack) restores the exact network.
 
-mod common;
+use crate::common;
 
+use crate::common::{random_inputs, to_vec, Rng};
 use burn::module::Module;
 use burn::store::ModuleRecord;
-use common::{random_inputs, to_vec, Rng};
 
 const IN: [usize; 3] = [6, 4, 5];
 

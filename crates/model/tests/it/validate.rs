@@ -1,6 +1,6 @@
 //! Invalid topologies, configurations and inputs are rejected with the matching error.
 
-mod common;
+use crate::common;
 
 use burn::tensor::Tensor;
 use mshgnn_graph::{Aggregation, NodeType};

@@ -1,7 +1,7 @@
 //! `f(g . x) = g . f(x)` for every model, head and group element, on random inputs through random
 //! weights; and the checks that show it can fail.
 
-mod common;
+use crate::common;
 
 use mshgnn_model::{check_equivariance, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::Robot;
@@ -15,7 +15,7 @@ fn spec(robot: &str, group: &str, task: Task, grf_dims: usize) -> ModelSpec {
     common::small_spec(robot, group, (task, grf_dims), 16, 5)
 }
 
-use common::HEADS;
+use crate::common::HEADS;
 
 fn max_error(spec: &ModelSpec, robot: &Robot, seed: u64) -> f64 {
     let device = mshgnn_model::backend::ndarray();

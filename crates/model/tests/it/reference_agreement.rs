@@ -1,9 +1,9 @@
 //! The dense batched core agrees with the plain per-edge f64 reference.
 
-mod common;
+use crate::common;
 
+use crate::common::{random_inputs, to_vec, Rng, PAPER_IN_WIDTHS};
 use burn::tensor::{Tensor, TensorData};
-use common::{random_inputs, to_vec, Rng, PAPER_IN_WIDTHS};
 use mshgnn_model::reference::ReferenceModel;
 use mshgnn_model::RelationConvConfig;
 

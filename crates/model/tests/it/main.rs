@@ -1,0 +1,14 @@
+//! The crate's integration tests, one module per file, linked into one test binary: one link of
+//! the dependencies instead of one per file keeps a clean build's disk use and link time down.
+
+mod backends;
+mod common;
+mod equivariance;
+mod frozen;
+mod morphological_layout;
+mod param_counts;
+mod record;
+mod reference_agreement;
+mod seeding;
+mod training;
+mod validate;
