@@ -121,6 +121,14 @@ pub enum ModelError {
         /// What was given.
         actual: usize,
     },
+    /// A batch's targets do not have `batch x target width` values.
+    #[error("targets have {actual} values, expected {expected} (batch x target width)")]
+    TargetLength {
+        /// `batch * target width`.
+        expected: usize,
+        /// What was given.
+        actual: usize,
+    },
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
     TensorRead(String),

@@ -5,11 +5,14 @@
 //! - [`conv`]: [`RelationConv`], PyG's `GraphConv` for one relation;
 //! - [`core`](mod@core): [`HgnnCore`], encoder, `L` message-passing layers and decoder, batched and
 //!   dense (the Burn 0.22 API notes are at the top of that module);
+//! - [`backprop`]: [`Backprop`], the forward and backward of a training step by hand, for fast
+//!   CPU training with Burn's optimiser;
 //! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
 //!   fast CPU inference (a control loop's path);
 //! - `reference`: a plain `f64` per-edge implementation to test against (not API).
 
 pub mod backend;
+pub mod backprop;
 pub mod batch;
 pub mod channels;
 pub mod conv;
@@ -27,6 +30,7 @@ pub mod network;
 pub mod normalize;
 #[doc(hidden)]
 pub mod reference;
+mod sparse;
 pub mod spec;
 mod spin_barrier;
 pub mod topology;
@@ -36,6 +40,7 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
+pub use crate::backprop::Backprop;
 pub use crate::batch::{encode_batch, encode_host, HostBatch};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;

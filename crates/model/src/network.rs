@@ -8,7 +8,8 @@ use crate::error::ModelError;
 use crate::model::MsHgnn;
 use crate::spec::{ModelKind, ModelSpec};
 use crate::topology::{Relation, Topology};
-use burn::tensor::Device;
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::{Device, Tensor};
 use mshgnn_graph::HeteroGraph;
 use mshgnn_morphology::{Action, Group, Representation, Robot};
 
@@ -109,12 +110,29 @@ impl Network {
     }
 
     /// A freshly initialised model on `device` (seed the device first for reproducible weights).
+    ///
+    /// Burn draws a parameter's initial values when it is first read, so the weights would
+    /// depend on what reads them first (Burn's forward, the fused training pass, a record
+    /// writer). Every parameter is drawn here, in declaration order, so a seed gives the same
+    /// weights whatever runs next.
     pub fn init(&self, device: &Device) -> Result<MsHgnn, ModelError> {
-        MsHgnn::new(
+        let model = MsHgnn::new(
             self.core.init(&self.topology, device)?,
             &self.decoder,
             device,
-        )
+        )?;
+        model.visit(&mut DrawAll);
+        Ok(model)
+    }
+}
+
+/// Reads every float parameter once, which draws its lazily initialised values.
+struct DrawAll;
+
+impl ModuleVisitor for DrawAll {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        // The values are only needed to exist; `val` materialises them.
+        let _ = param.val();
     }
 }
 

@@ -6,6 +6,7 @@ pub mod cli;
 pub mod commands;
 pub mod data;
 pub mod dataset;
+pub mod engine;
 pub mod evaluate;
 pub mod experiment;
 pub mod metrics;

@@ -23,6 +23,9 @@ pub struct RunInfo {
     pub git_commit: Option<String>,
     /// Backend used.
     pub backend: String,
+    /// Where the gradients came from (`fused` or `autodiff`; absent in older runs).
+    #[serde(default)]
+    pub engine: Option<String>,
     /// Parameters of the model.
     pub params: usize,
     /// Start time (UTC, ISO 8601).

@@ -2,6 +2,7 @@
 //! checkpoints written atomically, `metrics.csv`, and `--resume` from the last checkpoint.
 
 use crate::dataset::Dataset;
+use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host, metrics_json, predict};
 use crate::experiment::Experiment;
 use crate::output::write_atomic;
@@ -10,10 +11,10 @@ use crate::run_info::{git_commit, now_utc, RunInfo};
 use crate::standardize::Standardizer;
 use anyhow::{bail, Context, Result};
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::AdamConfig;
 use burn::store::ModuleRecord;
 use indicatif::{ProgressBar, ProgressStyle};
-use mshgnn_model::{task_loss, MsHgnn, Network};
+use mshgnn_model::{MsHgnn, Network};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -37,6 +38,10 @@ pub struct TrainOptions {
     pub quiet: bool,
     /// Backend name (`ndarray` or `flex`, see [`mshgnn_model::backend`]).
     pub backend: String,
+    /// Where gradients come from.
+    pub engine: Engine,
+    /// Threads of the fused pass (0: one per core).
+    pub threads: usize,
 }
 
 /// Batches prepared ahead of the one training.
@@ -175,6 +180,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: git_commit(),
         backend: opts.backend.clone(),
+        engine: Some(opts.engine.name().into()),
         params: net.num_params()?,
         started: now_utc(),
         finished: None,
@@ -265,21 +271,15 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
                     }
                 }
             });
+            let mut stepper =
+                Stepper::new(opts.engine, net.spec.task, &model, &device, opts.threads)?;
             for (b, host) in rx.iter().enumerate() {
                 let rows = host.targets.len() / host.target_width.max(1);
-                let (inputs, targets) = host.into_tensors(&ad);
-                let out = model.forward(inputs);
-                let loss = task_loss(net.spec.task, &out, targets);
-                let value: f64 = loss.clone().into_scalar::<f32>() as f64;
-                if !value.is_finite() {
-                    bail!(
-                        "training diverged: loss is {value} at epoch {} batch {b}",
-                        epoch + 1
-                    );
-                }
+                let (value, stepped) = stepper
+                    .step(model, &mut optim, t.lr, host)
+                    .with_context(|| format!("epoch {} batch {b}", epoch + 1))?;
+                model = stepped;
                 total += value * rows as f64;
-                let grads = GradientsParams::from_grads(loss.backward(), &model);
-                model = optim.step(t.lr, model, grads);
                 bar.inc(1);
                 if b % 10 == 0 {
                     bar.set_message(format!("{:.4}", total / ((b * t.batch_size + rows) as f64)));

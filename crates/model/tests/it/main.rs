@@ -2,6 +2,7 @@
 //! the dependencies instead of one per file keeps a clean build's disk use and link time down.
 
 mod backends;
+mod backprop;
 mod common;
 mod equivariance;
 mod frozen;
@@ -9,6 +10,5 @@ mod morphological_layout;
 mod param_counts;
 mod record;
 mod reference_agreement;
-mod seeding;
 mod training;
 mod validate;

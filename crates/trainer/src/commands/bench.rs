@@ -1,14 +1,15 @@
 //! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
 //! shapes (the measurements the speed targets are set on).
 
+use crate::engine::{resolve_threads, Engine, Stepper};
+use crate::evaluate::HostData;
 use crate::experiment::Experiment;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
-use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::optim::AdamConfig;
 use mshgnn_model::equivariance::random_windows;
-use mshgnn_model::{encode_batch, task_loss, FrozenNet, Network, Task, Workspace};
+use mshgnn_model::{encode_batch, encode_host, FrozenNet, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -28,27 +29,31 @@ pub struct BenchArgs {
     /// Timed single-sample calls.
     #[arg(long, default_value_t = 1000)]
     pub calls: usize,
-    /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
+    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
+    #[arg(long, default_value = "flex")]
     pub backend: String,
+    /// Threads of the fused training pass, each on a share of the batch (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
     /// Threads of the frozen inference path (1 or 2: output columns split over two cores).
     #[arg(long, default_value_t = 1)]
-    pub threads: usize,
+    pub infer_threads: usize,
+    /// Gradients of the training measurement: fused (hand-written pass) or autodiff (Burn).
+    #[arg(long, value_enum, default_value_t = Engine::default())]
+    pub engine: Engine,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
 }
 
-fn targets(net: &Network, batch: usize, device: &Device) -> Tensor<2> {
+/// Constant targets of the task's shape, `[batch, target width]` row-major.
+fn targets(net: &Network, batch: usize) -> Vec<f32> {
     let (width, value): (usize, f32) = match net.spec.task {
         Task::Contact => (net.decoder.n_out / 2, 1.0),
         Task::Grf => (net.decoder.n_out, 0.5),
         Task::Com => (6, 0.5),
     };
-    Tensor::<2>::from_data(
-        TensorData::new(vec![value; batch * width], [batch, width]),
-        device,
-    )
+    vec![value; batch * width]
 }
 
 /// Peak resident memory of this process in MiB (Linux), if known.
@@ -107,24 +112,31 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let windows = random_windows(&net, batch, 1);
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
 
-    // Training: forward, backward and an Adam step on one fixed batch.
+    // Training: forward, backward and an Adam step on one fixed batch, as `mshgnn train` takes
+    // them (host batch in, stepped model out).
     let ad = device.clone().autodiff();
     let mut model = net.init(&ad)?;
     let mut optim = AdamConfig::new().init();
-    let inputs = encode_batch(&net.encoder, &refs, &ad);
-    let y = targets(&net, batch, &ad);
-    let mut step = |model: mshgnn_model::MsHgnn| {
-        let out = model.forward(inputs.clone());
-        let loss = task_loss(net.spec.task, &out, y.clone());
-        let grads = GradientsParams::from_grads(loss.backward(), &model);
-        optim.step(1e-4, model, grads)
+    let host = HostData {
+        inputs: encode_host(&net.encoder, &refs),
+        targets: targets(&net, batch),
+        target_width: targets(&net, 1).len(),
     };
+    // The fused pass's workers; Burn's autodiff picks its own (Flex's products use every core).
+    let train_threads = (args.engine == Engine::Fused).then(|| resolve_threads(args.threads));
+    let mut stepper = Stepper::new(
+        args.engine,
+        net.spec.task,
+        &model,
+        &device,
+        train_threads.unwrap_or(1),
+    )?;
     for _ in 0..2 {
-        model = step(model);
+        model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
     }
     let t = Instant::now();
     for _ in 0..args.steps.max(1) {
-        model = step(model);
+        model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
     }
     let train_s = t.elapsed().as_secs_f64();
     let train_rate = (args.steps.max(1) * batch) as f64 / train_s;
@@ -143,7 +155,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let backend_lat = latencies(args.calls, || burn_predict(&refs[..1]));
 
     let frozen = FrozenNet::new(&inference, &net.encoder)?;
-    let mut ws = Workspace::with_threads(args.threads);
+    let mut ws = Workspace::with_threads(args.infer_threads);
     let mut frozen_predict = |windows: &[&[f32]]| {
         let _ = frozen.predict(windows, &mut ws);
     };
@@ -153,7 +165,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let report = json!({
         "experiment": e.name(),
         "backend": args.backend,
-        "threads": args.threads,
+        "engine": args.engine.name(),
+        "train_threads": train_threads,
+        "infer_threads": args.infer_threads,
         "params": net.num_params()?,
         "batch": batch,
         "train_samples_per_s": train_rate,
@@ -175,11 +189,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             args.backend
         );
         println!(
-            "  training             {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam)"
+            "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {})",
+            args.engine.name(),
+            train_threads.map_or("Burn's threads".to_string(), |n| format!("{n} thread(s)"))
         );
         println!(
             "  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch}, {} thread(s))",
-            args.threads
+            args.infer_threads
         );
         println!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",

@@ -1,5 +1,6 @@
 //! `mshgnn train`.
 
+use crate::engine::Engine;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;
 use std::path::PathBuf;
@@ -25,9 +26,15 @@ pub struct TrainArgs {
     /// Continue the run folder's last checkpoint.
     #[arg(long)]
     pub resume: bool,
-    /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
+    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
+    #[arg(long, default_value = "flex")]
     pub backend: String,
+    /// Gradients: fused (the hand-written pass) or autodiff (Burn's graph on the backend).
+    #[arg(long, value_enum, default_value_t = Engine::default())]
+    pub engine: Engine,
+    /// Threads of the fused pass, each on a share of every batch (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -46,6 +53,8 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             resume: args.resume,
             quiet: args.quiet,
             backend: args.backend.clone(),
+            engine: args.engine,
+            threads: args.threads,
         },
     )?;
     println!("{}", dir.display());

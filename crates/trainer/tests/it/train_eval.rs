@@ -241,3 +241,47 @@ fn an_unknown_backend_is_a_clear_error() {
     );
     assert!(!dir.path().join("run").exists());
 }
+
+/// `(train_loss, val_loss)` per epoch of a run's `metrics.csv`.
+fn losses(run: &Path) -> Vec<(f64, f64)> {
+    std::fs::read_to_string(run.join("metrics.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (f[1], f[2])
+        })
+        .collect()
+}
+
+#[test]
+fn the_fused_and_autodiff_engines_train_alike_and_share_checkpoints() {
+    // Same seed, same batches: the two engines compute the same gradients (to rounding), so the
+    // curves agree closely; a fused run resumes under autodiff from the same files.
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 2);
+    let (fused, autodiff) = (dir.path().join("fused"), dir.path().join("autodiff"));
+    train(&config, &fused, &["--engine", "fused", "--threads", "2"]);
+    train(&config, &autodiff, &["--engine", "autodiff"]);
+    let (a, b) = (losses(&fused), losses(&autodiff));
+    assert_eq!(a.len(), 2);
+    for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
+        assert!(
+            (ta - tb).abs() <= 1e-4 * tb.abs(),
+            "train loss {ta} vs {tb}"
+        );
+        assert!((va - vb).abs() <= 1e-4 * vb.abs(), "val loss {va} vs {vb}");
+    }
+    let info: Value =
+        serde_json::from_str(&std::fs::read_to_string(fused.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["engine"], "fused");
+    assert_eq!(info["backend"], "flex");
+    train(
+        &config,
+        &fused,
+        &["--engine", "autodiff", "--resume", "--epochs", "3"],
+    );
+    assert_eq!(losses(&fused).len(), 3);
+    assert!(eval(&fused)["lin_cos"].as_f64().unwrap().is_finite());
+}

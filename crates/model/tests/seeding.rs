@@ -1,7 +1,9 @@
-//! A seeded init is deterministic. One test only: the NdArray RNG is process-wide, so other
-//! tests drawing random numbers concurrently would interleave with it.
+//! A seeded init is deterministic. A test binary of its own with one test: the NdArray RNG is
+//! process-wide, so tests drawing random numbers concurrently (the rest of `tests/it`) would
+//! interleave with it.
 
-use crate::common;
+#[path = "it/common/mod.rs"]
+mod common;
 
 use mshgnn_model::reference::ReferenceModel;
 

@@ -1,0 +1,244 @@
+//! A hand-written training pass: the forward and backward of [`MsHgnn`] and its task loss as one
+//! sequence of large products on host buffers, instead of Burn's autodiff graph (issue 7).
+//!
+//! # Why
+//!
+//! Profiling a training step of the paper-size K4 contact net on Burn's CPU backends showed the
+//! products at about 45 % of the time; the rest was per-op overhead of the autodiff graph
+//! (element-wise kernels one op at a time, the copies of `reshape`/`swap_dims` in backward,
+//! bookkeeping). Here every `Linear` of a node type is one product over all its nodes and samples
+//! (node-major rows, as in [`crate::core`]), the transposes of the backward pass are strided
+//! views (no copy), the ReLU masks, sums and residuals are single loops, and the aggregations
+//! use `A`'s handful of non-zeros.
+//!
+//! # What stays Burn's
+//!
+//! The parameters, the optimiser and the records: [`Backprop::gradients`] hands the gradients to
+//! Burn's optimiser as a [`GradientsParams`] keyed by the model's own parameter ids, and
+//! [`Backprop::refresh`] reads the stepped weights back. So checkpoints, resuming and the Adam
+//! state are exactly those of the autodiff path, and the two can be mixed within one run.
+//!
+//! # Same function
+//!
+//! The forward is the formula of [`crate::HgnnCore`] followed by [`MsHgnn::forward`]'s decoder;
+//! the backward is its exact gradient (the `W_root_e` of relations into one node type all get
+//! `h_t^T dM_t`, each relation bias `sum_rows dM_t`). Tests compare loss and every parameter's
+//! gradient with Burn's autodiff to 1e-5 for every head and group, C3 included.
+
+//! # Two cores
+//!
+//! With `threads = 2` the batch is cut in two shares, one worker per core runs the forward and
+//! backward of its share on the shared weights, and the two gradients are summed weighted by the
+//! shares' sizes (every task loss is a mean over samples, so this is the whole batch's gradient):
+//! one join per step, and every product stays large enough to run near the core's peak.
+
+mod gemm;
+mod linear;
+mod loss;
+mod net;
+
+use self::linear::Grad;
+use self::loss::{loss_and_grad, Decoded};
+use self::net::{Cache, Net};
+use crate::batch::HostBatch;
+use crate::error::ModelError;
+use crate::model::MsHgnn;
+use crate::spec::Task;
+use burn::optim::GradientsParams;
+use burn::tensor::Device;
+use mshgnn_graph::NodeType;
+
+/// One worker's buffers: the forward's cache and its gradients.
+#[derive(Debug, Clone, Default)]
+struct Worker {
+    cache: Cache,
+    grads: Vec<Grad>,
+}
+
+/// Forward and backward of an [`MsHgnn`] with its task loss, on the host.
+///
+/// ```text
+/// let mut pass = Backprop::new(&model, 1)?;
+/// loop {
+///     let loss = pass.loss_and_grads(task, &inputs, &targets)?;
+///     model = optim.step(lr, model, pass.gradients(&device));
+///     pass.refresh(&model)?;
+/// }
+/// ```
+#[derive(Debug, Clone)]
+pub struct Backprop {
+    net: Net,
+    workers: Vec<Worker>,
+    pred: Vec<f32>,
+}
+
+impl Backprop {
+    /// Reads `model`'s weights and fixed maps. Each step runs on `threads` threads (1 or more;
+    /// each takes an equal share of the batch).
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::TensorRead`] if a tensor cannot be read back to the host.
+    pub fn new(model: &MsHgnn, threads: usize) -> Result<Self, ModelError> {
+        let net = Net::read(model)?;
+        let workers = (0..threads.max(1))
+            .map(|_| Worker {
+                cache: Cache::default(),
+                grads: net.linears().map(Grad::zeros).collect(),
+            })
+            .collect();
+        Ok(Self {
+            net,
+            workers,
+            pred: Vec::new(),
+        })
+    }
+
+    /// Reads `model`'s current weights (after an optimiser step).
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::TensorRead`] if a weight cannot be read back; [`ModelError::Spec`] if
+    /// `model` is not the model this pass was built from (its parameter ids differ).
+    pub fn refresh(&mut self, model: &MsHgnn) -> Result<(), ModelError> {
+        self.net.refresh(model)
+    }
+
+    /// Runs the forward pass and the loss of `task` on `inputs` (as [`crate::encode_host`]
+    /// makes them) against `targets` (`[batch, target width]` row-major: a 0/1 label per foot,
+    /// the physical forces, or the 6 momentum components), then the backward pass. Returns the
+    /// loss; the gradients wait in this pass for [`gradients`](Self::gradients).
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::EmptyBatch`], [`ModelError::InputShape`] for inputs that do not fit the
+    /// model, [`ModelError::TargetLength`] for targets that do not fit the batch.
+    pub fn loss_and_grads(
+        &mut self,
+        task: Task,
+        inputs: &HostBatch,
+        targets: &[f32],
+    ) -> Result<f32, ModelError> {
+        let batch = self.check(inputs)?;
+        let net = &self.net;
+        let decoded = |batch| Decoded {
+            batch,
+            nodes: net.nodes,
+            width: net.node_width,
+            n_out: net.n_out,
+        };
+        let target_width = decoded(batch).target_width(task);
+        if targets.len() != batch * target_width {
+            return Err(ModelError::TargetLength {
+                expected: batch * target_width,
+                actual: targets.len(),
+            });
+        }
+        // Shares of the batch: [start, end) per worker, empty ones dropped.
+        let shares = self.workers.len().min(batch);
+        let bounds: Vec<(usize, usize)> = (0..shares)
+            .map(|i| (i * batch / shares, (i + 1) * batch / shares))
+            .collect();
+        let run = |worker: &mut Worker, (start, end): (usize, usize)| -> f32 {
+            let rows = end - start;
+            let x = [0, 1, 2].map(|t| {
+                let per = net.counts[t] * net.in_widths[t];
+                &inputs.data[t][start * per..end * per]
+            });
+            let y = &targets[start * target_width..end * target_width];
+            net.forward(&mut worker.cache, x, rows);
+            let mut dflat = std::mem::take(&mut worker.cache.dflat);
+            let c = &worker.cache;
+            let loss = loss_and_grad(
+                task,
+                decoded(rows),
+                &c.flat,
+                &c.pred,
+                y,
+                &net.pool_t,
+                &mut dflat,
+            );
+            net.backward(&mut worker.cache, &mut worker.grads, &dflat, rows);
+            worker.cache.dflat = dflat;
+            loss
+        };
+        let (first, rest) = self.workers.split_at_mut(1);
+        let losses: Vec<f32> = std::thread::scope(|scope| {
+            let helpers: Vec<_> = rest
+                .iter_mut()
+                .zip(bounds.iter().skip(1))
+                .map(|(w, &b)| scope.spawn(move || run(w, b)))
+                .collect();
+            let mut losses = vec![run(&mut first[0], bounds[0])];
+            for h in helpers {
+                // A worker only panics on a bug of this crate; pass the panic on.
+                losses.push(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+            }
+            losses
+        });
+        // The batch's loss and gradient: the shares' weighted by their sizes.
+        let weight = |(start, end): (usize, usize)| (end - start) as f32 / batch as f32;
+        let loss = losses
+            .iter()
+            .zip(&bounds)
+            .map(|(l, &b)| l * weight(b))
+            .sum();
+        let (first, rest) = self.workers.split_at_mut(1);
+        if shares > 1 {
+            let w0 = weight(bounds[0]);
+            for (k, other) in rest.iter().take(shares - 1).enumerate() {
+                let wk = weight(bounds[k + 1]);
+                for (g, o) in first[0].grads.iter_mut().zip(&other.grads) {
+                    g.combine(if k == 0 { w0 } else { 1.0 }, o, wk);
+                }
+            }
+        }
+        self.pred.clear();
+        for w in self.workers.iter().take(shares) {
+            self.pred.extend_from_slice(&w.cache.pred);
+        }
+        Ok(loss)
+    }
+
+    /// The last [`loss_and_grads`](Self::loss_and_grads)'s prediction, `[batch, n_out]`
+    /// row-major (the `prediction` of [`MsHgnn::forward`]).
+    pub fn prediction(&self) -> &[f32] {
+        &self.pred
+    }
+
+    /// The gradients of the last [`loss_and_grads`](Self::loss_and_grads), as tensors on
+    /// `device` (the model's device without autodiff) under the model's parameter ids, for
+    /// Burn's optimiser.
+    pub fn gradients(&self, device: &Device) -> GradientsParams {
+        let mut grads = GradientsParams::new();
+        for (lin, g) in self.net.linears().zip(&self.workers[0].grads) {
+            lin.register(g, &mut grads, device);
+        }
+        grads
+    }
+
+    /// The batch size, after checking every input against the model.
+    fn check(&self, inputs: &HostBatch) -> Result<usize, ModelError> {
+        let net = &self.net;
+        let batch = inputs.shapes[net.out_node][0];
+        if batch == 0 {
+            return Err(ModelError::EmptyBatch);
+        }
+        for t in NodeType::ALL {
+            let i = t.index();
+            if net.counts[i] == 0 {
+                continue;
+            }
+            let expected = [batch, net.counts[i], net.in_widths[i]];
+            let actual = inputs.shapes[i];
+            if actual != expected || inputs.data[i].len() != expected.iter().product::<usize>() {
+                return Err(ModelError::InputShape {
+                    node_type: t,
+                    expected,
+                    actual,
+                });
+            }
+        }
+        Ok(batch)
+    }
+}
