@@ -17,7 +17,9 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mshgnn_model::equivariance::random_windows;
-use mshgnn_model::{backend, encode_batch, task_loss, FrozenNet, Network, Task, Workspace};
+use mshgnn_model::{
+    backend, encode_batch, encode_host, task_loss, Backprop, FrozenNet, Network, Task, Workspace,
+};
 
 const BATCH: usize = 64;
 
@@ -55,6 +57,27 @@ fn train_step(c: &mut Criterion) {
                 let grads = GradientsParams::from_grads(loss.backward(), &m);
                 let m = optim.step(1e-4, m, grads);
                 let _ = ad.sync();
+                model = Some(m);
+            })
+        });
+    }
+    // The fused pass (one and two workers), its gradients into Burn's Adam on Flex.
+    let device = backend::flex();
+    let host = encode_host(&net.encoder, &refs);
+    let labels = vec![1.0f32; BATCH * 4];
+    for threads in [1, 2] {
+        let ad = device.clone().autodiff();
+        let mut model = Some(net.init(&ad).expect("init"));
+        let mut optim = AdamConfig::new().init();
+        let mut pass = Backprop::new(model.as_ref().expect("model"), threads).expect("readable");
+        let id = format!("fused-{threads}-thread(s)");
+        group.bench_function(BenchmarkId::from_parameter(id), |b| {
+            b.iter(|| {
+                let m = model.take().expect("model");
+                pass.loss_and_grads(Task::Contact, &host, &labels)
+                    .expect("fits");
+                let m = optim.step(1e-4, m, pass.gradients(&device));
+                pass.refresh(&m).expect("readable");
                 model = Some(m);
             })
         });

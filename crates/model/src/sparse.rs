@@ -25,6 +25,11 @@ impl SparseRows {
         Self { rows, n_src }
     }
 
+    /// The non-zeros of each destination node's row: `(source node, weight)`.
+    pub(crate) fn rows(&self) -> &[Vec<(usize, f32)>] {
+        &self.rows
+    }
+
     /// Destination nodes.
     pub(crate) fn n_dst(&self) -> usize {
         self.rows.len()

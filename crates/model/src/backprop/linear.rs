@@ -87,9 +87,9 @@ impl HostLinear {
                 "the model's parameters are not the ones this pass was built from".into(),
             ));
         }
-        self.w = read(linear.weight.val())?;
+        self.w = read_param(linear.weight.val())?;
         self.b = match &linear.bias {
-            Some(b) => read(b.val())?,
+            Some(b) => read_param(b.val())?,
             None => vec![0.0; self.d_out],
         };
         Ok(())
@@ -174,6 +174,14 @@ pub(crate) fn add_column_sums(acc: &mut [f32], m: &[f32], width: usize) {
             *a += v;
         }
     }
+}
+
+/// A parameter's values, read every step. NdArray hands out the values of an array it shares
+/// (the module keeps the parameter) one element at a time, which cost a third of a training step
+/// at the paper's size; a product with 1 (exact, signs of zeros included) off the autodiff graph
+/// makes a fresh array that it hands over whole.
+fn read_param<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
+    read(tensor.inner().mul_scalar(1.0))
 }
 
 pub(crate) fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {

@@ -203,7 +203,7 @@ impl Net {
         c.g.resize_with(layers, Default::default);
         for t in 0..3 {
             let (n, w) = (self.counts[t], self.in_widths[t]);
-            batch_to_rows(inputs[t], batch, n, w, &mut c.x[t]);
+            swap_leading_axes(inputs[t], batch, n, w, &mut c.x[t]);
             if let Some(enc) = &self.encoders[t] {
                 enc.forward(&c.x[t], n * batch, &mut c.h[0][t]);
                 relu(&mut c.h[0][t]);
@@ -299,7 +299,7 @@ impl Net {
         let (p, w, n) = (self.nodes, self.node_width, self.nodes * self.node_width);
         self.decoder
             .forward(&c.h[layers][self.out_node], p * batch, &mut c.y);
-        rows_to_batch(&c.y, batch, p, w, &mut c.tmp);
+        swap_leading_axes(&c.y, p, batch, w, &mut c.tmp);
         c.flat.resize(batch * n, 0.0);
         matmul(
             &mut c.flat,
@@ -332,7 +332,7 @@ impl Net {
             MatRef::new(&self.per_instance_t, n, n).t(),
             false,
         );
-        batch_to_rows(&c.tmp, batch, p, w, &mut c.dy);
+        swap_leading_axes(&c.tmp, batch, p, w, &mut c.dy);
         let out = self.out_node;
         self.decoder.accumulate_grads(
             &mut g[self.decoder.slot],
@@ -478,26 +478,15 @@ impl Net {
     }
 }
 
-/// Batch-major `[batch, n, w]` to node-major rows `[n * batch, w]`.
-fn batch_to_rows(x: &[f32], batch: usize, n: usize, w: usize, out: &mut Vec<f32>) {
+/// `out` becomes `x` (`[d0, d1, w]` row-major) with its first two axes swapped (`[d1, d0, w]`):
+/// batch-major `[batch, n, w]` to node-major rows `[n * batch, w]` and back.
+fn swap_leading_axes(x: &[f32], d0: usize, d1: usize, w: usize, out: &mut Vec<f32>) {
     out.clear();
-    out.resize(batch * n * w, 0.0);
-    for b in 0..batch {
-        for node in 0..n {
-            out[(node * batch + b) * w..(node * batch + b + 1) * w]
-                .copy_from_slice(&x[(b * n + node) * w..(b * n + node + 1) * w]);
-        }
-    }
-}
-
-/// Node-major rows `[n * batch, w]` to batch-major `[batch, n, w]`.
-fn rows_to_batch(x: &[f32], batch: usize, n: usize, w: usize, out: &mut Vec<f32>) {
-    out.clear();
-    out.resize(batch * n * w, 0.0);
-    for b in 0..batch {
-        for node in 0..n {
-            out[(b * n + node) * w..(b * n + node + 1) * w]
-                .copy_from_slice(&x[(node * batch + b) * w..(node * batch + b + 1) * w]);
+    out.resize(d0 * d1 * w, 0.0);
+    for i in 0..d0 {
+        for j in 0..d1 {
+            out[(j * d0 + i) * w..(j * d0 + i + 1) * w]
+                .copy_from_slice(&x[(i * d1 + j) * w..(i * d1 + j + 1) * w]);
         }
     }
 }

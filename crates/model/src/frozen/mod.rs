@@ -19,6 +19,7 @@ use crate::error::ModelError;
 use crate::kernel::{add_inplace, axpy, gemm_acc, relu_inplace, split_point, PackedWeight};
 use crate::model::MsHgnn;
 use crate::normalize::normalize_window;
+use crate::sparse::SparseRows;
 use burn::nn::Linear;
 use burn::tensor::Tensor;
 use mshgnn_graph::NodeType;
@@ -82,8 +83,8 @@ struct Message {
     dst: usize,
     /// `W_rel`, `[H, H]`.
     w: PackedWeight,
-    /// Non-zeros of `A` per destination node: `(source node, weight)`.
-    rows: Vec<Vec<(usize, f32)>>,
+    /// Non-zeros of `A` per destination node.
+    rows: SparseRows,
     /// `A (h W)` (fewer source nodes) rather than `(A h) W`.
     product_first: bool,
 }
@@ -188,14 +189,7 @@ impl FrozenNet {
                 add_inplace(&mut acc.b, &rel.b);
                 let (n_dst, n_src) = (core.counts[dst], core.counts[src]);
                 let a = read(core.adjacency[e].clone())?;
-                let rows = (0..n_dst)
-                    .map(|i| {
-                        (0..n_src)
-                            .filter(|&j| a[i * n_src + j] != 0.0)
-                            .map(|j| (j, a[i * n_src + j]))
-                            .collect()
-                    })
-                    .collect();
+                let rows = SparseRows::from_dense(&a, n_dst, n_src);
                 messages.push(Message {
                     src,
                     dst,
@@ -351,7 +345,7 @@ impl FrozenNet {
             if msg.product_first {
                 ws.tmp.resize(n_src * block, 0.0);
                 gemm_acc(src, n_src * batch, &msg.w, &mut ws.tmp);
-                for (i, row) in msg.rows.iter().enumerate() {
+                for (i, row) in msg.rows.rows().iter().enumerate() {
                     for &(j, a) in row {
                         axpy(
                             a,
@@ -362,7 +356,7 @@ impl FrozenNet {
                 }
             } else {
                 ws.tmp.resize(n_dst * block, 0.0);
-                for (i, row) in msg.rows.iter().enumerate() {
+                for (i, row) in msg.rows.rows().iter().enumerate() {
                     for &(j, a) in row {
                         axpy(
                             a,

@@ -141,7 +141,7 @@ impl FrozenNet {
                     unsafe {
                         gemm_acc_cols(src, n_src * batch, &msg.w, c0, c1, tmp.as_mut_ptr(), width)
                     };
-                    for (i, row) in msg.rows.iter().enumerate() {
+                    for (i, row) in msg.rows.rows().iter().enumerate() {
                         for &(j, a) in row {
                             for b in 0..batch {
                                 let from =
@@ -157,7 +157,7 @@ impl FrozenNet {
                     // A h_src on whole rows (both threads compute it; it is cheap), then W.
                     tmp.resize(n_dst * batch * hid, 0.0);
                     let full = batch * hid;
-                    for (i, row) in msg.rows.iter().enumerate() {
+                    for (i, row) in msg.rows.rows().iter().enumerate() {
                         for &(j, a) in row {
                             axpy(
                                 a,

@@ -29,8 +29,8 @@ pub struct BenchArgs {
     /// Timed single-sample calls.
     #[arg(long, default_value_t = 1000)]
     pub calls: usize,
-    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
-    #[arg(long, default_value = "flex")]
+    /// Backend: ndarray or flex.
+    #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Threads of the fused training pass, each on a share of the batch (0: one per core).
     #[arg(long, default_value_t = 0)]

@@ -28,8 +28,8 @@ pub struct CheckArgs {
     /// Seed of the random weights and inputs.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
-    #[arg(long, default_value = "flex")]
+    /// Backend: ndarray or flex.
+    #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Print one JSON object.
     #[arg(long)]

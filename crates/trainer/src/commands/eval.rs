@@ -20,8 +20,8 @@ pub struct EvalArgs {
     /// Preprocessed data sets to evaluate on instead of the run's test split.
     #[arg(long, num_args = 1..)]
     pub data: Vec<PathBuf>,
-    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
-    #[arg(long, default_value = "flex")]
+    /// Backend: ndarray or flex.
+    #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Print one JSON object.
     #[arg(long)]

@@ -26,8 +26,8 @@ pub struct TrainArgs {
     /// Continue the run folder's last checkpoint.
     #[arg(long)]
     pub resume: bool,
-    /// Backend: flex (Burn's preferred CPU backend, the faster here) or ndarray.
-    #[arg(long, default_value = "flex")]
+    /// Backend: ndarray or flex.
+    #[arg(long, default_value = "ndarray")]
     pub backend: String,
     /// Gradients: fused (the hand-written pass) or autodiff (Burn's graph on the backend).
     #[arg(long, value_enum, default_value_t = Engine::default())]

@@ -276,7 +276,7 @@ fn the_fused_and_autodiff_engines_train_alike_and_share_checkpoints() {
     let info: Value =
         serde_json::from_str(&std::fs::read_to_string(fused.join("run.json")).unwrap()).unwrap();
     assert_eq!(info["engine"], "fused");
-    assert_eq!(info["backend"], "flex");
+    assert_eq!(info["backend"], "ndarray");
     train(
         &config,
         &fused,
