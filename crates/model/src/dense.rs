@@ -8,7 +8,15 @@
 //!   rows of one node are contiguous, so `[n * batch, width]` reshapes for free to
 //!   `[n, batch * width]`.
 
+use crate::error::ModelError;
 use burn::tensor::Tensor;
+
+/// A tensor's values on the host (weights and fixed maps read out of Burn).
+pub(crate) fn read_host<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
+    tensor
+        .try_into_vec_as::<f32>()
+        .map_err(|e| ModelError::TensorRead(e.to_string()))
+}
 
 /// Batch-major `[batch, n, width]` to node-major rows `[n * batch, width]`.
 pub(crate) fn to_rows(x: Tensor<3>) -> Tensor<2> {

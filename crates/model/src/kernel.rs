@@ -453,6 +453,15 @@ mod avx2 {
     }
 }
 
+/// `y` becomes `rows` copies of `row` (a bias broadcast over rows, before a product adds in).
+pub fn fill_rows(y: &mut Vec<f32>, row: &[f32], rows: usize) {
+    y.clear();
+    y.reserve(rows * row.len());
+    for _ in 0..rows {
+        y.extend_from_slice(row);
+    }
+}
+
 /// `x = max(x, 0)` element-wise.
 pub fn relu_inplace(x: &mut [f32]) {
     for v in x {

@@ -4,6 +4,8 @@
 //! weight), and in node-major rows (`node * batch + sample`, see `dense`) every node's rows are
 //! one contiguous block, so `A x` is a few `axpy`s of whole blocks.
 
+use crate::kernel::axpy;
+
 /// Non-zeros of `A` per destination node: `(source node, weight)`.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SparseRows {
@@ -49,7 +51,7 @@ impl SparseRows {
                 o.fill(0.0);
             }
             for &(j, a) in row {
-                axpy(o, a, &x[j * block..(j + 1) * block]);
+                axpy(a, &x[j * block..(j + 1) * block], o);
             }
         }
     }
@@ -60,16 +62,9 @@ impl SparseRows {
         debug_assert_eq!(out.len(), self.n_src * block);
         for (row, yi) in self.rows.iter().zip(y.chunks_exact(block)) {
             for &(j, a) in row {
-                axpy(&mut out[j * block..(j + 1) * block], a, yi);
+                axpy(a, yi, &mut out[j * block..(j + 1) * block]);
             }
         }
-    }
-}
-
-/// `y += a x`.
-fn axpy(y: &mut [f32], a: f32, x: &[f32]) {
-    for (y, x) in y.iter_mut().zip(x) {
-        *y += a * x;
     }
 }
 

@@ -2,7 +2,9 @@
 //! registration of gradients for Burn's optimiser.
 
 use super::gemm::{matmul, MatRef};
+use crate::dense::read_host;
 use crate::error::ModelError;
+use crate::kernel::fill_rows;
 use burn::module::ParamId;
 use burn::nn::Linear;
 use burn::optim::GradientsParams;
@@ -158,15 +160,6 @@ impl HostLinear {
     }
 }
 
-/// `y` becomes `rows` copies of `row`.
-pub(crate) fn fill_rows(y: &mut Vec<f32>, row: &[f32], rows: usize) {
-    y.clear();
-    y.reserve(rows * row.len());
-    for _ in 0..rows {
-        y.extend_from_slice(row);
-    }
-}
-
 /// `acc[c] += sum_r m[r * width + c]`.
 pub(crate) fn add_column_sums(acc: &mut [f32], m: &[f32], width: usize) {
     for row in m.chunks_exact(width) {
@@ -181,11 +174,5 @@ pub(crate) fn add_column_sums(acc: &mut [f32], m: &[f32], width: usize) {
 /// at the paper's size; a product with 1 (exact, signs of zeros included) off the autodiff graph
 /// makes a fresh array that it hands over whole.
 fn read_param<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
-    read(tensor.inner().mul_scalar(1.0))
-}
-
-pub(crate) fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
-    tensor
-        .try_into_vec_as::<f32>()
-        .map_err(|e| ModelError::TensorRead(e.to_string()))
+    read_host(tensor.inner().mul_scalar(1.0))
 }

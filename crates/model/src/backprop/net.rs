@@ -4,8 +4,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::gemm::{matmul, MatRef};
-use super::linear::{add_column_sums, fill_rows, read, Grad, HostLinear};
+use super::linear::{add_column_sums, Grad, HostLinear};
+use crate::dense::read_host;
 use crate::error::ModelError;
+use crate::kernel::{add_inplace, fill_rows, relu_inplace};
 use crate::model::MsHgnn;
 use crate::sparse::SparseRows;
 use mshgnn_graph::NodeType;
@@ -107,13 +109,13 @@ impl Net {
             .zip(core.rel_src.iter().zip(&core.rel_dst))
             .map(|(a, (&s, &d))| {
                 Ok(SparseRows::from_dense(
-                    &read(a.clone())?,
+                    &read_host(a.clone())?,
                     core.counts[d],
                     core.counts[s],
                 ))
             })
             .collect::<Result<Vec<_>, ModelError>>()?;
-        let pool_t = read(model.pool_t.clone())?;
+        let pool_t = read_host(model.pool_t.clone())?;
         let n = model.nodes * model.node_width;
         let mut net = Self {
             counts: core.counts,
@@ -128,7 +130,7 @@ impl Net {
             adjacency,
             rel_src: core.rel_src.clone(),
             rel_dst: core.rel_dst.clone(),
-            per_instance_t: read(model.per_instance_t.clone())?,
+            per_instance_t: read_host(model.per_instance_t.clone())?,
             n_out: pool_t.len() / n.max(1),
             pool_t,
             nodes: model.nodes,
@@ -206,7 +208,7 @@ impl Net {
             swap_leading_axes(inputs[t], batch, n, w, &mut c.x[t]);
             if let Some(enc) = &self.encoders[t] {
                 enc.forward(&c.x[t], n * batch, &mut c.h[0][t]);
-                relu(&mut c.h[0][t]);
+                relu_inplace(&mut c.h[0][t]);
             }
         }
         for (l, convs) in self.layers.iter().enumerate() {
@@ -223,8 +225,8 @@ impl Net {
                         ws.extend_from_slice(&conv.root.w);
                         bs.extend_from_slice(&conv.rel.b);
                     } else {
-                        add(ws, &conv.root.w);
-                        add(bs, &conv.rel.b);
+                        add_inplace(ws, &conv.root.w);
+                        add_inplace(bs, &conv.rel.b);
                     }
                 }
                 let m = &mut c.m[l][t];
@@ -282,7 +284,7 @@ impl Net {
                         lin1.forward(m, rows, &mut c.u[l]);
                         c.v[l].clear();
                         c.v[l].extend_from_slice(&c.u[l]);
-                        relu(&mut c.v[l]);
+                        relu_inplace(&mut c.v[l]);
                         lin2.forward(&c.v[l], rows, o);
                     }
                     _ => {
@@ -291,7 +293,7 @@ impl Net {
                     }
                 }
                 if self.residual {
-                    add(o, &h[t]);
+                    add_inplace(o, &h[t]);
                 }
             }
         }
@@ -407,8 +409,8 @@ impl Net {
                 c.grad_bias.resize(hid, 0.0);
                 add_column_sums(&mut c.grad_bias, dm, hid);
                 for (conv, _) in convs.iter().zip(&self.rel_dst).filter(|(_, d)| **d == t) {
-                    add(&mut g[conv.root.slot].w, &c.grad_root);
-                    add(&mut g[conv.rel.slot].b, &c.grad_bias);
+                    add_inplace(&mut g[conv.root.slot].w, &c.grad_root);
+                    add_inplace(&mut g[conv.rel.slot].b, &c.grad_bias);
                     g[conv.root.slot].reached = true;
                     g[conv.rel.slot].reached = true;
                 }
@@ -491,12 +493,6 @@ fn swap_leading_axes(x: &[f32], d0: usize, d1: usize, w: usize, out: &mut Vec<f3
     }
 }
 
-fn relu(x: &mut [f32]) {
-    for v in x {
-        *v = v.max(0.0);
-    }
-}
-
 /// `d[i] = 0` where `pre[i] <= 0` (the ReLU's derivative; `pre` may be the pre-activation or the
 /// activation itself).
 fn relu_mask(d: &mut [f32], pre: &[f32]) {
@@ -504,11 +500,5 @@ fn relu_mask(d: &mut [f32], pre: &[f32]) {
         if *p <= 0.0 {
             *d = 0.0;
         }
-    }
-}
-
-fn add(acc: &mut [f32], x: &[f32]) {
-    for (a, v) in acc.iter_mut().zip(x) {
-        *a += v;
     }
 }

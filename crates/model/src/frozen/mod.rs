@@ -14,14 +14,16 @@
 //! Rows are node-major, `node * batch + sample`, as in Burn's path, so a `Linear` shared by a
 //! node type is one product over all its nodes and samples.
 
+use crate::dense::read_host;
 use crate::encoder::InputEncoder;
 use crate::error::ModelError;
-use crate::kernel::{add_inplace, axpy, gemm_acc, relu_inplace, split_point, PackedWeight};
+use crate::kernel::{
+    add_inplace, axpy, fill_rows, gemm_acc, relu_inplace, split_point, PackedWeight,
+};
 use crate::model::MsHgnn;
 use crate::normalize::normalize_window;
 use crate::sparse::SparseRows;
 use burn::nn::Linear;
-use burn::tensor::Tensor;
 use mshgnn_graph::NodeType;
 
 mod split;
@@ -39,9 +41,9 @@ impl Raw {
     fn from_linear(linear: &Linear) -> Result<Self, ModelError> {
         let [d_in, d_out] = linear.weight.val().dims();
         Ok(Self {
-            w: read(linear.weight.val())?,
+            w: read_host(linear.weight.val())?,
             b: match &linear.bias {
-                Some(b) => read(b.val())?,
+                Some(b) => read_host(b.val())?,
                 None => vec![0.0; d_out],
             },
             d_in,
@@ -188,7 +190,7 @@ impl FrozenNet {
                 add_inplace(&mut acc.w, &r.w);
                 add_inplace(&mut acc.b, &rel.b);
                 let (n_dst, n_src) = (core.counts[dst], core.counts[src]);
-                let a = read(core.adjacency[e].clone())?;
+                let a = read_host(core.adjacency[e].clone())?;
                 let rows = SparseRows::from_dense(&a, n_dst, n_src);
                 messages.push(Message {
                     src,
@@ -396,8 +398,8 @@ fn fold_decoder(model: &MsHgnn) -> Result<(Vec<PackedWeight>, Vec<f32>, usize), 
     let dec = Raw::from_linear(&model.core.decoder)?;
     let (nodes, width) = (model.nodes, model.node_width);
     let n = nodes * width;
-    let per = read(model.per_instance_t.clone())?;
-    let pool = read(model.pool_t.clone())?;
+    let per = read_host(model.per_instance_t.clone())?;
+    let pool = read_host(model.pool_t.clone())?;
     let n_out = pool.len() / n.max(1);
     // P = per_instance_t [n, n] x pool_t [n, n_out].
     let mut p = vec![0.0f64; n * n_out];
@@ -433,19 +435,4 @@ fn fold_decoder(model: &MsHgnn) -> Result<(Vec<PackedWeight>, Vec<f32>, usize), 
         bias.into_iter().map(|v| v as f32).collect(),
         n_out,
     ))
-}
-
-/// `y` becomes `rows` copies of `row`.
-fn fill_rows(y: &mut Vec<f32>, row: &[f32], rows: usize) {
-    y.clear();
-    y.reserve(rows * row.len());
-    for _ in 0..rows {
-        y.extend_from_slice(row);
-    }
-}
-
-fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
-    tensor
-        .try_into_vec_as::<f32>()
-        .map_err(|e| ModelError::TensorRead(e.to_string()))
 }

@@ -46,14 +46,14 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
-/// Constant targets of the task's shape, `[batch, target width]` row-major.
-fn targets(net: &Network, batch: usize) -> Vec<f32> {
+/// Constant targets of the task's shape: `[batch, width]` row-major, and `width`.
+fn targets(net: &Network, batch: usize) -> (Vec<f32>, usize) {
     let (width, value): (usize, f32) = match net.spec.task {
         Task::Contact => (net.decoder.n_out / 2, 1.0),
         Task::Grf => (net.decoder.n_out, 0.5),
         Task::Com => (6, 0.5),
     };
-    vec![value; batch * width]
+    (vec![value; batch * width], width)
 }
 
 /// Peak resident memory of this process in MiB (Linux), if known.
@@ -117,10 +117,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let ad = device.clone().autodiff();
     let mut model = net.init(&ad)?;
     let mut optim = AdamConfig::new().init();
+    let (targets, target_width) = targets(&net, batch);
     let host = HostData {
         inputs: encode_host(&net.encoder, &refs),
-        targets: targets(&net, batch),
-        target_width: targets(&net, 1).len(),
+        targets,
+        target_width,
     };
     // The fused pass's workers; Burn's autodiff picks its own (Flex's products use every core).
     let train_threads = (args.engine == Engine::Fused).then(|| resolve_threads(args.threads));
