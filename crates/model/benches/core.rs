@@ -1,9 +1,11 @@
 //! Criterion benchmarks of the paths `mshgnn bench` measures, on the K4 contact net of the paper
 //! (2,144,642 parameters: hidden 128, 8 layers, 150 steps of history), random weights and windows:
 //!
-//! - `train_step/{ndarray,flex}`: forward, backward and an Adam step at batch 64;
-//! - `infer_batch64/{ndarray,flex,frozen}`: batched inference without autodiff, encoding included;
-//! - `latency/{ndarray,flex,frozen}`: one window, as a control loop calls it.
+//! - `train_step/{ndarray,flex}`: forward, backward and an Adam step at batch 64 through Burn's
+//!   autodiff; `train_step/fused-{1,2}-thread(s)`: the fused pass and its own Adam step;
+//!   `train_step/fused-2-burn-adam`: the fused pass's gradients into Burn's Adam;
+//! - `infer_batch64/{ndarray,flex,frozen,frozen-2-threads}`: batched inference without autodiff, encoding included;
+//! - `latency/{ndarray,flex,frozen,frozen-2-threads}`: one window, as a control loop calls it.
 //!
 //! `cargo bench -p mshgnn-model --bench core` (add `-- latency` to run one group).
 
@@ -61,27 +63,38 @@ fn train_step(c: &mut Criterion) {
             })
         });
     }
-    // The fused pass (one and two workers), its gradients into Burn's Adam on Flex.
+    // The fused pass (one and two workers) and its own Adam step, as `mshgnn train` runs it;
+    // and, for comparison, its gradients into Burn's Adam on Flex.
     let device = backend::flex();
     let host = encode_host(&net.encoder, &refs);
     let labels = vec![1.0f32; BATCH * 4];
     for threads in [1, 2] {
         let ad = device.clone().autodiff();
-        let mut model = Some(net.init(&ad).expect("init"));
-        let mut optim = AdamConfig::new().init();
-        let mut pass = Backprop::new(model.as_ref().expect("model"), threads).expect("readable");
+        let model = net.init(&ad).expect("init");
+        let mut pass = Backprop::new(&model, threads).expect("readable");
         let id = format!("fused-{threads}-thread(s)");
         group.bench_function(BenchmarkId::from_parameter(id), |b| {
             b.iter(|| {
-                let m = model.take().expect("model");
                 pass.loss_and_grads(Task::Contact, &host, &labels)
                     .expect("fits");
-                let m = optim.step(1e-4, m, pass.gradients(&device));
-                pass.refresh(&m).expect("readable");
-                model = Some(m);
+                pass.adam_step(1e-4);
             })
         });
     }
+    let ad = device.clone().autodiff();
+    let mut model = Some(net.init(&ad).expect("init"));
+    let mut optim = AdamConfig::new().init();
+    let mut pass = Backprop::new(model.as_ref().expect("model"), 2).expect("readable");
+    group.bench_function(BenchmarkId::from_parameter("fused-2-burn-adam"), |b| {
+        b.iter(|| {
+            let m = model.take().expect("model");
+            pass.loss_and_grads(Task::Contact, &host, &labels)
+                .expect("fits");
+            let m = optim.step(1e-4, m, pass.gradients(&device));
+            pass.refresh(&m).expect("readable");
+            model = Some(m);
+        })
+    });
     group.finish();
 }
 
@@ -110,6 +123,10 @@ fn inference(c: &mut Criterion, group_name: &str, samples: usize) {
     let frozen = frozen.expect("at least one backend");
     let mut ws = Workspace::default();
     group.bench_function(BenchmarkId::from_parameter("frozen"), |b| {
+        b.iter(|| frozen.predict(&refs, &mut ws).expect("valid windows").len())
+    });
+    let mut ws = Workspace::with_threads(2);
+    group.bench_function(BenchmarkId::from_parameter("frozen-2-threads"), |b| {
         b.iter(|| frozen.predict(&refs, &mut ws).expect("valid windows").len())
     });
     group.finish();

@@ -5,7 +5,7 @@
 //! [`HostBatch::into_tensors`] (the device tensors).
 
 use crate::encoder::InputEncoder;
-use crate::normalize::normalize_window;
+use crate::normalize::normalize_window_with;
 use burn::tensor::{Device, Tensor, TensorData};
 
 /// A batch of encoded inputs on the host: per node type `[batch, n_t, in_width_t]` row-major.
@@ -35,15 +35,16 @@ pub fn encode_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostBatch {
     for ((o, w), t) in data.iter_mut().zip(widths).zip(&encoder.types) {
         o.reserve(windows.len() * w * t.nodes);
     }
-    let (mut buffer, mut columns) = (Vec::new(), Vec::new());
+    let (mut buffer, mut columns, mut stats) = (Vec::new(), Vec::new(), Vec::new());
     for w in windows {
         buffer.clear();
         buffer.extend_from_slice(w);
-        normalize_window(
+        normalize_window_with(
             &mut buffer,
             encoder.history,
             &encoder.layout,
             encoder.window_norm,
+            &mut stats,
         );
         encoder.encode_into(&buffer, &mut columns, &mut data);
     }

@@ -1,11 +1,13 @@
-//! Where a training step's gradients come from: Burn's autodiff graph, or the hand-written
-//! forward and backward of [`mshgnn_model::backprop`] (issue 7: the same gradients to 1e-5, in a
-//! fraction of the time on a CPU). Either way Burn's Adam takes the step and owns the
-//! parameters, so checkpoints, resuming and the optimiser's record are the same.
+//! Where a training step's gradients come from, and who takes the step: Burn's autodiff graph
+//! and Burn's Adam, or the hand-written forward, backward and Adam step of
+//! [`mshgnn_model::backprop`] on host buffers (issue 7: the same gradients to 1e-5 and the same
+//! Adam arithmetic, in a fraction of the time on a CPU). Either way the checkpoints and the
+//! optimiser's record are Burn's: the fused engine takes Burn's Adam state when it starts and
+//! hands the weights and its state back at [`Stepper::finish`].
 
 use crate::evaluate::HostData;
 use anyhow::{bail, Result};
-use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 use mshgnn_model::{task_loss, Backprop, MsHgnn, Task};
 
@@ -47,21 +49,27 @@ pub struct Stepper {
 }
 
 impl Stepper {
-    /// A stepper for `model` (on `device` with autodiff). The fused pass runs on `threads`
-    /// threads, each on a share of every batch (0: one per core).
+    /// A stepper for `model` (on `device` with autodiff) whose Adam continues from `optim`'s
+    /// state (Burn's `AdamConfig` defaults). The fused pass runs on `threads` threads, each on a
+    /// share of every batch (0: one per core).
     ///
     /// # Errors
     ///
-    /// If the model's weights cannot be read back for the fused pass.
+    /// If the model's weights or the optimiser's state cannot be read back for the fused pass.
     pub fn new(
         engine: Engine,
         task: Task,
         model: &MsHgnn,
         device: &Device,
         threads: usize,
+        optim: &ModuleOptimizer,
     ) -> Result<Self> {
         let pass = match engine {
-            Engine::Fused => Some(Backprop::new(model, resolve_threads(threads))?),
+            Engine::Fused => {
+                let mut pass = Backprop::new(model, resolve_threads(threads))?;
+                pass.import_adam(model, optim.to_record(), device)?;
+                Some(pass)
+            }
             Engine::Autodiff => None,
         };
         Ok(Self {
@@ -73,7 +81,8 @@ impl Stepper {
     }
 
     /// One step on `batch` with learning rate `lr`: returns the batch's loss (before the step)
-    /// and the stepped model.
+    /// and the model. With the fused engine the step is taken on the host weights and the
+    /// returned model keeps its old values until [`finish`](Self::finish).
     ///
     /// # Errors
     ///
@@ -93,22 +102,33 @@ impl Stepper {
                 bail!("training diverged: the loss is {loss}")
             }
         };
-        let (loss, grads) = match &mut self.pass {
+        match &mut self.pass {
             Some(pass) => {
                 let loss = pass.loss_and_grads(self.task, &batch.inputs, &batch.targets)?;
-                (finite(f64::from(loss))?, pass.gradients(&self.device))
+                let loss = finite(f64::from(loss))?;
+                pass.adam_step(lr);
+                Ok((loss, model))
             }
             None => {
                 let (inputs, targets) = batch.into_tensors(&self.ad);
                 let loss = task_loss(self.task, &model.forward(inputs), targets);
                 let value = finite(f64::from(loss.clone().into_scalar::<f32>()))?;
-                (value, GradientsParams::from_grads(loss.backward(), &model))
+                let grads = GradientsParams::from_grads(loss.backward(), &model);
+                Ok((value, optim.step(lr, model, grads)))
             }
-        };
-        let model = optim.step(lr, model, grads);
-        if let Some(pass) = &mut self.pass {
-            pass.refresh(&model)?;
         }
-        Ok((loss, model))
+    }
+
+    /// The model with every step taken so far, and `optim` holding the Adam state (for
+    /// validation, checkpoints and the next stepper). Nothing to do for the autodiff engine.
+    pub fn finish(&self, model: MsHgnn, optim: &mut ModuleOptimizer) -> MsHgnn {
+        match &self.pass {
+            Some(pass) => {
+                let (model, record) = pass.export(model, &self.device);
+                *optim = AdamConfig::new().init().load_record(record);
+                model
+            }
+            None => model,
+        }
     }
 }

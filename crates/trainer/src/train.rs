@@ -271,8 +271,14 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
                     }
                 }
             });
-            let mut stepper =
-                Stepper::new(opts.engine, net.spec.task, &model, &device, opts.threads)?;
+            let mut stepper = Stepper::new(
+                opts.engine,
+                net.spec.task,
+                &model,
+                &device,
+                opts.threads,
+                &optim,
+            )?;
             for (b, host) in rx.iter().enumerate() {
                 let rows = host.targets.len() / host.target_width.max(1);
                 let (value, stepped) = stepper
@@ -285,7 +291,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
                     bar.set_message(format!("{:.4}", total / ((b * t.batch_size + rows) as f64)));
                 }
             }
-            Ok(model)
+            Ok(stepper.finish(model, &mut optim))
         })?;
         let train_seconds = train_started.elapsed().as_secs_f64();
         bar.finish_and_clear();

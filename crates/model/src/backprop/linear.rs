@@ -13,8 +13,8 @@ use burn::tensor::{Device, Tensor, TensorData};
 /// `y = x w + b` on host rows, `w` row-major `[d_in, d_out]` as Burn stores it.
 #[derive(Debug, Clone)]
 pub(crate) struct HostLinear {
-    w_id: ParamId,
-    b_id: Option<ParamId>,
+    pub(crate) w_id: ParamId,
+    pub(crate) b_id: Option<ParamId>,
     pub(crate) d_in: usize,
     pub(crate) d_out: usize,
     pub(crate) w: Vec<f32>,

@@ -13,10 +13,18 @@
 //!
 //! # What stays Burn's
 //!
-//! The parameters, the optimiser and the records: [`Backprop::gradients`] hands the gradients to
-//! Burn's optimiser as a [`GradientsParams`] keyed by the model's own parameter ids, and
-//! [`Backprop::refresh`] reads the stepped weights back. So checkpoints, resuming and the Adam
-//! state are exactly those of the autodiff path, and the two can be mixed within one run.
+//! The records. Two ways to step:
+//!
+//! - [`Backprop::gradients`] hands the gradients to Burn's optimiser as a [`GradientsParams`]
+//!   keyed by the model's own parameter ids, and [`Backprop::refresh`] reads the stepped weights
+//!   back;
+//! - [`Backprop::adam_step`] takes Burn's Adam step on the host weights themselves (`adam.rs`:
+//!   a third of a step faster), and [`Backprop::export`] writes the weights into the model and
+//!   the Adam state into a Burn optimiser record when a checkpoint is due;
+//!   [`Backprop::import_adam`] reads such a record back.
+//!
+//! Either way checkpoints, resuming and the Adam state are those of the autodiff path, and the
+//! two can be mixed within one run.
 //!
 //! # Same function
 //!
@@ -32,11 +40,13 @@
 //! shares' sizes (every task loss is a mean over samples, so this is the whole batch's gradient):
 //! one join per step, and every product stays large enough to run near the core's peak.
 
+mod adam;
 mod gemm;
 mod linear;
 mod loss;
 mod net;
 
+use self::adam::{AdamStates, Moments};
 use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};
 use self::net::{Cache, Net};
@@ -44,7 +54,7 @@ use crate::batch::HostBatch;
 use crate::error::ModelError;
 use crate::model::MsHgnn;
 use crate::spec::Task;
-use burn::optim::GradientsParams;
+use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;
 use mshgnn_graph::NodeType;
 
@@ -58,18 +68,27 @@ struct Worker {
 /// Forward and backward of an [`MsHgnn`] with its task loss, on the host.
 ///
 /// ```text
-/// let mut pass = Backprop::new(&model, 1)?;
-/// loop {
-///     let loss = pass.loss_and_grads(task, &inputs, &targets)?;
-///     model = optim.step(lr, model, pass.gradients(&device));
-///     pass.refresh(&model)?;
+/// let mut pass = Backprop::new(&model, 2)?;
+/// pass.import_adam(&model, optim.to_record(), &device)?;   // resume Adam where it was
+/// for batch in epoch {
+///     let loss = pass.loss_and_grads(task, &batch.inputs, &batch.targets)?;
+///     pass.adam_step(lr);
 /// }
+/// let (model, record) = pass.export(model, &device);        // weights and Adam state to Burn
+/// let optim = AdamConfig::new().init().load_record(record);
+///
+/// // or, with Burn's optimiser taking every step:
+/// let loss = pass.loss_and_grads(task, &inputs, &targets)?;
+/// model = optim.step(lr, model, pass.gradients(&device));
+/// pass.refresh(&model)?;
 /// ```
 #[derive(Debug, Clone)]
 pub struct Backprop {
     net: Net,
     workers: Vec<Worker>,
     pred: Vec<f32>,
+    /// Adam's state per `Linear` slot (weight, bias), for [`Backprop::adam_step`].
+    adam: AdamStates,
 }
 
 impl Backprop {
@@ -87,10 +106,12 @@ impl Backprop {
                 grads: net.linears().map(Grad::zeros).collect(),
             })
             .collect();
+        let adam = vec![Default::default(); net.linears().count()];
         Ok(Self {
             net,
             workers,
             pred: Vec::new(),
+            adam,
         })
     }
 
@@ -215,6 +236,76 @@ impl Backprop {
             lin.register(g, &mut grads, device);
         }
         grads
+    }
+
+    /// One step of Burn's Adam (`AdamConfig`'s defaults) with learning rate `lr`, on the host
+    /// weights, from the gradients of the last [`loss_and_grads`](Self::loss_and_grads). The
+    /// model this pass was built from keeps its old values until [`export`](Self::export).
+    ///
+    /// The parameters are dealt out to this pass's threads in runs of about equal size.
+    pub fn adam_step(&mut self, lr: f64) {
+        let grads = &self.workers[0].grads;
+        let mut jobs = Vec::new();
+        for (lin, state) in self.net.linears_mut().zip(&mut self.adam) {
+            let g = &grads[lin.slot];
+            if !g.reached {
+                continue;
+            }
+            let [sw, sb] = state;
+            jobs.push((sw, lin.w.as_mut_slice(), g.w.as_slice()));
+            if lin.b_id.is_some() {
+                jobs.push((sb, lin.b.as_mut_slice(), g.b.as_slice()));
+            }
+        }
+        let total: usize = jobs.iter().map(|j| j.2.len()).sum();
+        let threads = self.workers.len().max(1);
+        let mut runs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
+        let mut done = 0;
+        for job in jobs {
+            let run = (done * threads / total.max(1)).min(threads - 1);
+            done += job.2.len();
+            runs[run].push(job);
+        }
+        let step = |run: Vec<(&mut Option<Moments>, &mut [f32], &[f32])>| {
+            for (state, param, grad) in run {
+                Moments::step(state, lr, param, grad);
+            }
+        };
+        let mut runs = runs.into_iter();
+        let mine = runs.next().unwrap_or_default();
+        std::thread::scope(|scope| {
+            for run in runs {
+                scope.spawn(move || step(run));
+            }
+            step(mine);
+        });
+    }
+
+    /// `model` (the one this pass was built from) with this pass's weights, and Burn's Adam
+    /// record of this pass's Adam state (load it with `AdamConfig::new().init().load_record`).
+    /// `device` is the model's device without autodiff.
+    pub fn export(&self, model: MsHgnn, device: &Device) -> (MsHgnn, OptimizerRecord) {
+        let linears: Vec<_> = self.net.linears().collect();
+        adam::export(model, &linears, &self.adam, device)
+    }
+
+    /// Takes the Adam state of `record` (Burn's Adam's `to_record`, or [`export`](Self::export)'s)
+    /// for the next [`adam_step`](Self::adam_step)s. `model` is the model this pass was built
+    /// from; `device` its device without autodiff.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::TensorRead`] if a state cannot be read back; [`ModelError::Spec`] if a state
+    /// does not fit its parameter.
+    pub fn import_adam(
+        &mut self,
+        model: &MsHgnn,
+        record: OptimizerRecord,
+        device: &Device,
+    ) -> Result<(), ModelError> {
+        let linears: Vec<_> = self.net.linears().collect();
+        self.adam = adam::import(model, &linears, record, device)?;
+        Ok(())
     }
 
     /// The batch size, after checking every input against the model.

@@ -8,6 +8,7 @@ use super::linear::{add_column_sums, Grad, HostLinear};
 use crate::dense::read_host;
 use crate::error::ModelError;
 use crate::kernel::{add_inplace, fill_rows, relu_inplace};
+use crate::liveness::live_outputs;
 use crate::model::MsHgnn;
 use crate::sparse::SparseRows;
 use mshgnn_graph::NodeType;
@@ -72,6 +73,9 @@ pub(crate) struct Net {
     pub(crate) nodes: usize,
     pub(crate) node_width: usize,
     pub(crate) n_out: usize,
+    /// Per layer, the node types whose outputs reach the decoder ([`crate::liveness`]): the
+    /// forward pass computes only those.
+    live: Vec<[bool; 3]>,
 }
 
 impl Net {
@@ -128,6 +132,12 @@ impl Net {
             mlp,
             decoder: HostLinear::read(&core.decoder)?,
             adjacency,
+            live: live_outputs(
+                &core.rel_src,
+                &core.rel_dst,
+                core.layers.len(),
+                core.out_node,
+            ),
             rel_src: core.rel_src.clone(),
             rel_dst: core.rel_dst.clone(),
             per_instance_t: read_host(model.per_instance_t.clone())?,
@@ -178,7 +188,7 @@ impl Net {
             .chain(std::iter::once(&self.decoder))
     }
 
-    fn linears_mut(&mut self) -> impl Iterator<Item = &mut HostLinear> {
+    pub(crate) fn linears_mut(&mut self) -> impl Iterator<Item = &mut HostLinear> {
         self.encoders
             .iter_mut()
             .flatten()
@@ -230,7 +240,7 @@ impl Net {
                     }
                 }
                 let m = &mut c.m[l][t];
-                if ws.is_empty() {
+                if ws.is_empty() || !self.live[l][t] {
                     m.clear();
                     continue;
                 }
@@ -246,6 +256,10 @@ impl Net {
             c.g[l].resize_with(convs.len(), Vec::new);
             for (e, conv) in convs.iter().enumerate() {
                 let (src, dst) = (self.rel_src[e], self.rel_dst[e]);
+                if !self.live[l][dst] {
+                    c.g[l][e].clear();
+                    continue;
+                }
                 let a = &self.adjacency[e];
                 let block = batch * hid;
                 let g = &mut c.g[l][e];

@@ -9,7 +9,9 @@
 //! - each relation's `W_rel_e (A_e h)` multiplies `W_rel_e` with the fewer of `n_src`, `n_dst`
 //!   rows, and `A_e` is a sparse row list (it holds a handful of non-zeros);
 //! - the output `Linear`, `rho(g_p)` of every output node and the averaging onto physical
-//!   targets are one `[H, n_out]` matrix per output node and one bias: the decoder is linear.
+//!   targets are one `[H, n_out]` matrix per output node and one bias: the decoder is linear;
+//! - the products whose results never reach the decoder (the last layers' messages into node
+//!   types other than the output's: [`crate::liveness`]) are left out.
 //!
 //! Rows are node-major, `node * batch + sample`, as in Burn's path, so a `Linear` shared by a
 //! node type is one product over all its nodes and samples.
@@ -20,13 +22,17 @@ use crate::error::ModelError;
 use crate::kernel::{
     add_inplace, axpy, fill_rows, gemm_acc, relu_inplace, split_point, PackedWeight,
 };
+use crate::liveness::{live_inputs, live_outputs};
 use crate::model::MsHgnn;
-use crate::normalize::normalize_window;
+use crate::normalize::normalize_window_with;
 use crate::sparse::SparseRows;
 use burn::nn::Linear;
 use mshgnn_graph::NodeType;
 
+mod helper;
 mod split;
+
+pub use helper::SPIN as HELPER_SPIN;
 
 /// A `Linear` read out: `y = x w + b`, `w` row-major `[d_in, d_out]` (before packing).
 #[derive(Debug, Clone)]
@@ -122,14 +128,17 @@ pub struct FrozenNet {
 
 /// Buffers of [`FrozenNet::predict`], kept between calls so that a steady loop allocates nothing.
 ///
-/// [`Workspace::with_threads`]`(2)` splits every product's output columns between this thread
-/// and one scoped helper thread per call: at batch 1 the weights stream from L3 on every call, and
-/// two cores stream twice as fast as one.
+/// [`Workspace::with_threads`]`(2)` splits every product's output columns between the calling
+/// thread and a helper thread that the workspace starts at its first call and stops when it is
+/// dropped: at batch 1 the weights stream from L3 on every call, and two cores stream twice as
+/// fast as one. The helper spins for [`HELPER_SPIN`] after each call before it sleeps, so it keeps
+/// the second core busy while calls keep coming.
 #[derive(Debug, Default, Clone)]
 pub struct Workspace {
     threads: usize,
-    helper_tmp: Vec<f32>,
+    helper: HelperCell,
     window: Vec<f32>,
+    stats: Vec<f64>,
     columns: Vec<f32>,
     encoded: [Vec<f32>; 3],
     input: [Vec<f32>; 3],
@@ -138,6 +147,33 @@ pub struct Workspace {
     tmp: Vec<f32>,
     mlp: Vec<f32>,
     out: Vec<f32>,
+}
+
+/// A workspace's helper thread, started on first use; a clone of a workspace starts its own.
+#[derive(Debug, Default)]
+struct HelperCell {
+    helper: Option<helper::Helper>,
+    /// The OS refused the thread once: do not ask again.
+    refused: bool,
+}
+
+impl Clone for HelperCell {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl HelperCell {
+    /// The helper, started now if it is not running (`None` if the OS has no thread for it).
+    fn get(&mut self) -> Option<&helper::Helper> {
+        if self.helper.is_none() && !self.refused {
+            match helper::Helper::start() {
+                Ok(h) => self.helper = Some(h),
+                Err(_) => self.refused = true,
+            }
+        }
+        self.helper.as_ref()
+    }
 }
 
 impl Workspace {
@@ -169,16 +205,32 @@ impl FrozenNet {
             )));
         }
         let h = core.hidden;
+        let live = live_outputs(
+            &core.rel_src,
+            &core.rel_dst,
+            core.layers.len(),
+            core.out_node,
+        );
+        let mut encoded = [false; 3];
+        encoded[core.out_node] = true;
+        if let Some(first) = live.first() {
+            encoded = live_inputs(&core.rel_src, &core.rel_dst, *first);
+        }
         let mut encoders: [Option<Dense>; 3] = Default::default();
-        for (slot, lin) in encoders.iter_mut().zip(&core.encoders) {
-            *slot = lin.as_ref().map(Dense::from_linear).transpose()?;
+        for (t, (slot, lin)) in encoders.iter_mut().zip(&core.encoders).enumerate() {
+            if encoded[t] {
+                *slot = lin.as_ref().map(Dense::from_linear).transpose()?;
+            }
         }
         let mut layers = Vec::with_capacity(core.layers.len());
-        for layer in &core.layers {
+        for (layer, live) in core.layers.iter().zip(&live) {
             let mut root: [Option<Raw>; 3] = Default::default();
             let mut messages = Vec::new();
             for (e, conv) in layer.convs.iter().enumerate() {
                 let (src, dst) = (core.rel_src[e], core.rel_dst[e]);
+                if !live[dst] {
+                    continue;
+                }
                 let r = Raw::from_linear(&conv.root)?;
                 let rel = Raw::from_linear(&conv.rel)?;
                 let acc = root[dst].get_or_insert_with(|| Raw {
@@ -308,11 +360,12 @@ impl FrozenNet {
         for (b, w) in windows.iter().enumerate() {
             ws.window.clear();
             ws.window.extend_from_slice(w);
-            normalize_window(
+            normalize_window_with(
                 &mut ws.window,
                 self.encoder.history,
                 &self.encoder.layout,
                 self.encoder.window_norm,
+                &mut ws.stats,
             );
             ws.encoded.iter_mut().for_each(Vec::clear);
             self.encoder

@@ -1,9 +1,11 @@
 //! The two-thread forward of [`FrozenNet`]: every product's output columns split at one panel
-//! boundary between the calling thread and a scoped helper, which meet at a [`SpinBarrier`]
+//! boundary between the calling thread and the workspace's helper thread ([`super::helper`]),
+//! which meet at a [`SpinBarrier`]
 //! wherever a product needs whole rows (after the encoders, before and inside the base MLP, at the
 //! end of each layer). Bit-for-bit the same result as one thread: every output element is computed
 //! by the same kernel code in the same order.
 
+use super::helper::Job;
 use super::{FrozenNet, Workspace};
 use crate::kernel::{add_inplace, axpy, gemm_acc_cols, relu_inplace};
 use crate::spin_barrier::SpinBarrier;
@@ -11,10 +13,19 @@ use mshgnn_graph::NodeType;
 
 /// Raw views of the feature buffers shared by the two halves of a column-split forward.
 #[derive(Clone, Copy)]
-struct Shared {
+pub(super) struct Shared {
     h: [*mut f32; 3],
     m: [*mut f32; 3],
     mlp: *mut f32,
+}
+
+impl Shared {
+    /// No buffers (a helper's mailbox before its first job).
+    pub(super) const NULL: Shared = Shared {
+        h: [std::ptr::null_mut(); 3],
+        m: [std::ptr::null_mut(); 3],
+        mlp: std::ptr::null_mut(),
+    };
 }
 
 // SAFETY: the pointers are only dereferenced inside `FrozenNet::half`, where the two threads write
@@ -37,7 +48,7 @@ unsafe fn seg<'a>(p: *mut f32, row: usize, hid: usize, c0: usize, c1: usize) -> 
 
 impl FrozenNet {
     /// Encoders and layers with every product's output columns split at [`Self::split`]: this
-    /// thread computes columns `0..split`, a scoped helper `split..H`, meeting at a spin barrier
+    /// thread computes columns `0..split`, the workspace's helper thread `split..H`, meeting at a spin barrier
     /// wherever a product needs whole rows. Leaves the final features in `ws.h`.
     pub(super) fn forward_split(&self, batch: usize, ws: &mut Workspace) {
         let hid = self.hidden;
@@ -60,18 +71,30 @@ impl FrozenNet {
             m: [0, 1, 2].map(|t| ws.m[t].as_mut_ptr()),
             mlp: ws.mlp.as_mut_ptr(),
         };
-        let barrier = SpinBarrier::new(2);
         let input = &ws.input;
-        let (tmp_main, tmp_helper) = (&mut ws.tmp, &mut ws.helper_tmp);
-        std::thread::scope(|scope| {
-            let barrier = &barrier;
-            scope.spawn(move || {
-                // SAFETY: see `Shared`: the halves write disjoint columns, phases are barrier-separated.
-                unsafe { self.half(batch, (self.split, hid), shared, input, tmp_helper, barrier) }
-            });
-            // SAFETY: as above.
-            unsafe { self.half(batch, (0, self.split), shared, input, tmp_main, barrier) };
-        });
+        let tmp = &mut ws.tmp;
+        let job = Job {
+            net: self,
+            batch,
+            shared,
+            input,
+        };
+        match ws.helper.get() {
+            // SAFETY: `self`, the buffers behind `shared` and `input` outlive `run`, which waits
+            // for the helper; both sides run `half` once with the helper's barrier.
+            Some(helper) => unsafe {
+                helper.run(job, |barrier| {
+                    self.half(batch, (0, self.split), shared, input, tmp, barrier)
+                })
+            },
+            None => {
+                // No second thread to be had: both halves in turn would deadlock at the barrier,
+                // so run the whole width here (the same sums in the same order).
+                let barrier = SpinBarrier::new(1);
+                // SAFETY: one party; the buffers outlive the call.
+                unsafe { self.half(batch, (0, hid), shared, input, tmp, &barrier) };
+            }
+        }
         if self.layers.len() % 2 == 1 {
             std::mem::swap(&mut ws.h, &mut ws.m);
         }
@@ -82,9 +105,10 @@ impl FrozenNet {
     /// # Safety
     ///
     /// `shared` points at buffers of `counts[t] * batch * H` values (and the base count for
-    /// `mlp`) that outlive the call; exactly two threads run `half` with the same `shared` and
-    /// `barrier`, one with columns `0..split`, the other `split..H`.
-    unsafe fn half(
+    /// `mlp`) that outlive the call; either exactly two threads run `half` with the same `shared`
+    /// and a two-party `barrier`, one with columns `0..split`, the other `split..H`, or one thread
+    /// runs it with `0..H` and a one-party barrier.
+    pub(super) unsafe fn half(
         &self,
         batch: usize,
         (c0, c1): (usize, usize),
@@ -173,7 +197,9 @@ impl FrozenNet {
                 }
             }
             let base = NodeType::Base.index();
-            if let (Some((lin1, lin2)), true) = (&self.base_mlp, rows[base] > 0) {
+            if let (Some((lin1, lin2)), true, true) =
+                (&self.base_mlp, rows[base] > 0, layer.root[base].is_some())
+            {
                 barrier.wait();
                 for r in 0..rows[base] {
                     // SAFETY: this thread's columns of the MLP buffer.

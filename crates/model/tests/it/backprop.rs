@@ -295,3 +295,125 @@ fn it_refuses_targets_and_inputs_that_do_not_fit() {
         Err(ModelError::EmptyBatch)
     ));
 }
+
+const LR: f64 = 1e-3;
+
+/// Three steps on one batch of the contact net (whose last layer leaves parameters unreached):
+/// Burn's Adam on the pass's gradients, and the pass's own Adam; the largest weight difference
+/// and the largest distance moved.
+fn host_adam_vs_burns_on(device: burn::tensor::Device) -> (f64, f64) {
+    let s = common::small_spec("mini_cheetah", "k4", (Task::Contact, 3), 16, 4);
+    let c = case(&s, 4, 3, &device);
+    let mut burn_model = c.model.clone();
+    let mut optim = AdamConfig::new().init();
+    let mut a = Backprop::new(&c.model, 2).unwrap();
+    let mut b = Backprop::new(&c.model, 2).unwrap();
+    for _ in 0..3 {
+        a.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
+        burn_model = optim.step(LR, burn_model, a.gradients(&device));
+        a.refresh(&burn_model).unwrap();
+        b.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
+        b.adam_step(LR);
+    }
+    let (ours, _) = b.export(c.model.clone(), &device);
+    let (wa, wb, w0) = (weights(&burn_model), weights(&ours), weights(&c.model));
+    assert_eq!(wa.len(), wb.len());
+    let diff = wa
+        .iter()
+        .zip(&wb)
+        .fold(0.0f64, |m, (x, y)| m.max(f64::from((x - y).abs())));
+    let moved = w0
+        .iter()
+        .zip(&wa)
+        .fold(0.0f64, |m, (x, y)| m.max(f64::from((x - y).abs())));
+    (diff, moved)
+}
+
+#[test]
+fn its_own_adam_steps_like_burns_adam_on_ndarray_and_flex() {
+    for (name, device) in [
+        ("ndarray", mshgnn_model::backend::ndarray()),
+        ("flex", mshgnn_model::backend::flex()),
+    ] {
+        let (diff, moved) = host_adam_vs_burns_on(device);
+        assert!(
+            moved > 1e-3,
+            "{name}: three steps moved no weight ({moved})"
+        );
+        assert!(
+            diff < 1e-6,
+            "{name}: weights differ by {diff:e} after three steps"
+        );
+    }
+}
+
+fn max_diff(a: &MsHgnn, b: &MsHgnn) -> f64 {
+    weights(a)
+        .iter()
+        .zip(&weights(b))
+        .fold(0.0f64, |m, (x, y)| m.max(f64::from((x - y).abs())))
+}
+
+#[test]
+fn its_adam_state_crosses_to_and_from_burns_optimiser_record() {
+    let device = mshgnn_model::backend::ndarray();
+    let s = common::small_spec("a1", "c2", (Task::Grf, 3), 16, 4);
+    let c = case(&s, 3, 5, &device);
+    let step = |pass: &mut Backprop| {
+        pass.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
+    };
+
+    // Two steps here, the third by Burn's Adam from the exported record ...
+    let mut host = Backprop::new(&c.model, 1).unwrap();
+    for _ in 0..2 {
+        step(&mut host);
+        host.adam_step(LR);
+    }
+    let (two, record) = host.export(c.model.clone(), &device);
+    let mut optim = AdamConfig::new().init().load_record(record);
+    let mut other = Backprop::new(&two, 1).unwrap();
+    step(&mut other);
+    let burn_third = optim.step(LR, two, other.gradients(&device));
+    // ... is the third step here.
+    step(&mut host);
+    host.adam_step(LR);
+    let (host_third, _) = host.export(c.model.clone(), &device);
+    let e = max_diff(&burn_third, &host_third);
+    assert!(e < 1e-6, "record to Burn: weights differ by {e:e}");
+
+    // Two steps by Burn's Adam, the third here from its record, against Burn's third.
+    let mut optim = AdamConfig::new().init();
+    let mut model = c.model.clone();
+    let mut burn = Backprop::new(&model, 1).unwrap();
+    for _ in 0..2 {
+        step(&mut burn);
+        model = optim.step(LR, model, burn.gradients(&device));
+        burn.refresh(&model).unwrap();
+    }
+    let mut resumed = Backprop::new(&model, 1).unwrap();
+    resumed
+        .import_adam(&model, optim.to_record(), &device)
+        .unwrap();
+    step(&mut resumed);
+    resumed.adam_step(LR);
+    let (ours, _) = resumed.export(model.clone(), &device);
+    step(&mut burn);
+    let theirs = optim.step(LR, model, burn.gradients(&device));
+    let e = max_diff(&theirs, &ours);
+    assert!(e < 1e-6, "record from Burn: weights differ by {e:e}");
+    // A fresh record carries no state: the first step is Adam's first.
+    let mut fresh = Backprop::new(&c.model, 1).unwrap();
+    fresh
+        .import_adam(&c.model, AdamConfig::new().init().to_record(), &device)
+        .unwrap();
+    step(&mut fresh);
+    fresh.adam_step(LR);
+    let mut plain = Backprop::new(&c.model, 1).unwrap();
+    step(&mut plain);
+    plain.adam_step(LR);
+    let e = max_diff(
+        &fresh.export(c.model.clone(), &device).0,
+        &plain.export(c.model.clone(), &device).0,
+    );
+    assert_eq!(e, 0.0);
+}

@@ -211,3 +211,35 @@ fn two_threads_give_bit_for_bit_the_prediction_of_one() {
         }
     }
 }
+
+#[test]
+fn a_two_thread_workspace_answers_after_its_helper_naps_and_when_cloned_or_dropped() {
+    let device = mshgnn_model::backend::ndarray();
+    device.seed(8);
+    let s = spec("mini_cheetah", "k4", Task::Contact, 3, 128);
+    let net = Network::new(&s, &robot("mini_cheetah")).unwrap();
+    let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+    let windows = random_windows(&net, 2, 4);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let want = frozen
+        .predict(&refs, &mut Workspace::default())
+        .unwrap()
+        .to_vec();
+    let mut ws = Workspace::with_threads(2);
+    assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
+    // Long enough for the helper to stop spinning and park: the next call must wake it.
+    std::thread::sleep(mshgnn_model::HELPER_SPIN * 5);
+    assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
+    let mut copy = ws.clone();
+    assert_eq!(frozen.predict(&refs, &mut copy).unwrap(), &want[..]);
+    drop(ws);
+    assert_eq!(frozen.predict(&refs, &mut copy).unwrap(), &want[..]);
+    // Workspaces come and go without leaving a helper behind or hanging on one.
+    for _ in 0..20 {
+        let mut ws = Workspace::with_threads(2);
+        assert_eq!(
+            frozen.predict(&refs[..1], &mut ws).unwrap(),
+            &want[..frozen.n_out()]
+        );
+    }
+}

@@ -2,7 +2,10 @@
 
 use crate::common;
 
-use mshgnn_model::{normalize_window, Channel, InputLayout, ModelSpec, Network, Task, WindowNorm};
+use mshgnn_model::{
+    normalize_window, normalize_window_with, Channel, ChannelKind, InputLayout, ModelSpec, Network,
+    Task, WindowNorm,
+};
 use mshgnn_morphology::{Representation, Robot};
 
 fn robot(name: &str) -> Robot {
@@ -145,4 +148,78 @@ fn normalised_joint_channel_has_zero_mean_and_unit_std() {
         "{mean} {var}"
     );
     assert_eq!(r.tree.joints.len(), 12);
+}
+
+/// The normalisation written out a group and a column at a time, in f64 (DESIGN.md's rule).
+fn normalised_plainly(x: &[f32], h: usize, layout: &InputLayout, mode: WindowNorm) -> Vec<f64> {
+    let w = layout.width;
+    let mut out: Vec<f64> = x.iter().map(|&v| f64::from(v)).collect();
+    for (start, size, kind) in layout.groups() {
+        let cols: Vec<usize> = (start..start + size).collect();
+        let mean = |c: usize| (0..h).map(|t| out[t * w + c]).sum::<f64>() / h as f64;
+        let means: Vec<f64> = cols.iter().map(|&c| mean(c)).collect();
+        let ss = |i: usize| {
+            (0..h)
+                .map(|t| (out[t * w + cols[i]] - means[i]).powi(2))
+                .sum::<f64>()
+        };
+        let per_column = kind == ChannelKind::JointScalar || mode == WindowNorm::PerChannel;
+        let scales: Vec<f64> = if per_column {
+            (0..size).map(|i| (ss(i) / (h - 1) as f64).sqrt()).collect()
+        } else {
+            let shared = ((0..size).map(ss).sum::<f64>() / (h - 1) as f64).sqrt();
+            vec![shared; size]
+        };
+        for t in 0..h {
+            for (i, &c) in cols.iter().enumerate() {
+                let v = &mut out[t * w + c];
+                *v = if scales[i] > 0.0 {
+                    (*v - means[i]) / scales[i]
+                } else {
+                    0.0
+                };
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn row_wise_normalisation_matches_a_column_at_a_time_one_and_zeroes_constant_channels() {
+    let channels = [
+        Channel::ImuAcc,
+        Channel::ImuOmega,
+        Channel::JointPos,
+        Channel::JointVel,
+        Channel::FootPos,
+    ];
+    let layout = InputLayout::new(&channels, 12, 4);
+    let (h, w) = (37, layout.width);
+    let mut x = window(h, w, 11);
+    // A constant joint channel and a constant foot vector.
+    for t in 0..h {
+        x[t * w + 8] = 2.5;
+        for c in 0..3 {
+            x[t * w + w - 3 + c] = -1.0;
+        }
+    }
+    let mut scratch = Vec::new();
+    for mode in [WindowNorm::PerVector, WindowNorm::PerChannel] {
+        let want = normalised_plainly(&x, h, &layout, mode);
+        let mut got = x.clone();
+        normalize_window_with(&mut got, h, &layout, mode, &mut scratch);
+        let worst = got
+            .iter()
+            .zip(&want)
+            .fold(0.0f64, |m, (g, w)| m.max((f64::from(*g) - w).abs()));
+        assert!(worst < 1e-6, "{mode:?}: {worst:e}");
+        for t in 0..h {
+            assert_eq!(got[t * w + 8], 0.0);
+            assert_eq!(&got[t * w + w - 3..t * w + w], &[0.0; 3]);
+        }
+        // The scratch of an earlier call changes nothing, and the plain entry point agrees.
+        let mut again = x.clone();
+        normalize_window(&mut again, h, &layout, mode);
+        assert_eq!(again, got);
+    }
 }

@@ -113,7 +113,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
 
     // Training: forward, backward and an Adam step on one fixed batch, as `mshgnn train` takes
-    // them (host batch in, stepped model out).
+    // them (host batch in, stepped weights out).
     let ad = device.clone().autodiff();
     let mut model = net.init(&ad)?;
     let mut optim = AdamConfig::new().init();
@@ -131,6 +131,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         &model,
         &device,
         train_threads.unwrap_or(1),
+        &optim,
     )?;
     for _ in 0..2 {
         model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
@@ -141,6 +142,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let train_s = t.elapsed().as_secs_f64();
     let train_rate = (args.steps.max(1) * batch) as f64 / train_s;
+    // The fused engine's weights and Adam state go back to Burn once per epoch, not per step.
+    let _trained = stepper.finish(model, &mut optim);
 
     // Batched inference without autodiff, encoding included: Burn on the backend, then the
     // frozen path (weights read out and folded, buffers reused).

@@ -1,0 +1,278 @@
+//! Burn's Adam, step for step, on the fused pass's host weights; and the conversion of its state
+//! to and from Burn's optimiser record, so that checkpoints stay Burn's.
+//!
+//! # Why
+//!
+//! With the gradients computed on the host, Burn's Adam was a third of a training step at the
+//! paper's size (issue 7, measured: 10-12 ms of 37 ms at batch 64, plus 3 ms to hand the
+//! gradients over and read the weights back): every one of its element-wise operations over each
+//! parameter allocates a fresh array. Here the update of one parameter is one loop over its
+//! values, on the buffers the next forward pass reads.
+//!
+//! # Same function
+//!
+//! The arithmetic is `burn::optim::Adam`'s with [`AdamConfig`](burn::optim::AdamConfig)'s
+//! defaults (the trainer's optimiser): the same `f32` operations in the same order, so the
+//! weights agree with Burn's bit for bit in practice (tests check 1e-6). A parameter the loss
+//! does not reach gets no step, and its moments and step count stay as they are, as in Burn.
+//!
+//! # Records
+//!
+//! Burn keeps an optimiser's per-parameter state private, and its record can only be built by
+//! its own `ModuleOptimizer`. So the state crosses over through two small `Optimizer`s whose
+//! per-parameter state is Burn's own [`AdamState`]: [`Restore`] takes each parameter's new value,
+//! moments and step count from a stacked "gradient" and records them, so its record is an Adam
+//! record that Burn's Adam loads; [`Extract`] loads an Adam record and hands each parameter's
+//! moments out in place of its value.
+
+use super::linear::HostLinear;
+use crate::error::ModelError;
+use burn::module::{Module, ModuleVisitor, Param, ParamId};
+use burn::optim::{
+    AdamState, AdaptiveMomentumState, GradientsParams, LearningRate, ModuleOptimizer, Optimizer,
+    OptimizerRecord,
+};
+use burn::tensor::{Device, Tensor, TensorData};
+use std::collections::HashMap;
+
+/// `AdamConfig`'s defaults.
+const BETA_1: f32 = 0.9;
+const BETA_2: f32 = 0.999;
+const EPSILON: f32 = 1e-5;
+
+/// One parameter tensor's Adam state.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Moments {
+    /// Steps taken.
+    time: usize,
+    m: Vec<f32>,
+    v: Vec<f32>,
+}
+
+impl Moments {
+    /// One Adam step of `param` along `grad` with learning rate `lr` (`state` is `None` before
+    /// the first step).
+    pub(crate) fn step(state: &mut Option<Moments>, lr: f64, param: &mut [f32], grad: &[f32]) {
+        let (f1, f2) = (1.0 - BETA_1, 1.0 - BETA_2);
+        let first = state.is_none();
+        let s = state.get_or_insert_with(|| Moments {
+            time: 0,
+            m: vec![0.0; grad.len()],
+            v: vec![0.0; grad.len()],
+        });
+        s.time += 1;
+        let time = i32::try_from(s.time).unwrap_or(i32::MAX);
+        let bias_correction2_sqrt = (1.0 - BETA_2.powi(time)).sqrt();
+        let combined = bias_correction2_sqrt / (1.0 - BETA_1.powi(time));
+        let eps = EPSILON * bias_correction2_sqrt;
+        let lr = lr as f32;
+        // One pass over the four arrays: the step is bound by memory traffic, not arithmetic.
+        let values = param
+            .iter_mut()
+            .zip(s.m.iter_mut().zip(s.v.iter_mut()))
+            .zip(grad);
+        if first {
+            for ((p, (m, v)), &g) in values {
+                *m = g * f1;
+                *v = (g * g) * f2;
+                *p -= (*m * combined) / (v.sqrt() + eps) * lr;
+            }
+        } else {
+            for ((p, (m, v)), &g) in values {
+                *m = *m * BETA_1 + g * f1;
+                *v = *v * BETA_2 + (g * g) * f2;
+                *p -= (*m * combined) / (v.sqrt() + eps) * lr;
+            }
+        }
+    }
+}
+
+/// The Adam state of every parameter of a pass, by [`HostLinear`] slot: weight, then bias.
+pub(crate) type AdamStates = Vec<[Option<Moments>; 2]>;
+
+/// The parameters of `linears` with their shapes: `(slot, 0 weight | 1 bias, id, shape)`.
+fn params(linears: &[&HostLinear]) -> Vec<(usize, usize, ParamId, Vec<usize>)> {
+    let mut out = Vec::new();
+    for lin in linears {
+        out.push((lin.slot, 0, lin.w_id, vec![lin.d_in, lin.d_out]));
+        if let Some(id) = lin.b_id {
+            out.push((lin.slot, 1, id, vec![lin.d_out]));
+        }
+    }
+    out
+}
+
+/// `model` with the host values of `linears` and an Adam record holding `states` (see the
+/// module's doc: [`Restore`]).
+pub(crate) fn export(
+    model: crate::model::MsHgnn,
+    linears: &[&HostLinear],
+    states: &AdamStates,
+    device: &Device,
+) -> (crate::model::MsHgnn, OptimizerRecord) {
+    let mut grads = GradientsParams::new();
+    for (slot, which, id, shape) in params(linears) {
+        let Some(s) = &states[slot][which] else {
+            continue;
+        };
+        let lin = linears[slot];
+        let value = if which == 0 { &lin.w } else { &lin.b };
+        let n = value.len();
+        let mut stacked = Vec::with_capacity(3 * n + n / shape[0]);
+        stacked.extend_from_slice(value);
+        stacked.extend_from_slice(&s.m);
+        stacked.extend_from_slice(&s.v);
+        // The step count as a last row (exact in f32 up to 2^24 steps).
+        stacked.extend(std::iter::repeat_n(s.time as f32, n / shape[0]));
+        let mut dims = shape.clone();
+        dims[0] = 3 * shape[0] + 1;
+        match dims.len() {
+            1 => grads.register(
+                id,
+                Tensor::<1>::from_data(TensorData::new(stacked, dims), device),
+            ),
+            _ => grads.register(
+                id,
+                Tensor::<2>::from_data(TensorData::new(stacked, dims), device),
+            ),
+        }
+    }
+    let mut optim = ModuleOptimizer::from(Restore);
+    let model = optim.step(0.0, model, grads);
+    (model, optim.to_record())
+}
+
+/// The Adam state in `record` (Burn's Adam's, or [`export`]'s) for the parameters of
+/// `linears`, read through `model` (the model those parameters belong to).
+///
+/// # Errors
+///
+/// [`ModelError::TensorRead`] if a state cannot be read back; [`ModelError::Spec`] if a state
+/// does not fit its parameter.
+pub(crate) fn import(
+    model: &crate::model::MsHgnn,
+    linears: &[&HostLinear],
+    record: OptimizerRecord,
+    device: &Device,
+) -> Result<AdamStates, ModelError> {
+    let all = params(linears);
+    let mut grads = GradientsParams::new();
+    for (_, _, id, shape) in &all {
+        match shape.len() {
+            1 => grads.register(*id, Tensor::<1>::zeros(shape.clone(), device)),
+            _ => grads.register(*id, Tensor::<2>::zeros(shape.clone(), device)),
+        }
+    }
+    let mut optim = ModuleOptimizer::from(Extract).load_record(record);
+    let swapped = optim.step(0.0, model.clone(), grads);
+    let mut read = ReadAll::default();
+    swapped.visit(&mut read);
+    let mut states: AdamStates = vec![Default::default(); linears.len()];
+    for (slot, which, id, shape) in all {
+        let Some((dims, values)) = read.values.remove(&id) else {
+            continue;
+        };
+        let values = values?;
+        if dims == shape {
+            // No state: the parameter was never stepped.
+            continue;
+        }
+        let n: usize = shape.iter().product();
+        let row = n / shape[0].max(1);
+        if dims[0] != 2 * shape[0] + 1 || dims[1..] != shape[1..] || values.len() != 2 * n + row {
+            return Err(ModelError::Spec(format!(
+                "the optimiser state of a parameter of shape {shape:?} has shape {dims:?}"
+            )));
+        }
+        states[slot][which] = Some(Moments {
+            time: values[2 * n] as usize,
+            m: values[..n].to_vec(),
+            v: values[n..2 * n].to_vec(),
+        });
+    }
+    Ok(states)
+}
+
+/// Sets each parameter to the value stacked in its "gradient" `[value; m; v; time]` and
+/// records `m`, `v` and `time` as its [`AdamState`].
+#[derive(Debug, Clone, Copy)]
+struct Restore;
+
+impl Optimizer for Restore {
+    type State<const D: usize> = AdamState<D>;
+
+    fn step<const D: usize>(
+        &self,
+        _lr: LearningRate,
+        tensor: Tensor<D>,
+        grad: Tensor<D>,
+        _state: Option<Self::State<D>>,
+    ) -> (Tensor<D>, Option<Self::State<D>>) {
+        let n0 = tensor.dims()[0];
+        let time = grad
+            .clone()
+            .narrow(0, 3 * n0, 1)
+            .into_data()
+            .iter::<f32>()
+            .next()
+            .unwrap_or(0.0) as usize;
+        let part = |i: usize| grad.clone().narrow(0, i * n0, n0);
+        let state = AdaptiveMomentumState::new(time, part(1), part(2));
+        (part(0), Some(AdamState::new(state)))
+    }
+
+    fn to_device<const D: usize>(mut state: Self::State<D>, device: &Device) -> Self::State<D> {
+        state.momentum = state.momentum.to_device(device);
+        state
+    }
+}
+
+/// Replaces each parameter that has an [`AdamState`] by `[m; v; time]` stacked along the first
+/// axis, and keeps the state.
+#[derive(Debug, Clone, Copy)]
+struct Extract;
+
+impl Optimizer for Extract {
+    type State<const D: usize> = AdamState<D>;
+
+    fn step<const D: usize>(
+        &self,
+        _lr: LearningRate,
+        tensor: Tensor<D>,
+        _grad: Tensor<D>,
+        state: Option<Self::State<D>>,
+    ) -> (Tensor<D>, Option<Self::State<D>>) {
+        let Some(state) = state else {
+            return (tensor, None);
+        };
+        let s = &state.momentum;
+        let mut dims = tensor.dims();
+        dims[0] = 1;
+        let time = Tensor::<D>::full(dims, s.time as f32, &s.moment_1.device());
+        let stacked = Tensor::cat(vec![s.moment_1.clone(), s.moment_2.clone(), time], 0);
+        (stacked, Some(state))
+    }
+
+    fn to_device<const D: usize>(mut state: Self::State<D>, device: &Device) -> Self::State<D> {
+        state.momentum = state.momentum.to_device(device);
+        state
+    }
+}
+
+/// A parameter's shape and values (or why they could not be read).
+type Read = (Vec<usize>, Result<Vec<f32>, ModelError>);
+
+/// Every float parameter's shape and values, by id.
+#[derive(Default)]
+struct ReadAll {
+    values: HashMap<ParamId, Read>,
+}
+
+impl ModuleVisitor for ReadAll {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let value = param.val();
+        let dims = value.dims().to_vec();
+        self.values
+            .insert(param.id, (dims, crate::dense::read_host(value.inner())));
+    }
+}
