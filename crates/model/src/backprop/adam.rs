@@ -221,9 +221,8 @@ impl Optimizer for Restore {
         (part(0), Some(AdamState::new(state)))
     }
 
-    fn to_device<const D: usize>(mut state: Self::State<D>, device: &Device) -> Self::State<D> {
-        state.momentum = state.momentum.to_device(device);
-        state
+    fn to_device<const D: usize>(state: Self::State<D>, device: &Device) -> Self::State<D> {
+        moved(state, device)
     }
 }
 
@@ -253,10 +252,15 @@ impl Optimizer for Extract {
         (stacked, Some(state))
     }
 
-    fn to_device<const D: usize>(mut state: Self::State<D>, device: &Device) -> Self::State<D> {
-        state.momentum = state.momentum.to_device(device);
-        state
+    fn to_device<const D: usize>(state: Self::State<D>, device: &Device) -> Self::State<D> {
+        moved(state, device)
     }
+}
+
+/// `state` on `device` (as Burn's Adam moves it).
+fn moved<const D: usize>(mut state: AdamState<D>, device: &Device) -> AdamState<D> {
+    state.momentum = state.momentum.to_device(device);
+    state
 }
 
 /// A parameter's shape and values (or why they could not be read).
