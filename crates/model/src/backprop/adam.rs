@@ -25,7 +25,7 @@
 //! record that Burn's Adam loads; [`Extract`] loads an Adam record and hands each parameter's
 //! moments out in place of its value.
 
-use super::linear::HostLinear;
+use super::linear::{combine_into, HostLinear};
 use crate::error::ModelError;
 use burn::module::{Module, ModuleVisitor, Param, ParamId};
 use burn::optim::{
@@ -52,13 +52,44 @@ pub(crate) struct Moments {
 impl Moments {
     /// One Adam step of `param` along `grad` with learning rate `lr` (`state` is `None` before
     /// the first step).
-    pub(crate) fn step(state: &mut Option<Moments>, lr: f64, param: &mut [f32], grad: &[f32]) {
+    /// The gradient is the batch's, `sum_k w_k g_k` over its shares' `parts`; two shares are
+    /// summed inside the step's loop, more into `summed` first.
+    pub(crate) fn step(
+        state: &mut Option<Moments>,
+        lr: f64,
+        param: &mut [f32],
+        parts: &[(f32, &[f32])],
+        summed: &mut Vec<f32>,
+    ) {
+        match parts {
+            [] => {}
+            [(w0, g0)] if *w0 == 1.0 => Self::step_along(state, lr, param, g0.iter().copied()),
+            [(w0, g0), (w1, g1)] => Self::step_along(
+                state,
+                lr,
+                param,
+                g0.iter().zip(*g1).map(|(a, b)| w0 * a + w1 * b),
+            ),
+            _ => {
+                combine_into(parts, summed);
+                Self::step_along(state, lr, param, summed.iter().copied());
+            }
+        }
+    }
+
+    /// One step along the gradient values `grad` (one per value of `param`).
+    fn step_along(
+        state: &mut Option<Moments>,
+        lr: f64,
+        param: &mut [f32],
+        grad: impl Iterator<Item = f32>,
+    ) {
         let (f1, f2) = (1.0 - BETA_1, 1.0 - BETA_2);
         let first = state.is_none();
         let s = state.get_or_insert_with(|| Moments {
             time: 0,
-            m: vec![0.0; grad.len()],
-            v: vec![0.0; grad.len()],
+            m: vec![0.0; param.len()],
+            v: vec![0.0; param.len()],
         });
         s.time += 1;
         let time = i32::try_from(s.time).unwrap_or(i32::MAX);
@@ -72,13 +103,13 @@ impl Moments {
             .zip(s.m.iter_mut().zip(s.v.iter_mut()))
             .zip(grad);
         if first {
-            for ((p, (m, v)), &g) in values {
+            for ((p, (m, v)), g) in values {
                 *m = g * f1;
                 *v = (g * g) * f2;
                 *p -= (*m * combined) / (v.sqrt() + eps) * lr;
             }
         } else {
-            for ((p, (m, v)), &g) in values {
+            for ((p, (m, v)), g) in values {
                 *m = *m * BETA_1 + g * f1;
                 *v = *v * BETA_2 + (g * g) * f2;
                 *p -= (*m * combined) / (v.sqrt() + eps) * lr;

@@ -4,7 +4,7 @@
 use super::gemm::{matmul, MatRef};
 use crate::dense::read_host;
 use crate::error::ModelError;
-use crate::kernel::fill_rows;
+use crate::kernel::{add_inplace, fill_rows};
 use burn::module::ParamId;
 use burn::nn::Linear;
 use burn::optim::GradientsParams;
@@ -25,6 +25,10 @@ pub(crate) struct HostLinear {
 }
 
 /// The gradients of one `Linear` from one worker's share of a batch.
+///
+/// The buffers are not zeroed between steps: the first product of a backward pass into a buffer
+/// overwrites it (`fresh`), later ones add to it. At the paper's size that saves clearing 8.6 MB per
+/// worker and step.
 #[derive(Debug, Clone)]
 pub(crate) struct Grad {
     pub(crate) w: Vec<f32>,
@@ -34,6 +38,8 @@ pub(crate) struct Grad {
     /// decoder does not read), and its Adam leaves such a parameter and its moments alone; a
     /// zero gradient would instead decay the moments and still move the weight.
     pub(crate) reached: bool,
+    /// `w` and `b` hold nothing of the current backward pass yet.
+    fresh: [bool; 2],
 }
 
 impl Grad {
@@ -43,25 +49,71 @@ impl Grad {
             w: vec![0.0; lin.d_in * lin.d_out],
             b: vec![0.0; lin.d_out],
             reached: false,
+            fresh: [true, true],
         }
     }
 
-    /// Zeroes the buffers and marks the layer not reached.
+    /// Starts a backward pass: not reached, nothing in the buffers.
     pub(crate) fn clear(&mut self) {
-        self.w.fill(0.0);
-        self.b.fill(0.0);
         self.reached = false;
+        self.fresh = [true, true];
     }
 
-    /// `self = a self + b other` (gradients of two shares of a batch, weighted by their sizes).
-    pub(crate) fn combine(&mut self, a: f32, other: &Self, b: f32) {
-        for (x, y) in self.w.iter_mut().zip(&other.w) {
-            *x = a * *x + b * y;
+    /// The weight buffer to add a product into, and whether to add to it (`false`: the product
+    /// overwrites it).
+    pub(crate) fn weight_sink(&mut self) -> (&mut Vec<f32>, bool) {
+        let accumulate = !self.fresh[0];
+        self.fresh[0] = false;
+        self.reached = true;
+        (&mut self.w, accumulate)
+    }
+
+    /// `w += x`.
+    pub(crate) fn add_weight(&mut self, x: &[f32]) {
+        let (w, accumulate) = self.weight_sink();
+        if accumulate {
+            add_inplace(w, x);
+        } else {
+            w.copy_from_slice(x);
         }
-        for (x, y) in self.b.iter_mut().zip(&other.b) {
-            *x = a * *x + b * y;
+    }
+
+    /// The bias buffer, to add to.
+    pub(crate) fn bias_sink(&mut self) -> &mut [f32] {
+        if self.fresh[1] {
+            self.b.fill(0.0);
+            self.fresh[1] = false;
         }
-        self.reached |= other.reached;
+        self.reached = true;
+        &mut self.b
+    }
+
+    /// Ends a backward pass: a reached layer's buffer that got nothing is zero.
+    pub(crate) fn settle(&mut self) {
+        if self.reached {
+            if self.fresh[0] {
+                self.w.fill(0.0);
+            }
+            if self.fresh[1] {
+                self.b.fill(0.0);
+            }
+            self.fresh = [false, false];
+        }
+    }
+}
+
+/// The gradient of a whole batch from its shares' (weight, gradient) pairs: `sum_k w_k g_k`,
+/// summed in share order.
+pub(crate) fn combine_into(parts: &[(f32, &[f32])], out: &mut Vec<f32>) {
+    out.clear();
+    let Some(((w0, g0), rest)) = parts.split_first() else {
+        return;
+    };
+    out.extend(g0.iter().map(|g| w0 * g));
+    for (w, g) in rest {
+        for (o, x) in out.iter_mut().zip(*g) {
+            *o += w * x;
+        }
     }
 }
 
@@ -111,14 +163,14 @@ impl HostLinear {
     /// Adds this layer's weight and bias gradients for input rows `x` and output gradient `dy`
     /// to `g`: `dw += x^T dy`, `db += sum_rows dy`.
     pub(crate) fn accumulate_grads(&self, g: &mut Grad, x: &[f32], dy: &[f32], rows: usize) {
+        let (w, accumulate) = g.weight_sink();
         matmul(
-            &mut g.w,
+            w,
             MatRef::new(x, rows, self.d_in).t(),
             MatRef::new(dy, rows, self.d_out),
-            true,
+            accumulate,
         );
-        add_column_sums(&mut g.b, dy, self.d_out);
-        g.reached = true;
+        add_column_sums(g.bias_sink(), dy, self.d_out);
     }
 
     /// `dx += dy w^T` (or `dx = dy w^T` without `accumulate`), `dx` resized to `rows * d_in`.
@@ -138,23 +190,33 @@ impl HostLinear {
         );
     }
 
-    /// Registers `g` under the parameters' ids, as tensors on `device`. Nothing is registered
-    /// for a layer the last backward pass did not reach (see [`Grad::reached`]).
-    pub(crate) fn register(&self, g: &Grad, grads: &mut GradientsParams, device: &Device) {
-        if !g.reached {
+    /// Registers the batch's gradient, `sum_k w_k g_k` over the shares' `(w_k, g_k)`, under the
+    /// parameters' ids, as tensors on `device`. Nothing is registered for a layer the last
+    /// backward pass did not reach in any share (see [`Grad::reached`]).
+    pub(crate) fn register(
+        &self,
+        shares: &[(f32, &Grad)],
+        grads: &mut GradientsParams,
+        device: &Device,
+    ) {
+        let reached: Vec<_> = shares.iter().filter(|(_, g)| g.reached).collect();
+        if reached.is_empty() {
             return;
         }
+        let mut values = Vec::new();
+        let parts: Vec<_> = reached.iter().map(|(w, g)| (*w, g.w.as_slice())).collect();
+        combine_into(&parts, &mut values);
         grads.register(
             self.w_id,
-            Tensor::<2>::from_data(
-                TensorData::new(g.w.clone(), [self.d_in, self.d_out]),
-                device,
-            ),
+            Tensor::<2>::from_data(TensorData::new(values, [self.d_in, self.d_out]), device),
         );
         if let Some(id) = self.b_id {
+            let mut values = Vec::new();
+            let parts: Vec<_> = reached.iter().map(|(w, g)| (*w, g.b.as_slice())).collect();
+            combine_into(&parts, &mut values);
             grads.register(
                 id,
-                Tensor::<1>::from_data(TensorData::new(g.b.clone(), [self.d_out]), device),
+                Tensor::<1>::from_data(TensorData::new(values, [self.d_out]), device),
             );
         }
     }

@@ -58,6 +58,13 @@ use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;
 use mshgnn_graph::NodeType;
 
+/// One parameter's Adam step: its state, its values and its shares' weighted gradients.
+type AdamJob<'a> = (
+    &'a mut Option<Moments>,
+    &'a mut [f32],
+    Vec<(f32, &'a [f32])>,
+);
+
 /// One worker's buffers: the forward's cache and its gradients.
 #[derive(Debug, Clone, Default)]
 struct Worker {
@@ -89,6 +96,8 @@ pub struct Backprop {
     pred: Vec<f32>,
     /// Adam's state per `Linear` slot (weight, bias), for [`Backprop::adam_step`].
     adam: AdamStates,
+    /// The last batch's shares' weights (share size over batch size), one per worker that ran.
+    share_weights: Vec<f32>,
 }
 
 impl Backprop {
@@ -112,6 +121,7 @@ impl Backprop {
             workers,
             pred: Vec::new(),
             adam,
+            share_weights: Vec::new(),
         })
     }
 
@@ -204,16 +214,8 @@ impl Backprop {
             .zip(&bounds)
             .map(|(l, &b)| l * weight(b))
             .sum();
-        let (first, rest) = self.workers.split_at_mut(1);
-        if shares > 1 {
-            let w0 = weight(bounds[0]);
-            for (k, other) in rest.iter().take(shares - 1).enumerate() {
-                let wk = weight(bounds[k + 1]);
-                for (g, o) in first[0].grads.iter_mut().zip(&other.grads) {
-                    g.combine(if k == 0 { w0 } else { 1.0 }, o, wk);
-                }
-            }
-        }
+        // Summed where they are used (`gradients`, `adam_step`): one pass less over them.
+        self.share_weights = bounds.iter().map(|&b| weight(b)).collect();
         self.pred.clear();
         for w in self.workers.iter().take(shares) {
             self.pred.extend_from_slice(&w.cache.pred);
@@ -232,10 +234,19 @@ impl Backprop {
     /// Burn's optimiser.
     pub fn gradients(&self, device: &Device) -> GradientsParams {
         let mut grads = GradientsParams::new();
-        for (lin, g) in self.net.linears().zip(&self.workers[0].grads) {
-            lin.register(g, &mut grads, device);
+        for lin in self.net.linears() {
+            lin.register(&self.shares(lin.slot), &mut grads, device);
         }
         grads
+    }
+
+    /// The last batch's gradients of `Linear` `slot`: each share's weight and gradient.
+    fn shares(&self, slot: usize) -> Vec<(f32, &Grad)> {
+        self.share_weights
+            .iter()
+            .zip(&self.workers)
+            .map(|(&w, worker)| (w, &worker.grads[slot]))
+            .collect()
     }
 
     /// One step of Burn's Adam (`AdamConfig`'s defaults) with learning rate `lr`, on the host
@@ -244,31 +255,41 @@ impl Backprop {
     ///
     /// The parameters are dealt out to this pass's threads in runs of about equal size.
     pub fn adam_step(&mut self, lr: f64) {
-        let grads = &self.workers[0].grads;
+        let (workers, weights) = (&self.workers, &self.share_weights);
         let mut jobs = Vec::new();
         for (lin, state) in self.net.linears_mut().zip(&mut self.adam) {
-            let g = &grads[lin.slot];
-            if !g.reached {
+            // The shares that reached this layer, with their weights.
+            let reached: Vec<(f32, &Grad)> = weights
+                .iter()
+                .zip(workers)
+                .map(|(&w, worker)| (w, &worker.grads[lin.slot]))
+                .filter(|(_, g)| g.reached)
+                .collect();
+            if reached.is_empty() {
                 continue;
             }
             let [sw, sb] = state;
-            jobs.push((sw, lin.w.as_mut_slice(), g.w.as_slice()));
+            let part = |f: fn(&Grad) -> &[f32]| -> Vec<(f32, &[f32])> {
+                reached.iter().map(|&(w, g)| (w, f(g))).collect()
+            };
+            jobs.push((sw, lin.w.as_mut_slice(), part(|g| &g.w)));
             if lin.b_id.is_some() {
-                jobs.push((sb, lin.b.as_mut_slice(), g.b.as_slice()));
+                jobs.push((sb, lin.b.as_mut_slice(), part(|g| &g.b)));
             }
         }
-        let total: usize = jobs.iter().map(|j| j.2.len()).sum();
+        let total: usize = jobs.iter().map(|j| j.1.len()).sum();
         let threads = self.workers.len().max(1);
         let mut runs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
         let mut done = 0;
         for job in jobs {
             let run = (done * threads / total.max(1)).min(threads - 1);
-            done += job.2.len();
+            done += job.1.len();
             runs[run].push(job);
         }
-        let step = |run: Vec<(&mut Option<Moments>, &mut [f32], &[f32])>| {
-            for (state, param, grad) in run {
-                Moments::step(state, lr, param, grad);
+        let step = |run: Vec<AdamJob>| {
+            let mut summed = Vec::new();
+            for (state, param, parts) in run {
+                Moments::step(state, lr, param, &parts, &mut summed);
             }
         };
         let mut runs = runs.into_iter();
@@ -279,6 +300,7 @@ impl Backprop {
             }
             step(mine);
         });
+        self.net.sum_roots(threads);
     }
 
     /// `model` (the one this pass was built from) with this pass's weights, and Burn's Adam

@@ -13,6 +13,12 @@ use crate::model::MsHgnn;
 use crate::sparse::SparseRows;
 use mshgnn_graph::NodeType;
 
+/// One layer's relations and the per-node-type sums of their root weights and biases to fill.
+type RootSumJob<'a> = (
+    &'a Vec<Conv>,
+    (&'a mut [Vec<f32>; 3], &'a mut [Vec<f32>; 3]),
+);
+
 /// One relation's two `Linear`s.
 #[derive(Debug, Clone)]
 pub(crate) struct Conv {
@@ -35,9 +41,6 @@ pub(crate) struct Cache {
     v: Vec<Vec<f32>>,
     /// `A_e h_src` per layer and relation (empty where `W_rel` is applied first).
     g: Vec<Vec<Vec<f32>>>,
-    /// `sum_e W_root_e` per destination node type, and `sum_e b_e`, per layer.
-    root_sum: Vec<[Vec<f32>; 3]>,
-    bias_sum: Vec<[Vec<f32>; 3]>,
     /// Decoder output rows, per-sample instances and the prediction.
     y: Vec<f32>,
     pub(crate) flat: Vec<f32>,
@@ -76,6 +79,11 @@ pub(crate) struct Net {
     /// Per layer, the node types whose outputs reach the decoder ([`crate::liveness`]): the
     /// forward pass computes only those.
     live: Vec<[bool; 3]>,
+    /// `sum_e W_root_e` and `sum_e b_e` over the relations into each node type, per layer (empty
+    /// for a type nothing flows into): summed once per step for all workers
+    /// ([`sum_roots`](Self::sum_roots)).
+    root_sum: Vec<[Vec<f32>; 3]>,
+    bias_sum: Vec<[Vec<f32>; 3]>,
 }
 
 impl Net {
@@ -138,6 +146,8 @@ impl Net {
                 core.layers.len(),
                 core.out_node,
             ),
+            root_sum: Vec::new(),
+            bias_sum: Vec::new(),
             rel_src: core.rel_src.clone(),
             rel_dst: core.rel_dst.clone(),
             per_instance_t: read_host(model.per_instance_t.clone())?,
@@ -149,7 +159,51 @@ impl Net {
         for (i, lin) in net.linears_mut().enumerate() {
             lin.slot = i;
         }
+        net.sum_roots(1);
         Ok(net)
+    }
+
+    /// Sums the root weights and relation biases into each node type (after the weights change),
+    /// the layers dealt out to `threads` threads.
+    pub(crate) fn sum_roots(&mut self, threads: usize) {
+        let layers = self.layers.len();
+        self.root_sum.resize_with(layers, Default::default);
+        self.bias_sum.resize_with(layers, Default::default);
+        let rel_dst = &self.rel_dst;
+        let mut jobs: Vec<_> = self
+            .layers
+            .iter()
+            .zip(self.root_sum.iter_mut().zip(self.bias_sum.iter_mut()))
+            .collect();
+        let per = layers.div_ceil(threads.max(1)).max(1);
+        let sum = |jobs: &mut [RootSumJob]| {
+            for (convs, (root, bias)) in jobs {
+                for t in 0..3 {
+                    let (ws, bs) = (&mut root[t], &mut bias[t]);
+                    ws.clear();
+                    bs.clear();
+                    for (conv, _) in convs.iter().zip(rel_dst).filter(|(_, d)| **d == t) {
+                        if ws.is_empty() {
+                            ws.extend_from_slice(&conv.root.w);
+                            bs.extend_from_slice(&conv.rel.b);
+                        } else {
+                            add_inplace(ws, &conv.root.w);
+                            add_inplace(bs, &conv.rel.b);
+                        }
+                    }
+                }
+            }
+        };
+        let mut chunks = jobs.chunks_mut(per);
+        let mine = chunks.next();
+        std::thread::scope(|scope| {
+            for chunk in chunks {
+                scope.spawn(move || sum(chunk));
+            }
+            if let Some(chunk) = mine {
+                sum(chunk);
+            }
+        });
     }
 
     /// Reads `model`'s current weights (after an optimiser step).
@@ -175,7 +229,9 @@ impl Net {
             a.refresh(&m.lin1)?;
             b.refresh(&m.lin2)?;
         }
-        self.decoder.refresh(&core.decoder)
+        self.decoder.refresh(&core.decoder)?;
+        self.sum_roots(1);
+        Ok(())
     }
 
     /// Every `Linear`, in slot order.
@@ -210,8 +266,6 @@ impl Net {
         c.m.resize_with(layers, Default::default);
         c.u.resize_with(layers, Default::default);
         c.v.resize_with(layers, Default::default);
-        c.root_sum.resize_with(layers, Default::default);
-        c.bias_sum.resize_with(layers, Default::default);
         c.g.resize_with(layers, Default::default);
         for t in 0..3 {
             let (n, w) = (self.counts[t], self.in_widths[t]);
@@ -227,18 +281,7 @@ impl Net {
             // m_t = h_t (sum_e W_root_e) + sum_e b_e.
             for t in 0..3 {
                 let rows = self.counts[t] * batch;
-                let (ws, bs) = (&mut c.root_sum[l][t], &mut c.bias_sum[l][t]);
-                ws.clear();
-                bs.clear();
-                for (conv, _) in convs.iter().zip(&self.rel_dst).filter(|(_, d)| **d == t) {
-                    if ws.is_empty() {
-                        ws.extend_from_slice(&conv.root.w);
-                        bs.extend_from_slice(&conv.rel.b);
-                    } else {
-                        add_inplace(ws, &conv.root.w);
-                        add_inplace(bs, &conv.rel.b);
-                    }
-                }
+                let (ws, bs) = (&self.root_sum[l][t], &self.bias_sum[l][t]);
                 let m = &mut c.m[l][t];
                 if ws.is_empty() || !self.live[l][t] {
                     m.clear();
@@ -297,8 +340,7 @@ impl Net {
                     (Some([lin1, lin2]), true) => {
                         lin1.forward(m, rows, &mut c.u[l]);
                         c.v[l].clear();
-                        c.v[l].extend_from_slice(&c.u[l]);
-                        relu_inplace(&mut c.v[l]);
+                        c.v[l].extend(c.u[l].iter().map(|v| v.max(0.0)));
                         lin2.forward(&c.v[l], rows, o);
                     }
                     _ => {
@@ -390,8 +432,7 @@ impl Net {
                     }
                     _ => {
                         dm.clear();
-                        dm.extend_from_slice(&c.dh[t]);
-                        relu_mask(dm, m);
+                        dm.extend(c.dh[t].iter().zip(m).map(|(&d, &p)| relu_grad(d, p)));
                     }
                 }
             }
@@ -400,7 +441,8 @@ impl Net {
                 let dh_in = &mut c.dh_in[t];
                 dh_in.clear();
                 if self.residual && live[t] && !c.m[l][t].is_empty() {
-                    dh_in.extend_from_slice(&c.dh[t]);
+                    // The identity passes d h_{l+1} on as it is; `dh` is not read again.
+                    std::mem::swap(dh_in, &mut c.dh[t]);
                 } else {
                     dh_in.resize(self.counts[t] * batch * hid, 0.0);
                 }
@@ -423,15 +465,13 @@ impl Net {
                 c.grad_bias.resize(hid, 0.0);
                 add_column_sums(&mut c.grad_bias, dm, hid);
                 for (conv, _) in convs.iter().zip(&self.rel_dst).filter(|(_, d)| **d == t) {
-                    add_inplace(&mut g[conv.root.slot].w, &c.grad_root);
-                    add_inplace(&mut g[conv.rel.slot].b, &c.grad_bias);
-                    g[conv.root.slot].reached = true;
-                    g[conv.rel.slot].reached = true;
+                    g[conv.root.slot].add_weight(&c.grad_root);
+                    add_inplace(g[conv.rel.slot].bias_sink(), &c.grad_bias);
                 }
                 matmul(
                     &mut c.dh_in[t],
                     MatRef::new(dm, rows, hid),
-                    MatRef::new(&c.root_sum[l][t], hid, hid).t(),
+                    MatRef::new(&self.root_sum[l][t], hid, hid).t(),
                     true,
                 );
             }
@@ -449,22 +489,24 @@ impl Net {
                     c.tmp.clear();
                     c.tmp.resize(rows * hid, 0.0);
                     a.apply_transposed(dm, block, &mut c.tmp);
+                    let (w, accumulate) = g[conv.rel.slot].weight_sink();
                     matmul(
-                        &mut g[conv.rel.slot].w,
+                        w,
                         MatRef::new(&h[src], rows, hid).t(),
                         MatRef::new(&c.tmp, rows, hid),
-                        true,
+                        accumulate,
                     );
                     conv.rel
                         .backward_input(&c.tmp, rows, &mut c.dh_in[src], true);
                 } else {
                     // G = A h_src, m += G W_rel: dG = dM W_rel^T.
                     let rows = a.n_dst() * batch;
+                    let (w, accumulate) = g[conv.rel.slot].weight_sink();
                     matmul(
-                        &mut g[conv.rel.slot].w,
+                        w,
                         MatRef::new(&c.g[l][e], rows, hid).t(),
                         MatRef::new(dm, rows, hid),
-                        true,
+                        accumulate,
                     );
                     conv.rel.backward_input(dm, rows, &mut c.tmp2, false);
                     a.apply_transposed(&c.tmp2, block, &mut c.dh_in[src]);
@@ -491,6 +533,9 @@ impl Net {
                 enc.accumulate_grads(&mut g[enc.slot], &c.x[t], &c.dh[t], rows);
             }
         }
+        for g in g.iter_mut() {
+            g.settle();
+        }
     }
 }
 
@@ -510,9 +555,17 @@ fn swap_leading_axes(x: &[f32], d0: usize, d1: usize, w: usize, out: &mut Vec<f3
 /// `d[i] = 0` where `pre[i] <= 0` (the ReLU's derivative; `pre` may be the pre-activation or the
 /// activation itself).
 fn relu_mask(d: &mut [f32], pre: &[f32]) {
-    for (d, p) in d.iter_mut().zip(pre) {
-        if *p <= 0.0 {
-            *d = 0.0;
-        }
+    for (d, &p) in d.iter_mut().zip(pre) {
+        *d = relu_grad(*d, p);
+    }
+}
+
+/// `d` through the ReLU at `pre`: a select, not a branch, so that the loops vectorise.
+#[inline]
+fn relu_grad(d: f32, pre: f32) -> f32 {
+    if pre <= 0.0 {
+        0.0
+    } else {
+        d
     }
 }
