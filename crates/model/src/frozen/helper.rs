@@ -117,7 +117,12 @@ impl Helper {
                 t.thread().unpark();
             }
         }
-        mine(&slot.barrier);
+        // The helper holds pointers into the caller's buffers and waits at the barrier for this
+        // half: a panic here (a bug; user data cannot cause one) must not unwind past it.
+        let mine = std::panic::AssertUnwindSafe(|| mine(&slot.barrier));
+        if std::panic::catch_unwind(mine).is_err() {
+            abort_halfway();
+        }
         let mut spins = 0u32;
         while slot.finished.load(Ordering::Acquire) != n {
             spins = spins.saturating_add(1);
@@ -175,7 +180,7 @@ fn serve(slot: &Slot) {
         let job = unsafe { *slot.job.get() };
         // SAFETY: the job's pointers are valid while the caller waits (`Helper::run`'s contract),
         // and the caller runs the other half with the same barrier.
-        unsafe {
+        let half = std::panic::AssertUnwindSafe(|| unsafe {
             let net = &*job.net;
             net.half(
                 job.batch,
@@ -185,7 +190,18 @@ fn serve(slot: &Slot) {
                 &mut tmp,
                 &slot.barrier,
             );
+        });
+        // The caller waits at the barrier for this half: a panic (a bug) would leave it waiting.
+        if std::panic::catch_unwind(half).is_err() {
+            abort_halfway();
         }
         slot.finished.store(seen, Ordering::Release);
     }
+}
+
+/// Ends the process after a panic inside one half of a two-thread call: the other half waits at
+/// the barrier (or still reads the buffers), so neither unwinding nor returning is safe.
+fn abort_halfway() -> ! {
+    eprintln!("mshgnn: a two-thread frozen forward panicked half-way (a bug); aborting");
+    std::process::abort()
 }
