@@ -11,7 +11,7 @@
 //! - the output `Linear`, `rho(g_p)` of every output node and the averaging onto physical
 //!   targets are one `[H, n_out]` matrix per output node and one bias: the decoder is linear;
 //! - the products whose results never reach the decoder (the last layers' messages into node
-//!   types other than the output's: [`crate::liveness`]) are left out.
+//!   types other than the output's: `liveness.rs`) are left out.
 //!
 //! Rows are node-major, `node * batch + sample`, as in Burn's path, so a `Linear` shared by a
 //! node type is one product over all its nodes and samples.

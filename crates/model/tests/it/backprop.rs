@@ -149,8 +149,8 @@ fn backprop_vs_autodiff(s: &ModelSpec, batch: usize, seed: u64, threads: usize) 
 
 fn every_head_agrees(robot: &str, group: &str) {
     for (task, dims) in HEADS {
-        // Batch 3 on two threads: shares of 1 and 2 samples.
-        for (hidden, batch, threads) in [(16, 1, 1), (20, 3, 1), (20, 3, 2)] {
+        // Batch 3 on two threads: shares of 1 and 2 samples; batch 4 on three: 1, 1 and 2.
+        for (hidden, batch, threads) in [(16, 1, 1), (20, 3, 1), (20, 3, 2), (20, 4, 3)] {
             let s = common::small_spec(robot, group, (task, dims), hidden, 4);
             let (l, g) = backprop_vs_autodiff(&s, batch, 11, threads);
             assert!(
@@ -301,13 +301,13 @@ const LR: f64 = 1e-3;
 /// Three steps on one batch of the contact net (whose last layer leaves parameters unreached):
 /// Burn's Adam on the pass's gradients, and the pass's own Adam; the largest weight difference
 /// and the largest distance moved.
-fn host_adam_vs_burns_on(device: burn::tensor::Device) -> (f64, f64) {
+fn host_adam_vs_burns_on(device: burn::tensor::Device, threads: usize) -> (f64, f64) {
     let s = common::small_spec("mini_cheetah", "k4", (Task::Contact, 3), 16, 4);
     let c = case(&s, 4, 3, &device);
     let mut burn_model = c.model.clone();
     let mut optim = AdamConfig::new().init();
-    let mut a = Backprop::new(&c.model, 2).unwrap();
-    let mut b = Backprop::new(&c.model, 2).unwrap();
+    let mut a = Backprop::new(&c.model, threads).unwrap();
+    let mut b = Backprop::new(&c.model, threads).unwrap();
     for _ in 0..3 {
         a.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
         burn_model = optim.step(LR, burn_model, a.gradients(&device));
@@ -331,11 +331,13 @@ fn host_adam_vs_burns_on(device: burn::tensor::Device) -> (f64, f64) {
 
 #[test]
 fn its_own_adam_steps_like_burns_adam_on_ndarray_and_flex() {
-    for (name, device) in [
-        ("ndarray", mshgnn_model::backend::ndarray()),
-        ("flex", mshgnn_model::backend::flex()),
+    // Two workers (the shares' gradients summed inside the step's loop) and three (summed first).
+    for (name, device, threads) in [
+        ("ndarray", mshgnn_model::backend::ndarray(), 2),
+        ("flex", mshgnn_model::backend::flex(), 2),
+        ("ndarray", mshgnn_model::backend::ndarray(), 3),
     ] {
-        let (diff, moved) = host_adam_vs_burns_on(device);
+        let (diff, moved) = host_adam_vs_burns_on(device, threads);
         assert!(
             moved > 1e-3,
             "{name}: three steps moved no weight ({moved})"
@@ -417,3 +419,4 @@ fn its_adam_state_crosses_to_and_from_burns_optimiser_record() {
     );
     assert_eq!(e, 0.0);
 }
+
