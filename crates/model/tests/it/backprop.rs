@@ -419,4 +419,3 @@ fn its_adam_state_crosses_to_and_from_burns_optimiser_record() {
     );
     assert_eq!(e, 0.0);
 }
-
