@@ -297,25 +297,8 @@ impl HgnnCore {
     /// [`ModelError::EmptyBatch`] for a zero batch, [`ModelError::InputShape`] if an input of a
     /// node type with nodes is not `[batch, n_t, in_width_t]` (same `batch` for all).
     pub fn try_forward(&self, inputs: [Tensor<3>; 3]) -> Result<Tensor<3>, ModelError> {
-        let [batch, _, _] = inputs[self.out_node].dims();
-        if batch == 0 {
-            return Err(ModelError::EmptyBatch);
-        }
-        for t in NodeType::ALL {
-            let i = t.index();
-            if self.counts[i] == 0 {
-                continue;
-            }
-            let expected = [batch, self.counts[i], self.in_widths[i]];
-            let actual = inputs[i].dims();
-            if actual != expected {
-                return Err(ModelError::InputShape {
-                    node_type: t,
-                    expected,
-                    actual,
-                });
-            }
-        }
+        let shapes = [0, 1, 2].map(|t| inputs[t].dims());
+        check_inputs(self.counts, self.in_widths, self.out_node, shapes, None)?;
         Ok(self.forward(inputs))
     }
 
@@ -416,4 +399,42 @@ impl HgnnCore {
         }
         out
     }
+}
+
+/// The batch size of inputs of `shapes` (`[batch, n_t, in_width_t]` per node type), after checking
+/// every node type with nodes against `counts` and `in_widths`, and, given `lens`, that each
+/// input holds as many values as its shape says (host buffers).
+///
+/// # Errors
+///
+/// [`ModelError::EmptyBatch`] for a zero batch, [`ModelError::InputShape`] for the first node type
+/// whose input does not fit.
+pub(crate) fn check_inputs(
+    counts: [usize; 3],
+    in_widths: [usize; 3],
+    out_node: usize,
+    shapes: [[usize; 3]; 3],
+    lens: Option<[usize; 3]>,
+) -> Result<usize, ModelError> {
+    let batch = shapes[out_node][0];
+    if batch == 0 {
+        return Err(ModelError::EmptyBatch);
+    }
+    for t in NodeType::ALL {
+        let i = t.index();
+        if counts[i] == 0 {
+            continue;
+        }
+        let expected = [batch, counts[i], in_widths[i]];
+        let actual = shapes[i];
+        let short = lens.is_some_and(|l| l[i] != expected.iter().product::<usize>());
+        if actual != expected || short {
+            return Err(ModelError::InputShape {
+                node_type: t,
+                expected,
+                actual,
+            });
+        }
+    }
+    Ok(batch)
 }

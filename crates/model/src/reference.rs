@@ -78,13 +78,40 @@ pub struct Edge {
     pub weight: f64,
 }
 
-/// The weights of one relation in one layer.
+/// The weights of one relation in one layer, read out of its [`RelationConv`](crate::RelationConv)
+/// as `L` (here [`DenseLinear`]; the fused training pass reads them into its own host layers).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RelationWeights {
+pub struct RelationWeights<L = DenseLinear> {
     /// `W_rel`, `b`.
-    pub rel: DenseLinear,
+    pub rel: L,
     /// `W_root` (no bias).
-    pub root: DenseLinear,
+    pub root: L,
+}
+
+/// Every relation's weights of every layer of `core`, each `Linear` read by `read`.
+///
+/// # Errors
+///
+/// The first error of `read`.
+pub(crate) fn read_relations<L>(
+    core: &HgnnCore,
+    read: impl Fn(&Linear) -> Result<L, ModelError>,
+) -> Result<Vec<Vec<RelationWeights<L>>>, ModelError> {
+    core.layers
+        .iter()
+        .map(|layer| {
+            layer
+                .convs
+                .iter()
+                .map(|c| {
+                    Ok(RelationWeights {
+                        rel: read(&c.rel)?,
+                        root: read(&c.root)?,
+                    })
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The reference network: the weights of an [`HgnnCore`] and its topology as edge lists.
@@ -147,22 +174,7 @@ impl ReferenceModel {
             .iter()
             .map(|e| e.as_ref().map(DenseLinear::from_linear).transpose())
             .collect::<Result<_, _>>()?;
-        let layers = core
-            .layers
-            .iter()
-            .map(|layer| {
-                layer
-                    .convs
-                    .iter()
-                    .map(|c| {
-                        Ok(RelationWeights {
-                            rel: DenseLinear::from_linear(&c.rel)?,
-                            root: DenseLinear::from_linear(&c.root)?,
-                        })
-                    })
-                    .collect::<Result<Vec<_>, ModelError>>()
-            })
-            .collect::<Result<_, _>>()?;
+        let layers = read_relations(core, DenseLinear::from_linear)?;
         let base_mlp = match &core.base_mlp {
             Some(mlp) => Some((
                 DenseLinear::from_linear(&mlp.lin1)?,

@@ -51,12 +51,12 @@ use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};
 use self::net::{Cache, Net};
 use crate::batch::HostBatch;
+use crate::core::check_inputs;
 use crate::error::ModelError;
 use crate::model::MsHgnn;
 use crate::spec::Task;
 use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;
-use mshgnn_graph::NodeType;
 
 /// One parameter's Adam step: its state, its values and its shares' weighted gradients.
 type AdamJob<'a> = (
@@ -64,6 +64,16 @@ type AdamJob<'a> = (
     &'a mut [f32],
     Vec<(f32, &'a [f32])>,
 );
+
+/// The last batch's gradients of `Linear` `slot`: each share's weight (`weights`, one per worker
+/// that ran) and that worker's gradient.
+fn shares<'a>(weights: &[f32], workers: &'a [Worker], slot: usize) -> Vec<(f32, &'a Grad)> {
+    weights
+        .iter()
+        .zip(workers)
+        .map(|(&w, worker)| (w, &worker.grads[slot]))
+        .collect()
+}
 
 /// One worker's buffers: the forward's cache and its gradients.
 #[derive(Debug, Clone, Default)]
@@ -235,18 +245,10 @@ impl Backprop {
     pub fn gradients(&self, device: &Device) -> GradientsParams {
         let mut grads = GradientsParams::new();
         for lin in self.net.linears() {
-            lin.register(&self.shares(lin.slot), &mut grads, device);
+            let shares = shares(&self.share_weights, &self.workers, lin.slot);
+            lin.register(&shares, &mut grads, device);
         }
         grads
-    }
-
-    /// The last batch's gradients of `Linear` `slot`: each share's weight and gradient.
-    fn shares(&self, slot: usize) -> Vec<(f32, &Grad)> {
-        self.share_weights
-            .iter()
-            .zip(&self.workers)
-            .map(|(&w, worker)| (w, &worker.grads[slot]))
-            .collect()
     }
 
     /// One step of Burn's Adam (`AdamConfig`'s defaults) with learning rate `lr`, on the host
@@ -259,12 +261,8 @@ impl Backprop {
         let mut jobs = Vec::new();
         for (lin, state) in self.net.linears_mut().zip(&mut self.adam) {
             // The shares that reached this layer, with their weights.
-            let reached: Vec<(f32, &Grad)> = weights
-                .iter()
-                .zip(workers)
-                .map(|(&w, worker)| (w, &worker.grads[lin.slot]))
-                .filter(|(_, g)| g.reached)
-                .collect();
+            let mut reached = shares(weights, workers, lin.slot);
+            reached.retain(|(_, g)| g.reached);
             if reached.is_empty() {
                 continue;
             }
@@ -333,25 +331,13 @@ impl Backprop {
     /// The batch size, after checking every input against the model.
     fn check(&self, inputs: &HostBatch) -> Result<usize, ModelError> {
         let net = &self.net;
-        let batch = inputs.shapes[net.out_node][0];
-        if batch == 0 {
-            return Err(ModelError::EmptyBatch);
-        }
-        for t in NodeType::ALL {
-            let i = t.index();
-            if net.counts[i] == 0 {
-                continue;
-            }
-            let expected = [batch, net.counts[i], net.in_widths[i]];
-            let actual = inputs.shapes[i];
-            if actual != expected || inputs.data[i].len() != expected.iter().product::<usize>() {
-                return Err(ModelError::InputShape {
-                    node_type: t,
-                    expected,
-                    actual,
-                });
-            }
-        }
-        Ok(batch)
+        let lens = [0, 1, 2].map(|t| inputs.data[t].len());
+        check_inputs(
+            net.counts,
+            net.in_widths,
+            net.out_node,
+            inputs.shapes,
+            Some(lens),
+        )
     }
 }

@@ -10,6 +10,7 @@ use crate::error::ModelError;
 use crate::kernel::{add_inplace, fill_rows, relu_inplace};
 use crate::liveness::live_outputs;
 use crate::model::MsHgnn;
+use crate::reference::{read_relations, RelationWeights};
 use crate::sparse::SparseRows;
 use mshgnn_graph::NodeType;
 
@@ -20,11 +21,7 @@ type RootSumJob<'a> = (
 );
 
 /// One relation's two `Linear`s.
-#[derive(Debug, Clone)]
-pub(crate) struct Conv {
-    pub(crate) rel: HostLinear,
-    pub(crate) root: HostLinear,
-}
+pub(crate) type Conv = RelationWeights<HostLinear>;
 
 /// Values kept from the forward pass for the backward pass, and scratch buffers, reused from
 /// step to step.
@@ -95,22 +92,7 @@ impl Net {
         for (slot, lin) in encoders.iter_mut().zip(&core.encoders) {
             *slot = lin.as_ref().map(HostLinear::read).transpose()?;
         }
-        let layers = core
-            .layers
-            .iter()
-            .map(|layer| {
-                layer
-                    .convs
-                    .iter()
-                    .map(|c| {
-                        Ok(Conv {
-                            rel: HostLinear::read(&c.rel)?,
-                            root: HostLinear::read(&c.root)?,
-                        })
-                    })
-                    .collect::<Result<Vec<_>, ModelError>>()
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let layers = read_relations(core, HostLinear::read)?;
         let mlp = match &core.base_mlp {
             Some(m) => Some([HostLinear::read(&m.lin1)?, HostLinear::read(&m.lin2)?]),
             None => None,
