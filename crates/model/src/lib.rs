@@ -33,7 +33,6 @@ pub mod normalize;
 pub mod reference;
 mod sparse;
 pub mod spec;
-mod spin_barrier;
 pub mod topology;
 
 pub use crate::conv::{RelationConv, RelationConvConfig};
@@ -47,7 +46,7 @@ pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};
 pub use crate::equivariance::{check_equivariance, check_equivariance_with, EquivarianceReport};
-pub use crate::frozen::{FrozenNet, Workspace, HELPER_SPIN};
+pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
 pub use crate::loss::task_loss;
 pub use crate::model::{ModelOutput, MsHgnn};
 pub use crate::network::Network;

@@ -6,12 +6,16 @@
 //! atomic counter for [`SPIN`], so a control loop calling at 1 kHz or faster never waits for it to
 //! wake; after that it parks, and the next call pays one wake-up. Spinning keeps the second core
 //! busy while calls keep coming: the price of the shorter latency.
+//!
+//! The caller does not wait for the helper to report a call finished: after the last meeting the
+//! helper touches no buffer, and a caller that gave up on it ([`super::meet`]) must not wait at
+//! all. The next call checks that the helper is idle ([`Helper::wait_idle`]) before it posts.
 
+use super::meet::Meet;
 use super::split::Shared;
-use super::FrozenNet;
-use crate::spin_barrier::SpinBarrier;
+use super::Folded;
 use std::cell::UnsafeCell;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -19,10 +23,11 @@ use std::time::{Duration, Instant};
 /// How long the helper spins for the next call before it parks.
 pub const SPIN: Duration = Duration::from_millis(2);
 
-/// What the helper computes for one call: its half of [`FrozenNet::forward_split`].
-#[derive(Clone, Copy)]
+/// What the helper computes for one call: its half of
+/// [`FrozenNet::forward_split`](super::FrozenNet::forward_split).
 pub(super) struct Job {
-    pub net: *const FrozenNet,
+    /// The weights, shared: an abandoned call may outlive the caller's `FrozenNet`.
+    pub net: Option<Arc<Folded>>,
     pub batch: usize,
     pub shared: Shared,
     pub input: *const [Vec<f32>; 3],
@@ -30,7 +35,7 @@ pub(super) struct Job {
 
 impl Job {
     const IDLE: Job = Job {
-        net: std::ptr::null(),
+        net: None,
         batch: 0,
         shared: Shared::NULL,
         input: std::ptr::null(),
@@ -46,18 +51,23 @@ struct Slot {
     /// The helper is parked, or about to park: the caller must unpark it.
     sleeping: AtomicBool,
     quit: AtomicBool,
-    /// Written by the caller only while no job is in flight (`finished == posted`), read by the
+    /// Written by the caller only while no job is in flight (`finished == posted`), taken by the
     /// helper only after it has seen `posted` move.
     job: UnsafeCell<Job>,
-    barrier: SpinBarrier,
+    meet: Meet,
+    /// Test support ([`Helper::pause_once`]): the meeting before which the next job pauses
+    /// (0: none), and for how many microseconds.
+    pause_at: AtomicU32,
+    pause_us: AtomicU64,
 }
 
 // SAFETY: `job` is the only non-`Sync` field; the protocol on `posted`/`finished` above makes
-// its writes and reads happen-before each other (release on post, acquire on seeing it, and the
-// caller waits for `finished` before it writes again).
+// its writes and reads happen-before each other (release on post, acquire on seeing it; the
+// helper takes the job before it releases `finished`, and the caller acquires `finished` before
+// it writes again).
 unsafe impl Sync for Slot {}
-// SAFETY: as for `Sync`; the raw pointers in `Job` are only dereferenced while the caller that
-// posted them waits for the job to finish.
+// SAFETY: as for `Sync`; the raw pointers in `Job` point at a workspace's lent buffers, which
+// the workspace leaves alone until the job has finished and outlive the helper thread.
 unsafe impl Send for Slot {}
 
 /// The helper thread and its mailbox.
@@ -87,7 +97,9 @@ impl Helper {
             sleeping: AtomicBool::new(false),
             quit: AtomicBool::new(false),
             job: UnsafeCell::new(Job::IDLE),
-            barrier: SpinBarrier::new(2),
+            meet: Meet::default(),
+            pause_at: AtomicU32::new(0),
+            pause_us: AtomicU64::new(0),
         });
         let theirs = Arc::clone(&slot);
         let thread = std::thread::Builder::new()
@@ -99,39 +111,59 @@ impl Helper {
         })
     }
 
-    /// Runs `job` on the helper and `mine` on this thread, both meeting at the same barrier, and
-    /// returns when both are done.
+    /// Whether the helper has finished every job posted to it, waiting up to `patience` for it
+    /// to finish the last one.
+    pub fn wait_idle(&self, patience: Duration) -> bool {
+        let slot = &*self.slot;
+        let posted = slot.posted.load(Ordering::Relaxed);
+        if slot.finished.load(Ordering::Acquire) == posted {
+            return true;
+        }
+        let start = Instant::now();
+        let mut spins = 0u32;
+        while slot.finished.load(Ordering::Acquire) != posted {
+            spins = spins.wrapping_add(1);
+            if spins.is_multiple_of(64) && start.elapsed() >= patience {
+                return false;
+            }
+            std::hint::spin_loop();
+        }
+        true
+    }
+
+    /// Hands `job` to the helper, which runs its half of the call at [`Self::meet`]. Returns
+    /// whether the helper was parked (and had to be woken).
     ///
     /// # Safety
     ///
-    /// The pointers in `job` must stay valid until this returns, and `mine` and the helper's half
-    /// must be the two halves of one [`FrozenNet::forward_split`] (same barrier count).
-    pub unsafe fn run(&self, job: Job, mine: impl FnOnce(&SpinBarrier)) {
+    /// The helper must be idle ([`Self::wait_idle`] said so, and nothing was posted since), and
+    /// the buffers behind `job` must stay valid and untouched by anyone but the two halves until
+    /// it is idle again.
+    pub unsafe fn post(&self, job: Job) -> bool {
         let slot = &*self.slot;
-        // SAFETY: no job is in flight (every `run` waits for its job below), so the helper does
-        // not read `job` now.
+        // SAFETY: the helper is idle, so it does not read `job` now; the old job was taken.
         unsafe { *slot.job.get() = job };
-        let n = slot.posted.fetch_add(1, Ordering::SeqCst) + 1;
-        if slot.sleeping.load(Ordering::SeqCst) {
+        slot.meet.reset();
+        slot.posted.fetch_add(1, Ordering::SeqCst);
+        let asleep = slot.sleeping.load(Ordering::SeqCst);
+        if asleep {
             if let Some(t) = &self.thread {
                 t.thread().unpark();
             }
         }
-        // The helper holds pointers into the caller's buffers and waits at the barrier for this
-        // half: a panic here (a bug; user data cannot cause one) must not unwind past it.
-        let mine = std::panic::AssertUnwindSafe(|| mine(&slot.barrier));
-        if std::panic::catch_unwind(mine).is_err() {
-            abort_halfway();
-        }
-        let mut spins = 0u32;
-        while slot.finished.load(Ordering::Acquire) != n {
-            spins = spins.saturating_add(1);
-            if spins < 20_000 {
-                std::hint::spin_loop();
-            } else {
-                std::thread::yield_now();
-            }
-        }
+        asleep
+    }
+
+    /// The meetings of the posted job.
+    pub fn meet(&self) -> &Meet {
+        &self.slot.meet
+    }
+
+    /// Test support: the next job sleeps `pause` before meeting `meeting`.
+    pub fn pause_once(&self, meeting: u32, pause: Duration) {
+        let us = u64::try_from(pause.as_micros()).unwrap_or(u64::MAX);
+        self.slot.pause_us.store(us, Ordering::Relaxed);
+        self.slot.pause_at.store(meeting, Ordering::Relaxed);
     }
 }
 
@@ -175,33 +207,46 @@ fn serve(slot: &Slot) {
             since = Instant::now();
         }
         seen += 1;
-        // SAFETY: `posted` moved (acquire), so the caller wrote this job before posting it and
-        // waits in `run` until `finished` says it is done.
-        let job = unsafe { *slot.job.get() };
-        // SAFETY: the job's pointers are valid while the caller waits (`Helper::run`'s contract),
-        // and the caller runs the other half with the same barrier.
-        let half = std::panic::AssertUnwindSafe(|| unsafe {
-            let net = &*job.net;
-            net.half(
-                job.batch,
-                (net.split, net.hidden),
-                job.shared,
-                &*job.input,
-                &mut tmp,
-                &slot.barrier,
-            );
-        });
-        // The caller waits at the barrier for this half: a panic (a bug) would leave it waiting.
-        if std::panic::catch_unwind(half).is_err() {
-            abort_halfway();
+        // SAFETY: `posted` moved (acquire), so the caller wrote this job before posting it, and
+        // it writes the cell again only after `finished` below.
+        let job = unsafe { std::mem::replace(&mut *slot.job.get(), Job::IDLE) };
+        let pause_at = slot.pause_at.swap(0, Ordering::Relaxed);
+        let pause = Duration::from_micros(slot.pause_us.load(Ordering::Relaxed));
+        let mut met = 0u32;
+        let mut arrive = || {
+            met += 1;
+            if met == pause_at {
+                std::thread::sleep(pause);
+            }
+            slot.meet.helper_arrives(met)
+        };
+        if let Some(net) = &job.net {
+            // SAFETY: the job's buffers stay valid and untouched by others until `finished`
+            // (`Helper::post`'s contract), and the caller runs the other half at the same meetings.
+            let half = std::panic::AssertUnwindSafe(|| unsafe {
+                net.half(
+                    job.batch,
+                    (net.split, net.hidden),
+                    job.shared,
+                    &*job.input,
+                    &mut tmp,
+                    &mut arrive,
+                );
+            });
+            // The caller may wait at a meeting for this half: a panic (a bug) would leave it
+            // reading half-written buffers.
+            if std::panic::catch_unwind(half).is_err() {
+                abort_halfway();
+            }
         }
+        drop(job);
         slot.finished.store(seen, Ordering::Release);
     }
 }
 
 /// Ends the process after a panic inside one half of a two-thread call: the other half waits at
 /// the barrier (or still reads the buffers), so neither unwinding nor returning is safe.
-fn abort_halfway() -> ! {
+pub(super) fn abort_halfway() -> ! {
     eprintln!("mshgnn: a two-thread frozen forward panicked half-way (a bug); aborting");
     std::process::abort()
 }

@@ -28,11 +28,35 @@ use crate::normalize::normalize_window_with;
 use crate::sparse::SparseRows;
 use burn::nn::Linear;
 use mshgnn_graph::NodeType;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 mod helper;
+mod meet;
 mod split;
 
 pub use helper::SPIN as HELPER_SPIN;
+
+/// How long a two-thread call waits at a meeting for a helper that is late before it finishes
+/// the call alone (see [`Workspace::with_patience`]), or half the caller's own time on the phase
+/// before the meeting if that is longer (large batches).
+///
+/// A phase between meetings takes 5-20 us on the K4 contact net at batch 1, so a helper this
+/// late has almost always lost its core (measured on the 2-vCPU VM of issue 7: such stalls
+/// last 0.3-5 ms); finishing alone then costs at most one layer twice plus the rest of the call
+/// at one-thread speed.
+pub const HELPER_PATIENCE: Duration = Duration::from_micros(40);
+
+/// Extra patience at the first meeting of a call that had to wake a parked helper: waking a
+/// thread on an idle vCPU takes tens of microseconds.
+const WAKE_ALLOWANCE: Duration = Duration::from_micros(200);
+
+/// One-thread spell after the second abandoned call in a row; it doubles with every further one,
+/// up to [`MAX_SPELL`]. A helper that keeps losing its core (another process busy on it) would
+/// otherwise cost a wait and a redone layer on every call, and its spinning would take turns with
+/// the caller's.
+const FIRST_SPELL: Duration = Duration::from_millis(10);
+const MAX_SPELL: Duration = Duration::from_secs(1);
 
 /// A `Linear` read out: `y = x w + b`, `w` row-major `[d_in, d_out]` (before packing).
 #[derive(Debug, Clone)]
@@ -106,8 +130,15 @@ struct Layer {
 }
 
 /// A trained network ready for fast inference on the CPU, without Burn.
+///
+/// Cloning is cheap: clones share the folded weights (a two-thread [`Workspace`] whose caller
+/// went on without its helper lets the helper finish on its own reference to them).
 #[derive(Debug, Clone)]
-pub struct FrozenNet {
+pub struct FrozenNet(Arc<Folded>);
+
+/// The folded weights behind a [`FrozenNet`].
+#[derive(Debug)]
+struct Folded {
     encoder: InputEncoder,
     counts: [usize; 3],
     hidden: usize,
@@ -133,20 +164,66 @@ pub struct FrozenNet {
 /// dropped: at batch 1 the weights stream from L3 on every call, and two cores stream twice as
 /// fast as one. The helper spins for [`HELPER_SPIN`] after each call before it sleeps, so it keeps
 /// the second core busy while calls keep coming.
-#[derive(Debug, Default, Clone)]
+///
+/// A control loop cannot wait for a helper whose core the OS has given to someone else: when the
+/// helper is more than the workspace's patience ([`HELPER_PATIENCE`] unless
+/// [`Workspace::with_patience`] says otherwise) late at a meeting, the caller finishes the call
+/// alone on its own buffers, from the start of the layer it was in, and calls run on one thread
+/// until the helper has dropped the abandoned call. After two abandoned calls in a row the
+/// workspace keeps to one thread for 10 ms, doubling (up to 1 s) while the helper stays late, so
+/// that a helper sharing its core with a busy process costs no more than one thread would. Every
+/// path computes the same sums in the same order, so the answer is bit-for-bit the same whichever
+/// way a call ends. [`Workspace::solo_calls`] counts the calls that ran alone.
+#[derive(Debug, Default)]
 pub struct Workspace {
-    threads: usize,
+    /// Declared first so that it drops first: dropping the helper joins its thread, which may
+    /// still be finishing an abandoned call in `lent`.
     helper: HelperCell,
+    threads: usize,
+    patience: Option<Duration>,
+    solo: u64,
+    /// Abandoned two-thread calls in a row.
+    strikes: u32,
+    /// Calls keep to one thread until then.
+    solo_until: Option<Instant>,
+    scratch: Scratch,
+    /// The caller's own buffers: one-thread calls and the rest of an abandoned call.
+    own: Buffers,
+    /// The buffers of two-thread calls, which the helper reads and writes; untouched while it
+    /// may still be in an abandoned call.
+    lent: Buffers,
+    out: Vec<f32>,
+}
+
+impl Clone for Workspace {
+    /// A fresh workspace with the same settings: the buffers are scratch, and the helper's are
+    /// not ours to read while it may be using them.
+    fn clone(&self) -> Self {
+        Self {
+            threads: self.threads,
+            patience: self.patience,
+            ..Self::default()
+        }
+    }
+}
+
+/// The window-encoding scratch of one call (the caller's alone).
+#[derive(Debug, Default)]
+struct Scratch {
     window: Vec<f32>,
     stats: Vec<f64>,
     columns: Vec<f32>,
     encoded: [Vec<f32>; 3],
+}
+
+/// The node inputs and feature buffers of one forward.
+#[derive(Debug, Default)]
+struct Buffers {
     input: [Vec<f32>; 3],
     h: [Vec<f32>; 3],
     m: [Vec<f32>; 3],
     tmp: Vec<f32>,
     mlp: Vec<f32>,
-    out: Vec<f32>,
 }
 
 /// A workspace's helper thread, started on first use; a clone of a workspace starts its own.
@@ -164,8 +241,13 @@ impl Clone for HelperCell {
 }
 
 impl HelperCell {
+    /// The helper, if it is running.
+    fn get(&self) -> Option<&helper::Helper> {
+        self.helper.as_ref()
+    }
+
     /// The helper, started now if it is not running (`None` if the OS has no thread for it).
-    fn get(&mut self) -> Option<&helper::Helper> {
+    fn start(&mut self) -> Option<&helper::Helper> {
         if self.helper.is_none() && !self.refused {
             match helper::Helper::start() {
                 Ok(h) => self.helper = Some(h),
@@ -183,6 +265,66 @@ impl Workspace {
             threads,
             ..Self::default()
         }
+    }
+
+    /// How long a two-thread call waits for a late helper at a meeting before it finishes alone
+    /// (default [`HELPER_PATIENCE`]; `Duration::MAX` always waits).
+    pub fn with_patience(mut self, patience: Duration) -> Self {
+        self.patience = Some(patience);
+        self
+    }
+
+    /// Calls of a two-thread workspace that ran or ended on the calling thread alone: the helper
+    /// was late at a meeting, still busy with such a call when the next one came, or late in
+    /// several calls in a row (see [`Workspace`]).
+    pub fn solo_calls(&self) -> u64 {
+        self.solo
+    }
+
+    /// Whether this call may use the helper: a two-thread workspace outside a one-thread spell.
+    fn wants_helper(&mut self, net: &Folded) -> bool {
+        if self.threads < 2 || net.split == 0 {
+            return false;
+        }
+        match self.solo_until {
+            Some(until) if Instant::now() < until => false,
+            _ => {
+                self.solo_until = None;
+                true
+            }
+        }
+    }
+
+    /// Books the end of a two-thread call (`abandoned`: the caller finished it alone; `woke`: it
+    /// had to wake the helper, so a late helper says nothing about its core and is no strike).
+    fn record(&mut self, abandoned: bool, woke: bool) {
+        if !abandoned {
+            self.strikes = 0;
+            return;
+        }
+        self.solo += 1;
+        if woke {
+            return;
+        }
+        self.strikes = self.strikes.saturating_add(1);
+        if self.strikes >= 2 {
+            let doublings = (self.strikes - 2).min(16);
+            let spell = FIRST_SPELL.saturating_mul(1 << doublings).min(MAX_SPELL);
+            self.solo_until = Some(Instant::now() + spell);
+        }
+    }
+
+    /// Test support: the helper sleeps for `pause` before it arrives at meeting `meeting` (1 is
+    /// the end of the encoders) of the next call, as if its core had been taken.
+    #[doc(hidden)]
+    pub fn pause_helper_once(&mut self, meeting: u32, pause: Duration) {
+        if let Some(helper) = self.helper.start() {
+            helper.pause_once(meeting, pause);
+        }
+    }
+
+    fn patience(&self) -> Duration {
+        self.patience.unwrap_or(HELPER_PATIENCE)
     }
 }
 
@@ -269,7 +411,7 @@ impl FrozenNet {
             .first()
             .and_then(|l| l.root.iter().flatten().next())
             .map_or(0, |d| split_point(&d.w));
-        Ok(Self {
+        Ok(Self(Arc::new(Folded {
             encoder: encoder.clone(),
             counts: core.counts,
             hidden: h,
@@ -283,17 +425,17 @@ impl FrozenNet {
             decoder_bias,
             n_out,
             split,
-        })
+        })))
     }
 
     /// Outputs per sample (the width of [`MsHgnn`]'s `prediction`).
     pub fn n_out(&self) -> usize {
-        self.n_out
+        self.0.n_out
     }
 
     /// Values per window: `history * width` of one time step.
     pub fn window_len(&self) -> usize {
-        self.encoder.history * self.encoder.layout.width
+        self.0.encoder.history * self.0.encoder.layout.width
     }
 
     /// Predicts a batch of physical windows (`[history, width]` each, row-major): normalisation,
@@ -325,65 +467,92 @@ impl FrozenNet {
                 actual: w.len(),
             });
         }
-        self.encode(windows, ws);
-        let hid = self.hidden;
-        if ws.threads > 1 && self.split > 0 {
-            self.forward_split(batch, ws);
+        let net = &*self.0;
+        let two = ws.wants_helper(net);
+        let helper_free = two && {
+            let patience = ws.patience();
+            ws.helper
+                .start()
+                .is_some_and(|helper| helper.wait_idle(patience))
+        };
+        let in_own = if helper_free {
+            net.encode(windows, &mut ws.scratch, &mut ws.lent.input);
+            let (abandoned, woke) = self.forward_split(batch, ws);
+            ws.record(abandoned, woke);
+            abandoned
         } else {
-            for t in 0..3 {
-                if let Some(enc) = &self.encoders[t] {
-                    enc.forward(&ws.input[t], self.counts[t] * batch, &mut ws.h[t]);
-                    relu_inplace(&mut ws.h[t]);
-                }
+            // Counted: in a one-thread spell, or the helper is still in an abandoned call (not
+            // when the OS had no thread for it).
+            ws.solo += u64::from(ws.threads > 1 && net.split > 0 && ws.helper.get().is_some());
+            net.encode(windows, &mut ws.scratch, &mut ws.own.input);
+            let own = &mut ws.own;
+            net.encoders(&own.input, batch, &mut own.h);
+            for layer in &net.layers {
+                net.layer(layer, batch, own);
             }
-            for layer in &self.layers {
-                self.layer(layer, batch, ws);
-            }
-        }
+            true
+        };
         // Decoder: out[b] = c + sum_p h_out[p * batch + b] D_p.
-        fill_rows(&mut ws.out, &self.decoder_bias, batch);
-        let h_out = &ws.h[self.out_node];
-        for (p, d) in self.decoder.iter().enumerate() {
+        let hid = net.hidden;
+        fill_rows(&mut ws.out, &net.decoder_bias, batch);
+        let h_out = if in_own {
+            &ws.own.h[net.out_node]
+        } else {
+            &ws.lent.h[net.out_node]
+        };
+        for (p, d) in net.decoder.iter().enumerate() {
             let rows = &h_out[p * batch * hid..(p + 1) * batch * hid];
             gemm_acc(rows, batch, d, &mut ws.out);
         }
         Ok(&ws.out)
     }
+}
 
-    /// Normalises and encodes each window, then lays the node inputs out node-major.
-    fn encode(&self, windows: &[&[f32]], ws: &mut Workspace) {
+impl Folded {
+    /// Normalises and encodes each window, then lays the node inputs out node-major in `input`.
+    fn encode(&self, windows: &[&[f32]], sc: &mut Scratch, input: &mut [Vec<f32>; 3]) {
         let batch = windows.len();
-        for t in 0..3 {
-            ws.input[t].clear();
-            ws.input[t].resize(self.counts[t] * batch * self.in_widths[t], 0.0);
+        for (t, input) in input.iter_mut().enumerate() {
+            input.clear();
+            input.resize(self.counts[t] * batch * self.in_widths[t], 0.0);
         }
         for (b, w) in windows.iter().enumerate() {
-            ws.window.clear();
-            ws.window.extend_from_slice(w);
+            sc.window.clear();
+            sc.window.extend_from_slice(w);
             normalize_window_with(
-                &mut ws.window,
+                &mut sc.window,
                 self.encoder.history,
                 &self.encoder.layout,
                 self.encoder.window_norm,
-                &mut ws.stats,
+                &mut sc.stats,
             );
-            ws.encoded.iter_mut().for_each(Vec::clear);
+            sc.encoded.iter_mut().for_each(Vec::clear);
             self.encoder
-                .encode_into(&ws.window, &mut ws.columns, &mut ws.encoded);
-            for t in 0..3 {
+                .encode_into(&sc.window, &mut sc.columns, &mut sc.encoded);
+            for (t, input) in input.iter_mut().enumerate() {
                 let width = self.in_widths[t];
                 for node in 0..self.counts[t] {
-                    let src = &ws.encoded[t][node * width..(node + 1) * width];
+                    let src = &sc.encoded[t][node * width..(node + 1) * width];
                     let at = (node * batch + b) * width;
-                    ws.input[t][at..at + width].copy_from_slice(src);
+                    input[at..at + width].copy_from_slice(src);
                 }
             }
         }
     }
 
-    /// One layer (see [`crate::HgnnCore`]): messages into every type from the old features,
-    /// then activation (or the base MLP) and the residual.
-    fn layer(&self, layer: &Layer, batch: usize, ws: &mut Workspace) {
+    /// The morphological encoders on one thread: `h[t] = ReLU(input[t] W_t + b_t)`.
+    fn encoders(&self, input: &[Vec<f32>; 3], batch: usize, h: &mut [Vec<f32>; 3]) {
+        for t in 0..3 {
+            if let Some(enc) = &self.encoders[t] {
+                enc.forward(&input[t], self.counts[t] * batch, &mut h[t]);
+                relu_inplace(&mut h[t]);
+            }
+        }
+    }
+
+    /// One layer (see [`crate::HgnnCore`]) on one thread: messages into every type from the old
+    /// features, then activation (or the base MLP) and the residual.
+    fn layer(&self, layer: &Layer, batch: usize, ws: &mut Buffers) {
         let hid = self.hidden;
         let block = batch * hid;
         for t in 0..3 {
@@ -488,4 +657,41 @@ fn fold_decoder(model: &MsHgnn) -> Result<(Vec<PackedWeight>, Vec<f32>, usize), 
         bias.into_iter().map(|v| v as f32).collect(),
         n_out,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_second_abandoned_call_in_a_row_starts_a_one_thread_spell_that_doubles_up_to_a_second() {
+        let mut ws = Workspace::with_threads(2);
+        // A call that had to wake the helper is counted but is no strike.
+        ws.record(true, true);
+        assert_eq!((ws.solo, ws.strikes), (1, 0));
+        ws.record(true, false);
+        assert_eq!((ws.solo, ws.strikes), (2, 1));
+        assert!(ws.solo_until.is_none(), "one late call is bad luck");
+        let spell = |ws: &Workspace| {
+            ws.solo_until
+                .map(|t| t.saturating_duration_since(Instant::now()))
+        };
+        ws.record(true, false);
+        let first = spell(&ws).expect("two in a row start a spell");
+        assert!(first <= FIRST_SPELL && first > FIRST_SPELL / 2);
+        ws.record(true, false);
+        let second = spell(&ws).expect("spell");
+        assert!(second > FIRST_SPELL && second <= FIRST_SPELL * 2);
+        for _ in 0..40 {
+            ws.record(true, false);
+        }
+        assert!(spell(&ws).expect("spell") <= MAX_SPELL);
+        assert!(spell(&ws).expect("spell") > MAX_SPELL / 2);
+        assert_eq!(ws.solo, 44);
+        // A clean two-thread call forgives; the spell already begun runs out on its own.
+        ws.record(false, false);
+        assert_eq!(ws.strikes, 0);
+        ws.record(true, false);
+        assert_eq!(ws.strikes, 1);
+    }
 }

@@ -1,15 +1,18 @@
 //! The two-thread forward of [`FrozenNet`]: every product's output columns split at one panel
 //! boundary between the calling thread and the workspace's helper thread ([`super::helper`]),
-//! which meet at a [`SpinBarrier`]
-//! wherever a product needs whole rows (after the encoders, before and inside the base MLP, at the
-//! end of each layer). Bit-for-bit the same result as one thread: every output element is computed
-//! by the same kernel code in the same order.
+//! which meet ([`super::meet`]) wherever a product needs whole rows (after the encoders, before
+//! and inside the base MLP, at the end of each layer). When the helper is late at a meeting the
+//! caller redoes the stage it was in (the encoders, or the whole layer, from that layer's
+//! complete input) on its own buffers and finishes the call with the one-thread code. Bit-for-bit
+//! the same result as one thread either way: every output element is computed by the same kernel
+//! code in the same order.
 
-use super::helper::Job;
-use super::{FrozenNet, Workspace};
+use super::helper::{abort_halfway, Job};
+use super::{Folded, FrozenNet, Workspace};
 use crate::kernel::{add_inplace, axpy, gemm_acc_cols, relu_inplace};
-use crate::spin_barrier::SpinBarrier;
 use mshgnn_graph::NodeType;
+use std::sync::Arc;
+use std::time::Instant;
 
 /// Raw views of the feature buffers shared by the two halves of a column-split forward.
 #[derive(Clone, Copy)]
@@ -28,9 +31,10 @@ impl Shared {
     };
 }
 
-// SAFETY: the pointers are only dereferenced inside `FrozenNet::half`, where the two threads write
-// disjoint column ranges and read only buffers that no thread writes in the same phase (the phases
-// are separated by a `SpinBarrier`); the buffers outlive the scoped threads.
+// SAFETY: the pointers are only dereferenced inside `Folded::half` (and, for a stage's complete
+// input, by a caller that went on alone), where the two threads write disjoint column ranges and
+// read only buffers that no thread writes in the same phase (the phases are separated by
+// meetings); the buffers outlive the helper's use of them (`Workspace` drops the helper first).
 unsafe impl Send for Shared {}
 // SAFETY: as for `Send`.
 unsafe impl Sync for Shared {}
@@ -47,67 +51,127 @@ unsafe fn seg<'a>(p: *mut f32, row: usize, hid: usize, c0: usize, c1: usize) -> 
 }
 
 impl FrozenNet {
-    /// Encoders and layers with every product's output columns split at [`Self::split`]: this
-    /// thread computes columns `0..split`, the workspace's helper thread `split..H`, meeting at a spin barrier
-    /// wherever a product needs whole rows. Leaves the final features in `ws.h`.
-    pub(super) fn forward_split(&self, batch: usize, ws: &mut Workspace) {
-        let hid = self.hidden;
-        for t in 0..3 {
-            let len = if self.counts[t] > 0 && self.encoders[t].is_some() {
-                self.counts[t] * batch * hid
+    /// Encoders and layers with every product's output columns split at [`Folded::split`]: this
+    /// thread computes columns `0..split`, the workspace's helper thread `split..H`, meeting
+    /// wherever a product needs whole rows. The node inputs must be in `ws.lent.input`, and the
+    /// helper must be idle ([`Helper::wait_idle`]).
+    ///
+    /// Returns whether the helper was late and this thread finished alone (the final features
+    /// are then in `ws.own.h`, else in `ws.lent.h`), and whether the helper had to be woken.
+    pub(super) fn forward_split(&self, batch: usize, ws: &mut Workspace) -> (bool, bool) {
+        let net = &*self.0;
+        let hid = net.hidden;
+        let lent = &mut ws.lent;
+        let lens = [0, 1, 2].map(|t| {
+            if net.counts[t] > 0 && net.encoders[t].is_some() {
+                net.counts[t] * batch * hid
             } else {
                 0
-            };
-            ws.h[t].clear();
-            ws.h[t].resize(len, 0.0);
-            ws.m[t].clear();
-            ws.m[t].resize(len, 0.0);
+            }
+        });
+        for ((h, m), &len) in lent.h.iter_mut().zip(&mut lent.m).zip(&lens) {
+            h.clear();
+            h.resize(len, 0.0);
+            m.clear();
+            m.resize(len, 0.0);
         }
-        ws.mlp.clear();
-        ws.mlp
-            .resize(self.counts[NodeType::Base.index()] * batch * hid, 0.0);
+        lent.mlp.clear();
+        lent.mlp
+            .resize(net.counts[NodeType::Base.index()] * batch * hid, 0.0);
         let shared = Shared {
-            h: [0, 1, 2].map(|t| ws.h[t].as_mut_ptr()),
-            m: [0, 1, 2].map(|t| ws.m[t].as_mut_ptr()),
-            mlp: ws.mlp.as_mut_ptr(),
+            h: [0, 1, 2].map(|t| lent.h[t].as_mut_ptr()),
+            m: [0, 1, 2].map(|t| lent.m[t].as_mut_ptr()),
+            mlp: lent.mlp.as_mut_ptr(),
         };
-        let input = &ws.input;
-        let tmp = &mut ws.tmp;
         let job = Job {
-            net: self,
+            net: Some(Arc::clone(&self.0)),
             batch,
             shared,
-            input,
+            input: &lent.input,
         };
-        match ws.helper.get() {
-            // SAFETY: `self`, the buffers behind `shared` and `input` outlive `run`, which waits
-            // for the helper; both sides run `half` once with the helper's barrier.
-            Some(helper) => unsafe {
-                helper.run(job, |barrier| {
-                    self.half(batch, (0, self.split), shared, input, tmp, barrier)
-                })
-            },
-            None => {
-                // No second thread to be had: both halves in turn would deadlock at the barrier,
-                // so run the whole width here (the same sums in the same order).
-                let barrier = SpinBarrier::new(1);
-                // SAFETY: one party; the buffers outlive the call.
-                unsafe { self.half(batch, (0, hid), shared, input, tmp, &barrier) };
+        let patience = ws.patience();
+        let Some(helper) = ws.helper.get() else {
+            unreachable!("forward_split runs only with an idle helper")
+        };
+        // SAFETY: the helper is idle (the caller's contract). The buffers behind `shared` and
+        // `input` are `ws.lent`'s, which nothing touches until the helper has finished this job
+        // (`predict` checks `wait_idle` first, and `Workspace` drops the helper before them).
+        let woke = unsafe { helper.post(job) };
+        let meet = helper.meet();
+        let mut met = 0u32;
+        let mut last = Instant::now();
+        let mut arrive = || {
+            met += 1;
+            // Half the caller's own time on the phase, at least: at batch 64 a phase takes
+            // hundreds of microseconds, and the halves drift apart by more than the patience.
+            let mut wait = patience.max(last.elapsed() / 2);
+            if woke && met == 1 {
+                wait = wait.saturating_add(super::WAKE_ALLOWANCE);
+            }
+            let together = meet.caller_arrives(met, wait);
+            last = Instant::now();
+            together
+        };
+        // SAFETY: the helper runs the other half of the same columns over the same buffers.
+        let mine = std::panic::AssertUnwindSafe(|| unsafe {
+            net.half(
+                batch,
+                (0, net.split),
+                shared,
+                &ws.lent.input,
+                &mut ws.own.tmp,
+                &mut arrive,
+            )
+        });
+        // The helper holds pointers into the lent buffers: a panic here (a bug; user data cannot
+        // cause one) must not unwind past it.
+        let stop = std::panic::catch_unwind(mine).unwrap_or_else(|_| abort_halfway());
+        let Some(stop) = stop else {
+            if net.layers.len() % 2 == 1 {
+                std::mem::swap(&mut ws.lent.h, &mut ws.lent.m);
+            }
+            return (false, woke);
+        };
+        // The helper was late: finish alone on the own buffers, from the start of the stage the
+        // call was in. Its inputs are complete, and the helper only reads them.
+        let own = &mut ws.own;
+        match stop.layer {
+            None => net.encoders(&ws.lent.input, batch, &mut own.h),
+            Some(_) => {
+                for ((dst, &src), &len) in own.h.iter_mut().zip(&stop.h).zip(&lens) {
+                    // SAFETY: `src` is the layer's input buffer of `len` values, complete since
+                    // the last meeting both sides passed; in this layer the helper only reads it.
+                    let h = unsafe { std::slice::from_raw_parts(src, len) };
+                    dst.clear();
+                    dst.extend_from_slice(h);
+                }
             }
         }
-        if self.layers.len() % 2 == 1 {
-            std::mem::swap(&mut ws.h, &mut ws.m);
+        for layer in &net.layers[stop.layer.unwrap_or(0)..] {
+            net.layer(layer, batch, own);
         }
+        (true, woke)
     }
+}
 
-    /// One thread's columns `c0..c1` of [`Self::forward_split`].
+/// Where the caller stopped waiting for the helper in [`Folded::half`].
+pub(super) struct Stop {
+    /// The layer whose meeting it was (`None`: the encoders').
+    layer: Option<usize>,
+    /// That layer's input features.
+    h: [*const f32; 3],
+}
+
+impl Folded {
+    /// One thread's columns `c0..c1` of [`FrozenNet::forward_split`]. `arrive` is this side's
+    /// meeting ([`super::meet::Meet`]); when it returns `false` the call stops there, and the
+    /// caller learns where (`Some`).
     ///
     /// # Safety
     ///
     /// `shared` points at buffers of `counts[t] * batch * H` values (and the base count for
-    /// `mlp`) that outlive the call; either exactly two threads run `half` with the same `shared`
-    /// and a two-party `barrier`, one with columns `0..split`, the other `split..H`, or one thread
-    /// runs it with `0..H` and a one-party barrier.
+    /// `mlp`) that outlive the call; exactly two threads run `half` with the same `shared` and
+    /// one [`super::meet::Meet`], one with columns `0..split`, the other `split..H`.
     pub(super) unsafe fn half(
         &self,
         batch: usize,
@@ -115,8 +179,8 @@ impl FrozenNet {
         shared: Shared,
         input: &[Vec<f32>; 3],
         tmp: &mut Vec<f32>,
-        barrier: &SpinBarrier,
-    ) {
+        arrive: &mut dyn FnMut() -> bool,
+    ) -> Option<Stop> {
         let hid = self.hidden;
         let width = c1 - c0;
         let rows = self.counts.map(|n| n * batch);
@@ -140,9 +204,18 @@ impl FrozenNet {
                 relu_inplace(unsafe { seg(h[t], r, hid, c0, c1) });
             }
         }
-        barrier.wait();
+        if !arrive() {
+            return Some(Stop {
+                layer: None,
+                h: h.map(<*mut f32>::cast_const),
+            });
+        }
         let block = batch * width;
-        for layer in &self.layers {
+        for (l, layer) in self.layers.iter().enumerate() {
+            let stop = Stop {
+                layer: Some(l),
+                h: h.map(<*mut f32>::cast_const),
+            };
             for t in 0..3 {
                 let Some(root) = &layer.root[t] else { continue };
                 for r in 0..rows[t] {
@@ -200,7 +273,9 @@ impl FrozenNet {
             if let (Some((lin1, lin2)), true, true) =
                 (&self.base_mlp, rows[base] > 0, layer.root[base].is_some())
             {
-                barrier.wait();
+                if !arrive() {
+                    return Some(stop);
+                }
                 for r in 0..rows[base] {
                     // SAFETY: this thread's columns of the MLP buffer.
                     unsafe { seg(shared.mlp, r, hid, c0, c1) }.copy_from_slice(&lin1.b[c0..c1]);
@@ -221,7 +296,9 @@ impl FrozenNet {
                     // SAFETY: as above.
                     relu_inplace(unsafe { seg(shared.mlp, r, hid, c0, c1) });
                 }
-                barrier.wait();
+                if !arrive() {
+                    return Some(stop);
+                }
                 for r in 0..rows[base] {
                     // SAFETY: nobody reads m[base] in this phase; this thread's columns.
                     unsafe { seg(m[base], r, hid, c0, c1) }.copy_from_slice(&lin2.b[c0..c1]);
@@ -255,8 +332,11 @@ impl FrozenNet {
                     }
                 }
             }
-            barrier.wait();
+            if !arrive() {
+                return Some(stop);
+            }
             std::mem::swap(&mut h, &mut m);
         }
+        None
     }
 }

@@ -243,3 +243,76 @@ fn a_two_thread_workspace_answers_after_its_helper_naps_and_when_cloned_or_dropp
         );
     }
 }
+
+#[test]
+fn a_late_helper_leaves_the_call_to_the_caller_with_the_same_answer_at_every_meeting() {
+    use std::time::Duration;
+    let device = mshgnn_model::backend::ndarray();
+    // The helper sleeps `pause` before one meeting; the caller waits `patience` at most.
+    let (pause, patience) = (Duration::from_millis(50), Duration::from_millis(2));
+    let mut cases = vec![
+        (
+            spec("mini_cheetah", "k4", Task::Contact, 3, 128),
+            "mini_cheetah",
+        ),
+        (spec("tripod", "c3", Task::Grf, 3, 20), "tripod"),
+        (spec("solo", "k4", Task::Com, 3, 16), "solo"),
+    ];
+    // 128 wide: at 64 there is one AVX-512 panel and nothing to split.
+    let mut mi = spec("a1", "c2", Task::Grf, 1, 128);
+    mi.kind = ModelKind::MiHgnn;
+    cases.push((mi, "a1"));
+    for (s, name) in cases {
+        device.seed(12);
+        let net = Network::new(&s, &robot(name)).unwrap();
+        let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+        let windows = random_windows(&net, 2, 13);
+        let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+        let want = frozen
+            .predict(&refs, &mut Workspace::default())
+            .unwrap()
+            .to_vec();
+        let mut ws = Workspace::with_threads(2).with_patience(patience);
+        assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
+        // A clean two-thread call right before each paused one, so that the helper is awake and
+        // the pause, not a slow wake-up, is what the caller gives up on.
+        let warm = |ws: &mut Workspace| {
+            for _ in 0..1000 {
+                let before = ws.solo_calls();
+                assert_eq!(frozen.predict(&refs, ws).unwrap(), &want[..]);
+                if ws.solo_calls() == before {
+                    return;
+                }
+            }
+            panic!("{name}: no clean two-thread call in 1000");
+        };
+        // The encoders' meeting, then one per layer, or three where the base MLP runs: at least
+        // 1 + layers and at most 1 + 3 layers (a pause past the last meeting never happens).
+        let layers = s.layers as u32;
+        for meeting in 1..=1 + 3 * layers {
+            warm(&mut ws);
+            let before = ws.solo_calls();
+            ws.pause_helper_once(meeting, pause);
+            let got = frozen.predict(&refs, &mut ws).unwrap().to_vec();
+            assert_eq!(got, want, "{name}: helper late at meeting {meeting}");
+            let abandoned = ws.solo_calls() > before;
+            assert!(
+                abandoned || meeting > 1 + layers,
+                "{name}: meeting {meeting}"
+            );
+            if abandoned {
+                // The helper still sleeps in the abandoned call: the next call runs alone.
+                let before = ws.solo_calls();
+                assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
+                assert!(ws.solo_calls() > before, "{name}: while the helper sleeps");
+                std::thread::sleep(pause);
+            }
+        }
+        // Back on two threads, and dropping the FrozenNet and the workspace leaves no dangling
+        // helper: the abandoned call holds its own reference to the weights.
+        ws.pause_helper_once(1, pause);
+        assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
+        drop(frozen);
+        drop(ws);
+    }
+}

@@ -160,11 +160,15 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
     let frozen = FrozenNet::new(&inference, &net.encoder)?;
     let mut ws = Workspace::with_threads(args.infer_threads);
-    let mut frozen_predict = |windows: &[&[f32]]| {
-        let _ = frozen.predict(windows, &mut ws);
-    };
-    let frozen_infer = batch_rate(rounds, batch, || frozen_predict(&refs));
-    let frozen_lat = latencies(args.calls, || frozen_predict(&refs[..1]));
+    let frozen_infer = batch_rate(rounds, batch, || {
+        let _ = frozen.predict(&refs, &mut ws);
+    });
+    let solo_before = ws.solo_calls();
+    let frozen_lat = latencies(args.calls, || {
+        let _ = frozen.predict(&refs[..1], &mut ws);
+    });
+    // With two threads: latency calls that ran or finished on one thread (the helper was late).
+    let solo_calls = ws.solo_calls() - solo_before;
 
     let report = json!({
         "experiment": e.name(),
@@ -178,6 +182,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "infer_samples_per_s": frozen_infer,
         "latency_ms_p50": frozen_lat.p50,
         "latency_ms_p99": frozen_lat.p99,
+        "latency_solo_calls": solo_calls,
         "backend_infer_samples_per_s": backend_infer,
         "backend_latency_ms_p50": backend_lat.p50,
         "backend_latency_ms_p99": backend_lat.p99,
@@ -206,8 +211,15 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             args.backend
         );
         println!(
-            "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls)",
-            frozen_lat.p50, frozen_lat.p99, args.calls
+            "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
+            frozen_lat.p50,
+            frozen_lat.p99,
+            args.calls,
+            if args.infer_threads > 1 {
+                format!(", {solo_calls} finished on one thread: helper late")
+            } else {
+                String::new()
+            }
         );
         println!(
             "  latency, {:<11} p50 {:.3} ms, p99 {:.3} ms (batch 1, Burn)",
