@@ -51,10 +51,19 @@ pub const HELPER_PATIENCE: Duration = Duration::from_micros(40);
 /// thread on an idle vCPU takes tens of microseconds.
 const WAKE_ALLOWANCE: Duration = Duration::from_micros(200);
 
-/// One-thread spell after the second abandoned call in a row; it doubles with every further one,
-/// up to [`MAX_SPELL`]. A helper that keeps losing its core (another process busy on it) would
-/// otherwise cost a wait and a redone layer on every call, and its spinning would take turns with
-/// the caller's.
+/// Debt of an abandoned call and of a call that found the helper still busy with one (a clean
+/// call pays back 1), and the debt that starts a one-thread spell: two abandoned calls close
+/// together, about one attempt in five abandoned, or a helper that stays busy with an abandoned
+/// call for several calls (it is waiting for a core). Measured with a busy process on the second
+/// vCPU: the helper then made most calls in time but, once late, needed 3-4 ms (13 calls) to get
+/// a core back, and the three threads taking turns on two cores put the p99 at 2.4-2.6 ms.
+const DEBT_PER_LATE: u32 = 4;
+const DEBT_PER_BUSY: u32 = 1;
+const DEBT_LIMIT: u32 = 8;
+
+/// The first spell, doubled for every spell that starts within [`MAX_SPELL`] of the end of the
+/// one before, up to [`MAX_SPELL`]. A helper that keeps losing its core would otherwise cost a
+/// wait and a redone layer on most calls, and its spinning would take turns with the caller's.
 const FIRST_SPELL: Duration = Duration::from_millis(10);
 const MAX_SPELL: Duration = Duration::from_secs(1);
 
@@ -169,9 +178,11 @@ struct Folded {
 /// helper is more than the workspace's patience ([`HELPER_PATIENCE`] unless
 /// [`Workspace::with_patience`] says otherwise) late at a meeting, the caller finishes the call
 /// alone on its own buffers, from the start of the layer it was in, and calls run on one thread
-/// until the helper has dropped the abandoned call. After two abandoned calls in a row the
-/// workspace keeps to one thread for 10 ms, doubling (up to 1 s) while the helper stays late, so
-/// that a helper sharing its core with a busy process costs no more than one thread would. Every
+/// until the helper has dropped the abandoned call (it then parks at once rather than spin). When
+/// the helper is late often (two abandoned calls close together, about one in five, or a helper
+/// that takes several calls to drop an abandoned one) the workspace keeps to one thread for 10 ms,
+/// doubled for each spell that follows within a second of the last, up to 1 s, so that a helper
+/// sharing its core with a busy process costs little more than one thread would. Every
 /// path computes the same sums in the same order, so the answer is bit-for-bit the same whichever
 /// way a call ends. [`Workspace::solo_calls`] counts the calls that ran alone.
 #[derive(Debug, Default)]
@@ -182,9 +193,11 @@ pub struct Workspace {
     threads: usize,
     patience: Option<Duration>,
     solo: u64,
-    /// Abandoned two-thread calls in a row.
-    strikes: u32,
-    /// Calls keep to one thread until then.
+    /// Lateness not yet paid off by clean calls ([`DEBT_PER_LATE`]).
+    debt: u32,
+    /// The last one-thread spell's length.
+    spell: Duration,
+    /// Calls keep to one thread until then (the end of the last spell).
     solo_until: Option<Instant>,
     scratch: Scratch,
     /// The caller's own buffers: one-thread calls and the rest of an abandoned call.
@@ -286,31 +299,37 @@ impl Workspace {
         if self.threads < 2 || net.split == 0 {
             return false;
         }
-        match self.solo_until {
-            Some(until) if Instant::now() < until => false,
-            _ => {
-                self.solo_until = None;
-                true
-            }
-        }
+        // The end of a spell past is kept: a spell soon after it is longer.
+        self.solo_until.is_none_or(|until| Instant::now() >= until)
     }
 
     /// Books the end of a two-thread call (`abandoned`: the caller finished it alone; `woke`: it
-    /// had to wake the helper, so a late helper says nothing about its core and is no strike).
+    /// had to wake the helper, so a late helper says nothing about its core and adds no debt).
     fn record(&mut self, abandoned: bool, woke: bool) {
         if !abandoned {
-            self.strikes = 0;
+            self.debt = self.debt.saturating_sub(1);
             return;
         }
         self.solo += 1;
-        if woke {
-            return;
+        if !woke {
+            self.charge(DEBT_PER_LATE);
         }
-        self.strikes = self.strikes.saturating_add(1);
-        if self.strikes >= 2 {
-            let doublings = (self.strikes - 2).min(16);
-            let spell = FIRST_SPELL.saturating_mul(1 << doublings).min(MAX_SPELL);
-            self.solo_until = Some(Instant::now() + spell);
+    }
+
+    /// Adds lateness debt, starting a one-thread spell at [`DEBT_LIMIT`].
+    fn charge(&mut self, debt: u32) {
+        self.debt = self.debt.saturating_add(debt);
+        if self.debt >= DEBT_LIMIT {
+            let now = Instant::now();
+            let soon_after = self.solo_until.is_some_and(|end| now < end + MAX_SPELL);
+            self.spell = if soon_after {
+                self.spell.saturating_mul(2).clamp(FIRST_SPELL, MAX_SPELL)
+            } else {
+                FIRST_SPELL
+            };
+            self.solo_until = Some(now + self.spell);
+            // One more late call soon after the spell starts the next.
+            self.debt = DEBT_LIMIT / 2;
         }
     }
 
@@ -483,7 +502,11 @@ impl FrozenNet {
         } else {
             // Counted: in a one-thread spell, or the helper is still in an abandoned call (not
             // when the OS had no thread for it).
-            ws.solo += u64::from(ws.threads > 1 && net.split > 0 && ws.helper.get().is_some());
+            let started = ws.helper.get().is_some();
+            ws.solo += u64::from(ws.threads > 1 && net.split > 0 && started);
+            if two && started {
+                ws.charge(DEBT_PER_BUSY);
+            }
             net.encode(windows, &mut ws.scratch, &mut ws.own.input);
             let own = &mut ws.own;
             net.encoders(&own.input, batch, &mut own.h);
@@ -664,34 +687,50 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_second_abandoned_call_in_a_row_starts_a_one_thread_spell_that_doubles_up_to_a_second() {
+    fn late_calls_close_together_start_one_thread_spells_that_double_up_to_a_second() {
         let mut ws = Workspace::with_threads(2);
-        // A call that had to wake the helper is counted but is no strike.
+        let running = |ws: &Workspace| ws.solo_until.is_some_and(|t| t > Instant::now());
+        // A call that had to wake the helper is counted but adds no debt; one late call is bad
+        // luck, and four clean calls pay it off.
         ws.record(true, true);
-        assert_eq!((ws.solo, ws.strikes), (1, 0));
+        assert_eq!((ws.solo, ws.debt), (1, 0));
         ws.record(true, false);
-        assert_eq!((ws.solo, ws.strikes), (2, 1));
-        assert!(ws.solo_until.is_none(), "one late call is bad luck");
-        let spell = |ws: &Workspace| {
-            ws.solo_until
-                .map(|t| t.saturating_duration_since(Instant::now()))
-        };
+        assert_eq!((ws.solo, ws.debt), (2, DEBT_PER_LATE));
+        for _ in 0..4 {
+            ws.record(false, false);
+        }
+        assert_eq!(ws.debt, 0);
+        assert!(!running(&ws));
+        // Late every other call: a spell all the same.
+        for _ in 0..2 {
+            ws.record(true, false);
+            ws.record(false, false);
+        }
+        assert!(!running(&ws));
         ws.record(true, false);
-        let first = spell(&ws).expect("two in a row start a spell");
-        assert!(first <= FIRST_SPELL && first > FIRST_SPELL / 2);
+        assert!(running(&ws));
+        assert_eq!(ws.spell, FIRST_SPELL);
+        // One more soon after: twice as long; then on up to the cap.
         ws.record(true, false);
-        let second = spell(&ws).expect("spell");
-        assert!(second > FIRST_SPELL && second <= FIRST_SPELL * 2);
+        assert_eq!(ws.spell, FIRST_SPELL * 2);
         for _ in 0..40 {
             ws.record(true, false);
         }
-        assert!(spell(&ws).expect("spell") <= MAX_SPELL);
-        assert!(spell(&ws).expect("spell") > MAX_SPELL / 2);
-        assert_eq!(ws.solo, 44);
-        // A clean two-thread call forgives; the spell already begun runs out on its own.
-        ws.record(false, false);
-        assert_eq!(ws.strikes, 0);
+        assert_eq!(ws.spell, MAX_SPELL);
+        assert_eq!(ws.solo, 2 + 3 + 1 + 40);
+        // Long after the last spell the next starts short again, here from a helper that stays
+        // busy with an abandoned call for four calls after it.
+        ws.solo_until = Instant::now().checked_sub(MAX_SPELL * 2);
+        for _ in 0..DEBT_LIMIT {
+            ws.record(false, false);
+        }
         ws.record(true, false);
-        assert_eq!(ws.strikes, 1);
+        for _ in 0..3 {
+            ws.charge(DEBT_PER_BUSY);
+        }
+        assert!(!running(&ws));
+        ws.charge(DEBT_PER_BUSY);
+        assert!(running(&ws));
+        assert_eq!(ws.spell, FIRST_SPELL);
     }
 }

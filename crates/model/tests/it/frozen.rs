@@ -274,17 +274,25 @@ fn a_late_helper_leaves_the_call_to_the_caller_with_the_same_answer_at_every_mee
             .to_vec();
         let mut ws = Workspace::with_threads(2).with_patience(patience);
         assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
-        // A clean two-thread call right before each paused one, so that the helper is awake and
-        // the pause, not a slow wake-up, is what the caller gives up on.
+        // Ten clean two-thread calls in a row right before each paused one: the helper is awake
+        // (the pause, not a slow wake-up, is what the caller gives up on), and the workspace has
+        // paid off its lateness, so no one-thread spell is running.
         let warm = |ws: &mut Workspace| {
-            for _ in 0..1000 {
+            let start = std::time::Instant::now();
+            let mut clean = 0;
+            while clean < 10 {
+                assert!(
+                    start.elapsed() < Duration::from_secs(20),
+                    "{name}: never clean"
+                );
                 let before = ws.solo_calls();
                 assert_eq!(frozen.predict(&refs, ws).unwrap(), &want[..]);
-                if ws.solo_calls() == before {
-                    return;
-                }
+                clean = if ws.solo_calls() == before {
+                    clean + 1
+                } else {
+                    0
+                };
             }
-            panic!("{name}: no clean two-thread call in 1000");
         };
         // The encoders' meeting, then one per layer, or three where the base MLP runs: at least
         // 1 + layers and at most 1 + 3 layers (a pause past the last meeting never happens).

@@ -78,18 +78,22 @@ fn batch_rate(rounds: usize, batch: usize, mut call: impl FnMut()) -> f64 {
 struct Latency {
     p50: f64,
     p99: f64,
+    /// Timed calls that ran alone on a two-thread workspace (the helper was late).
+    solo: usize,
 }
 
 /// Times `calls` single-sample calls after 20 warm-up calls, as a control loop would make them
-/// (normalise, encode, forward, read back).
-fn latencies(calls: usize, mut call: impl FnMut()) -> Latency {
+/// (normalise, encode, forward, read back). `call` says whether it ran alone on a two-thread
+/// workspace.
+fn latencies(calls: usize, mut call: impl FnMut() -> bool) -> Latency {
     for _ in 0..20 {
         call();
     }
+    let mut solo = 0;
     let mut lat: Vec<f64> = (0..calls.max(1))
         .map(|_| {
             let t = Instant::now();
-            call();
+            solo += usize::from(call());
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();
@@ -98,6 +102,7 @@ fn latencies(calls: usize, mut call: impl FnMut()) -> Latency {
     Latency {
         p50: pct(0.5),
         p99: pct(0.99),
+        solo,
     }
 }
 
@@ -156,19 +161,22 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             .try_into_vec_as::<f32>();
     };
     let backend_infer = batch_rate(rounds, batch, || burn_predict(&refs));
-    let backend_lat = latencies(args.calls, || burn_predict(&refs[..1]));
+    let backend_lat = latencies(args.calls, || {
+        burn_predict(&refs[..1]);
+        false
+    });
 
     let frozen = FrozenNet::new(&inference, &net.encoder)?;
     let mut ws = Workspace::with_threads(args.infer_threads);
     let frozen_infer = batch_rate(rounds, batch, || {
         let _ = frozen.predict(&refs, &mut ws);
     });
-    let solo_before = ws.solo_calls();
     let frozen_lat = latencies(args.calls, || {
+        let before = ws.solo_calls();
         let _ = frozen.predict(&refs[..1], &mut ws);
+        ws.solo_calls() > before
     });
-    // With two threads: latency calls that ran or finished on one thread (the helper was late).
-    let solo_calls = ws.solo_calls() - solo_before;
+    let solo_calls = frozen_lat.solo;
 
     let report = json!({
         "experiment": e.name(),
