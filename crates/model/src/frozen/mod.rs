@@ -38,28 +38,31 @@ mod split;
 pub use helper::SPIN as HELPER_SPIN;
 
 /// How long a two-thread call waits at a meeting for a helper that is late before it finishes
-/// the call alone (see [`Workspace::with_patience`]), or half the caller's own time on the phase
+/// the call alone (see [`Workspace::with_patience`]), or the caller's own time on the phase
 /// before the meeting if that is longer (large batches).
 ///
 /// A phase between meetings takes 5-20 us on the K4 contact net at batch 1, so a helper this
-/// late has almost always lost its core (measured on the 2-vCPU VM of issue 7: such stalls
-/// last 0.3-5 ms); finishing alone then costs at most one layer twice plus the rest of the call
-/// at one-thread speed.
-pub const HELPER_PATIENCE: Duration = Duration::from_micros(40);
+/// late has almost always lost its core (on the 2-vCPU VM of issue 7 such stalls last 0.3-5
+/// ms); finishing alone then costs at most one layer twice plus the rest of the call at
+/// one-thread speed. Chosen by measurement (`mshgnn bench --infer-threads 2`, alternating runs):
+/// 40 us gave up on 3-20 % of calls on a quiet host, for a p99 of 0.51-0.62 ms; 80 us on 1-4 %,
+/// for 0.41-0.55 ms.
+pub const HELPER_PATIENCE: Duration = Duration::from_micros(80);
 
 /// Extra patience at the first meeting of a call that had to wake a parked helper: waking a
 /// thread on an idle vCPU takes tens of microseconds.
 const WAKE_ALLOWANCE: Duration = Duration::from_micros(200);
 
 /// Debt of an abandoned call and of a call that found the helper still busy with one (a clean
-/// call pays back 1), and the debt that starts a one-thread spell: two abandoned calls close
-/// together, about one attempt in five abandoned, or a helper that stays busy with an abandoned
-/// call for several calls (it is waiting for a core). Measured with a busy process on the second
+/// call pays back 1), and the debt that starts a one-thread spell: three abandoned calls close
+/// together, about one attempt in four abandoned, or a helper that stays busy with an abandoned
+/// call for several calls (it is waiting for a core). With a limit of 8 (two late calls) spells
+/// ran on a quiet host too, for up to 60 % of the calls. Measured with a busy process on the second
 /// vCPU: the helper then made most calls in time but, once late, needed 3-4 ms (13 calls) to get
 /// a core back, and the three threads taking turns on two cores put the p99 at 2.4-2.6 ms.
 const DEBT_PER_LATE: u32 = 4;
 const DEBT_PER_BUSY: u32 = 1;
-const DEBT_LIMIT: u32 = 8;
+const DEBT_LIMIT: u32 = 12;
 
 /// The first spell, doubled for every spell that starts within [`MAX_SPELL`] of the end of the
 /// one before, up to [`MAX_SPELL`]. A helper that keeps losing its core would otherwise cost a
@@ -179,7 +182,7 @@ struct Folded {
 /// [`Workspace::with_patience`] says otherwise) late at a meeting, the caller finishes the call
 /// alone on its own buffers, from the start of the layer it was in, and calls run on one thread
 /// until the helper has dropped the abandoned call (it then parks at once rather than spin). When
-/// the helper is late often (two abandoned calls close together, about one in five, or a helper
+/// the helper is late often (three abandoned calls close together, about one in four, or a helper
 /// that takes several calls to drop an abandoned one) the workspace keeps to one thread for 10 ms,
 /// doubled for each spell that follows within a second of the last, up to 1 s, so that a helper
 /// sharing its core with a busy process costs little more than one thread would. Every
@@ -329,7 +332,7 @@ impl Workspace {
             };
             self.solo_until = Some(now + self.spell);
             // One more late call soon after the spell starts the next.
-            self.debt = DEBT_LIMIT / 2;
+            self.debt = DEBT_LIMIT - DEBT_PER_LATE;
         }
     }
 
@@ -701,14 +704,21 @@ mod tests {
         }
         assert_eq!(ws.debt, 0);
         assert!(!running(&ws));
-        // Late every other call: a spell all the same.
-        for _ in 0..2 {
+        // Late every other call: a spell all the same, within a few calls.
+        let mut late = 0;
+        loop {
             ws.record(true, false);
+            late += 1;
+            if running(&ws) {
+                break;
+            }
             ws.record(false, false);
+            assert!(
+                late <= 6,
+                "no spell after {late} of {} calls late",
+                2 * late
+            );
         }
-        assert!(!running(&ws));
-        ws.record(true, false);
-        assert!(running(&ws));
         assert_eq!(ws.spell, FIRST_SPELL);
         // One more soon after: twice as long; then on up to the cap.
         ws.record(true, false);
@@ -717,7 +727,7 @@ mod tests {
             ws.record(true, false);
         }
         assert_eq!(ws.spell, MAX_SPELL);
-        assert_eq!(ws.solo, 2 + 3 + 1 + 40);
+        assert_eq!(ws.solo, 2 + late + 1 + 40);
         // Long after the last spell the next starts short again, here from a helper that stays
         // busy with an abandoned call for four calls after it.
         ws.solo_until = Instant::now().checked_sub(MAX_SPELL * 2);
@@ -725,7 +735,7 @@ mod tests {
             ws.record(false, false);
         }
         ws.record(true, false);
-        for _ in 0..3 {
+        for _ in 0..(DEBT_LIMIT - DEBT_PER_LATE) / DEBT_PER_BUSY - 1 {
             ws.charge(DEBT_PER_BUSY);
         }
         assert!(!running(&ws));

@@ -102,9 +102,9 @@ impl FrozenNet {
         let mut last = Instant::now();
         let mut arrive = || {
             met += 1;
-            // Half the caller's own time on the phase, at least: at batch 64 a phase takes
-            // hundreds of microseconds, and the halves drift apart by more than the patience.
-            let mut wait = patience.max(last.elapsed() / 2);
+            // The caller's own time on the phase, at least: at batch 64 a phase takes hundreds
+            // of microseconds, and the halves drift apart by more than the patience.
+            let mut wait = patience.max(last.elapsed());
             if woke && met == 1 {
                 wait = wait.saturating_add(super::WAKE_ALLOWANCE);
             }
