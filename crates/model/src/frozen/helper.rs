@@ -182,10 +182,6 @@ impl Drop for Helper {
 fn serve(slot: &Slot) {
     let mut tmp = Vec::new();
     let mut seen = 0u64;
-    // How long to spin for the next job: none after a job the caller gave up on, whose core is
-    // wanted elsewhere (the caller then keeps to one thread for a while, and wakes this one
-    // when it tries two again).
-    let mut budget = SPIN;
     loop {
         let mut since = Instant::now();
         let mut spins = 0u32;
@@ -197,7 +193,7 @@ fn serve(slot: &Slot) {
                 break;
             }
             spins = spins.wrapping_add(1);
-            if !spins.is_multiple_of(256) || since.elapsed() < budget {
+            if !spins.is_multiple_of(256) || since.elapsed() < SPIN {
                 std::hint::spin_loop();
                 continue;
             }
@@ -209,7 +205,6 @@ fn serve(slot: &Slot) {
             }
             slot.sleeping.store(false, Ordering::SeqCst);
             since = Instant::now();
-            budget = SPIN;
         }
         seen += 1;
         // SAFETY: `posted` moved (acquire), so the caller wrote this job before posting it, and
@@ -225,7 +220,6 @@ fn serve(slot: &Slot) {
             }
             slot.meet.helper_arrives(met)
         };
-        let mut given_up = false;
         if let Some(net) = &job.net {
             // SAFETY: the job's buffers stay valid and untouched by others until `finished`
             // (`Helper::post`'s contract), and the caller runs the other half at the same meetings.
@@ -237,14 +231,14 @@ fn serve(slot: &Slot) {
                     &*job.input,
                     &mut tmp,
                     &mut arrive,
-                )
-                .is_some()
+                );
             });
             // The caller may wait at a meeting for this half: a panic (a bug) would leave it
             // reading half-written buffers.
-            given_up = std::panic::catch_unwind(half).unwrap_or_else(|_| abort_halfway());
+            if std::panic::catch_unwind(half).is_err() {
+                abort_halfway();
+            }
         }
-        budget = if given_up { Duration::ZERO } else { SPIN };
         drop(job);
         slot.finished.store(seen, Ordering::Release);
     }

@@ -181,7 +181,7 @@ struct Folded {
 /// helper is more than the workspace's patience ([`HELPER_PATIENCE`] unless
 /// [`Workspace::with_patience`] says otherwise) late at a meeting, the caller finishes the call
 /// alone on its own buffers, from the start of the layer it was in, and calls run on one thread
-/// until the helper has dropped the abandoned call (it then parks at once rather than spin). When
+/// until the helper has dropped the abandoned call. When
 /// the helper is late often (three abandoned calls close together, about one in four, or a helper
 /// that takes several calls to drop an abandoned one) the workspace keeps to one thread for 10 ms,
 /// doubled for each spell that follows within a second of the last, up to 1 s, so that a helper
