@@ -178,21 +178,25 @@ fn workspace_reuse_gives_the_same_prediction() {
     assert_eq!(first, again);
 }
 
-#[test]
-fn two_threads_give_bit_for_bit_the_prediction_of_one() {
-    let device = mshgnn_model::backend::ndarray();
-    let mut cases = vec![
+/// Every head, a C3 net and an MI-HGNN (`mi_hidden` wide), for the two-thread tests.
+fn two_thread_cases(mi_hidden: usize) -> Vec<(ModelSpec, &'static str)> {
+    let mut mi = spec("a1", "c2", Task::Grf, 1, mi_hidden);
+    mi.kind = ModelKind::MiHgnn;
+    vec![
         (
             spec("mini_cheetah", "k4", Task::Contact, 3, 128),
             "mini_cheetah",
         ),
         (spec("tripod", "c3", Task::Grf, 3, 20), "tripod"),
         (spec("solo", "k4", Task::Com, 3, 16), "solo"),
-    ];
-    let mut mi = spec("a1", "c2", Task::Grf, 1, 64);
-    mi.kind = ModelKind::MiHgnn;
-    cases.push((mi, "a1"));
-    for (s, name) in cases {
+        (mi, "a1"),
+    ]
+}
+
+#[test]
+fn two_threads_give_bit_for_bit_the_prediction_of_one() {
+    let device = mshgnn_model::backend::ndarray();
+    for (s, name) in two_thread_cases(64) {
         device.seed(6);
         let net = Network::new(&s, &robot(name)).unwrap();
         let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
@@ -250,19 +254,8 @@ fn a_late_helper_leaves_the_call_to_the_caller_with_the_same_answer_at_every_mee
     let device = mshgnn_model::backend::ndarray();
     // The helper sleeps `pause` before one meeting; the caller waits `patience` at most.
     let (pause, patience) = (Duration::from_millis(50), Duration::from_millis(2));
-    let mut cases = vec![
-        (
-            spec("mini_cheetah", "k4", Task::Contact, 3, 128),
-            "mini_cheetah",
-        ),
-        (spec("tripod", "c3", Task::Grf, 3, 20), "tripod"),
-        (spec("solo", "k4", Task::Com, 3, 16), "solo"),
-    ];
-    // 128 wide: at 64 there is one AVX-512 panel and nothing to split.
-    let mut mi = spec("a1", "c2", Task::Grf, 1, 128);
-    mi.kind = ModelKind::MiHgnn;
-    cases.push((mi, "a1"));
-    for (s, name) in cases {
+    // The MI-HGNN 128 wide: at 64 there is one AVX-512 panel and nothing to split.
+    for (s, name) in two_thread_cases(128) {
         device.seed(12);
         let net = Network::new(&s, &robot(name)).unwrap();
         let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
