@@ -245,7 +245,7 @@ fn serve(slot: &Slot) {
 }
 
 /// Ends the process after a panic inside one half of a two-thread call: the other half waits at
-/// the barrier (or still reads the buffers), so neither unwinding nor returning is safe.
+/// a meeting (or still reads the buffers), so neither unwinding nor returning is safe.
 pub(super) fn abort_halfway() -> ! {
     eprintln!("mshgnn: a two-thread frozen forward panicked half-way (a bug); aborting");
     std::process::abort()

@@ -181,13 +181,13 @@ struct Folded {
 /// helper is more than the workspace's patience ([`HELPER_PATIENCE`] unless
 /// [`Workspace::with_patience`] says otherwise) late at a meeting, the caller finishes the call
 /// alone on its own buffers, from the start of the layer it was in, and calls run on one thread
-/// until the helper has dropped the abandoned call. When
-/// the helper is late often (three abandoned calls close together, about one in four, or a helper
-/// that takes several calls to drop an abandoned one) the workspace keeps to one thread for 10 ms,
-/// doubled for each spell that follows within a second of the last, up to 1 s, so that a helper
-/// sharing its core with a busy process costs little more than one thread would. Every
-/// path computes the same sums in the same order, so the answer is bit-for-bit the same whichever
-/// way a call ends. [`Workspace::solo_calls`] counts the calls that ran alone.
+/// until the helper has dropped the abandoned call. When the helper is late often (three
+/// abandoned calls close together, about one in four, or a helper that takes several calls to
+/// drop an abandoned one) the workspace keeps to one thread for 10 ms, doubled for each spell that
+/// follows within a second of the last, up to 1 s, so that a helper sharing its core with a busy
+/// process costs little more than one thread would. Every path computes the same sums in the
+/// same order, so the answer is bit-for-bit the same whichever way a call ends.
+/// [`Workspace::solo_calls`] counts the calls that ran alone.
 #[derive(Debug, Default)]
 pub struct Workspace {
     /// Declared first so that it drops first: dropping the helper joins its thread, which may
@@ -242,18 +242,13 @@ struct Buffers {
     mlp: Vec<f32>,
 }
 
-/// A workspace's helper thread, started on first use; a clone of a workspace starts its own.
+/// A workspace's helper thread, started on first use (a clone of a workspace is fresh and starts
+/// its own).
 #[derive(Debug, Default)]
 struct HelperCell {
     helper: Option<helper::Helper>,
     /// The OS refused the thread once: do not ask again.
     refused: bool,
-}
-
-impl Clone for HelperCell {
-    fn clone(&self) -> Self {
-        Self::default()
-    }
 }
 
 impl HelperCell {
@@ -297,13 +292,10 @@ impl Workspace {
         self.solo
     }
 
-    /// Whether this call may use the helper: a two-thread workspace outside a one-thread spell.
-    fn wants_helper(&mut self, net: &Folded) -> bool {
-        if self.threads < 2 || net.split == 0 {
-            return false;
-        }
-        // The end of a spell past is kept: a spell soon after it is longer.
-        self.solo_until.is_none_or(|until| Instant::now() >= until)
+    /// Whether a one-thread spell is running. The end of a past spell is kept: a spell soon
+    /// after it is longer.
+    fn in_spell(&self) -> bool {
+        self.solo_until.is_some_and(|until| Instant::now() < until)
     }
 
     /// Books the end of a two-thread call (`abandoned`: the caller finished it alone; `woke`: it
@@ -490,7 +482,8 @@ impl FrozenNet {
             });
         }
         let net = &*self.0;
-        let two = ws.wants_helper(net);
+        let two_thread = ws.threads > 1 && net.split > 0;
+        let two = two_thread && !ws.in_spell();
         let helper_free = two && {
             let patience = ws.patience();
             ws.helper
@@ -506,7 +499,7 @@ impl FrozenNet {
             // Counted: in a one-thread spell, or the helper is still in an abandoned call (not
             // when the OS had no thread for it).
             let started = ws.helper.get().is_some();
-            ws.solo += u64::from(ws.threads > 1 && net.split > 0 && started);
+            ws.solo += u64::from(two_thread && started);
             if two && started {
                 ws.charge(DEBT_PER_BUSY);
             }

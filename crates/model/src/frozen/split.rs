@@ -186,8 +186,8 @@ impl Folded {
         let rows = self.counts.map(|n| n * batch);
         let (mut h, mut m) = (shared.h, shared.m);
         // Read-only view of a whole feature buffer, for a phase in which no thread writes it.
-        // SAFETY (of every use below): the barrier before the phase made the buffer complete, and
-        // both threads only write other buffers until the next barrier.
+        // SAFETY (of every use below): the meeting before the phase made the buffer complete, and
+        // both threads only write other buffers until the next meeting.
         let whole = |p: *mut f32, t: usize| unsafe { std::slice::from_raw_parts(p, rows[t] * hid) };
         for t in 0..3 {
             let Some(enc) = &self.encoders[t] else {

@@ -176,7 +176,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         let _ = frozen.predict(&refs[..1], &mut ws);
         ws.solo_calls() > before
     });
-    let solo_calls = frozen_lat.solo;
 
     let report = json!({
         "experiment": e.name(),
@@ -190,7 +189,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "infer_samples_per_s": frozen_infer,
         "latency_ms_p50": frozen_lat.p50,
         "latency_ms_p99": frozen_lat.p99,
-        "latency_solo_calls": solo_calls,
+        "latency_solo_calls": frozen_lat.solo,
         "backend_infer_samples_per_s": backend_infer,
         "backend_latency_ms_p50": backend_lat.p50,
         "backend_latency_ms_p99": backend_lat.p99,
@@ -224,7 +223,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             frozen_lat.p99,
             args.calls,
             if args.infer_threads > 1 {
-                format!(", {solo_calls} finished on one thread: helper late")
+                format!(", {} finished on one thread: helper late", frozen_lat.solo)
             } else {
                 String::new()
             }
