@@ -74,7 +74,8 @@ fn case(s: &ModelSpec, batch: usize, seed: u64, device: &burn::tensor::Device) -
     device.seed(seed);
     let ad = device.clone().autodiff();
     let net = Network::new(s, &r).unwrap_or_else(|e| panic!("{e}"));
-    let model: MsHgnn = net.init(&ad).unwrap();
+    // The same weights whichever tests run beside this one (see `Redraw`).
+    let model: MsHgnn = net.init(&ad).unwrap().map(&mut common::Redraw(seed));
     let windows = random_windows(&net, batch, seed);
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
     let host = encode_host(&net.encoder, &refs);

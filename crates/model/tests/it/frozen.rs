@@ -294,18 +294,25 @@ fn a_late_helper_leaves_the_call_to_the_caller_with_the_same_answer_at_every_mee
             warm(&mut ws);
             let before = ws.solo_calls();
             ws.pause_helper_once(meeting, pause);
+            // The helper's pause starts after this instant and it cannot arrive at the meeting
+            // before the pause ends, so whatever ends before `start + pause` ends without it.
+            let start = std::time::Instant::now();
             let got = frozen.predict(&refs, &mut ws).unwrap().to_vec();
             assert_eq!(got, want, "{name}: helper late at meeting {meeting}");
             let abandoned = ws.solo_calls() > before;
+            // On a crowded host the caller itself may reach the meeting after the pause.
             assert!(
-                abandoned || meeting > 1 + layers,
+                abandoned || meeting > 1 + layers || start.elapsed() >= pause,
                 "{name}: meeting {meeting}"
             );
             if abandoned {
                 // The helper still sleeps in the abandoned call: the next call runs alone.
                 let before = ws.solo_calls();
                 assert_eq!(frozen.predict(&refs, &mut ws).unwrap(), &want[..]);
-                assert!(ws.solo_calls() > before, "{name}: while the helper sleeps");
+                assert!(
+                    ws.solo_calls() > before || start.elapsed() >= pause,
+                    "{name}: while the helper sleeps"
+                );
                 std::thread::sleep(pause);
             }
         }
