@@ -75,7 +75,7 @@ fn case(s: &ModelSpec, batch: usize, seed: u64, device: &burn::tensor::Device) -
     let ad = device.clone().autodiff();
     let net = Network::new(s, &r).unwrap_or_else(|e| panic!("{e}"));
     // The same weights whichever tests run beside this one (see `Redraw`).
-    let model: MsHgnn = net.init(&ad).unwrap().map(&mut common::Redraw(seed));
+    let model: MsHgnn = net.init(&ad).unwrap().map(&mut common::Redraw::new(seed));
     let windows = random_windows(&net, batch, seed);
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
     let host = encode_host(&net.encoder, &refs);

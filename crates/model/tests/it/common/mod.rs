@@ -290,21 +290,16 @@ pub fn to_vec<const D: usize>(tensor: Tensor<D>) -> Vec<f32> {
     tensor.try_into_vec_as::<f32>().unwrap()
 }
 
-/// Redraws every float parameter of a module from a generator of its own, seeded by `seed`,
-/// uniform in `±1/sqrt(rows)` like Burn's default `Linear` init. NdArray's RNG is one process-wide
-/// stream and parameters are drawn lazily, so weights drawn from it depend on which tests run
-/// beside this one; a test whose bound sits near f32 rounding needs the same weights every run.
-pub struct Redraw(pub u64);
+/// Redraws every float parameter of a module from a generator of its own ([`Rng`]), uniform in
+/// `±1/sqrt(rows)` like Burn's default `Linear` init. NdArray's RNG is one process-wide stream and
+/// parameters are drawn lazily, so weights drawn from it depend on which tests run beside this
+/// one; a test whose bound sits near f32 rounding needs the same weights every run.
+pub struct Redraw(pub Rng);
 
 impl Redraw {
-    /// splitmix64: the next value in `[-1, 1)`.
-    fn next(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+    /// A redraw from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self(Rng::new(seed))
     }
 }
 
@@ -317,7 +312,7 @@ impl burn::module::ModuleMapper for Redraw {
             let dims = t.dims();
             let scale = 1.0 / (dims[0] as f32).sqrt();
             let n: usize = dims.iter().product();
-            let v: Vec<f32> = (0..n).map(|_| scale * self.next()).collect();
+            let v: Vec<f32> = self.0.vec(n).into_iter().map(|x| scale * x).collect();
             let grad = t.is_require_grad();
             Tensor::<D>::from_data(TensorData::new(v, dims), &t.device()).set_require_grad(grad)
         })
