@@ -10,6 +10,7 @@ mod edges;
 mod error;
 mod hetero;
 mod nodes;
+mod per_type;
 pub mod render;
 mod types;
 
@@ -19,4 +20,5 @@ pub use edges::EdgeType;
 pub use error::GraphError;
 pub use hetero::{GraphKind, HeteroGraph};
 pub use nodes::{BaseNode, BranchClass, FootNode, JointNode};
+pub use per_type::PerType;
 pub use types::{Aggregation, NodeType};

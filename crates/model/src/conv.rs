@@ -1,6 +1,7 @@
 //! Graph convolution of one relation: PyG's `GraphConv(H, H)` on a fixed dense graph.
 
 use crate::dense::{aggregate, from_rows, to_rows};
+use crate::plan::ProductSide;
 use burn::config::Config;
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};
@@ -55,7 +56,9 @@ impl RelationConv {
     /// - output: `[batch, n_dst, H]`
     pub fn forward(&self, x_src: Tensor<3>, x_dst: Tensor<3>, adjacency: Tensor<2>) -> Tensor<3> {
         let [batch, _, _] = x_src.dims();
-        let message = self.message_rows(to_rows(x_src), adjacency, batch);
+        let [n_dst, n_src] = adjacency.dims();
+        let side = ProductSide::for_counts(n_src, n_dst);
+        let message = self.message_rows(to_rows(x_src), adjacency, batch, side);
         let root = linear(to_rows(x_dst), self.root.weight.val(), None);
         let bias = self
             .rel
@@ -71,8 +74,9 @@ impl RelationConv {
 
     /// The relational term without its bias, `W_rel * (A x)`, on node-major rows.
     ///
-    /// Computed as `(A x) W_rel` or `A (x W_rel)`, whichever multiplies `W_rel` with fewer rows
-    /// (the two are equal; the bias is not included because it must come after `A`).
+    /// Computed as `(A x) W_rel` or `A (x W_rel)` as `side` says (the plan picks the side that
+    /// multiplies `W_rel` with fewer rows; the two are equal). The bias is not included because
+    /// it must come after `A`.
     ///
     /// # Shapes
     ///
@@ -84,13 +88,12 @@ impl RelationConv {
         x_src: Tensor<2>,
         adjacency: Tensor<2>,
         batch: usize,
+        side: ProductSide,
     ) -> Tensor<2> {
-        let [n_dst, n_src] = adjacency.dims();
         let weight = self.rel.weight.val();
-        if n_src < n_dst {
-            aggregate(adjacency, x_src.matmul(weight), batch)
-        } else {
-            aggregate(adjacency, x_src, batch).matmul(weight)
+        match side {
+            ProductSide::WeightFirst => aggregate(adjacency, x_src.matmul(weight), batch),
+            ProductSide::AggregateFirst => aggregate(adjacency, x_src, batch).matmul(weight),
         }
     }
 }

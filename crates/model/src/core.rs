@@ -45,6 +45,7 @@
 use crate::conv::{RelationConv, RelationConvConfig};
 use crate::dense::{from_rows, to_rows};
 use crate::error::ModelError;
+use crate::plan::{Activation, LayerPlan, Plan};
 use crate::topology::Topology;
 use burn::config::Config;
 use burn::module::Module;
@@ -53,6 +54,7 @@ use burn::tensor::activation::relu;
 use burn::tensor::module::linear;
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_graph::NodeType;
+use std::sync::Arc;
 
 /// Configuration of an [`HgnnCore`].
 #[derive(Config, Debug)]
@@ -126,15 +128,19 @@ impl HgnnCoreConfig {
             base_mlp,
             decoder,
             adjacency,
-            rel_src: topology.relations.iter().map(|r| r.src.index()).collect(),
-            rel_dst: topology.relations.iter().map(|r| r.dst.index()).collect(),
-            counts,
-            in_widths: self.in_widths,
-            out_node: self.out_node.index(),
-            out_width: self.out_width,
-            hidden,
-            residual: self.residual,
+            plan: Arc::new(self.plan(topology)),
         })
+    }
+
+    /// The plan of the network [`init`](Self::init) builds on `topology` (which must be valid).
+    pub(crate) fn plan(&self, topology: &Topology) -> Plan {
+        Plan::new(
+            topology,
+            (self.hidden, self.layers),
+            self.in_widths,
+            (self.out_node, self.out_width),
+            (self.base_mlp, self.residual),
+        )
     }
 
     /// The number of parameters [`init`](Self::init) would create for `topology`, without
@@ -239,24 +245,11 @@ pub struct HgnnCore {
     pub(crate) base_mlp: Option<BaseMlp>,
     /// The decoder on the output node type.
     pub(crate) decoder: Linear,
-    /// Constant `[n_dst, n_src]` adjacency per relation.
+    /// Constant `[n_dst, n_src]` adjacency per relation (Burn's copy of the plan's maps).
     pub(crate) adjacency: Vec<Tensor<2>>,
-    /// Source node type index per relation.
-    pub(crate) rel_src: Vec<usize>,
-    /// Destination node type index per relation.
-    pub(crate) rel_dst: Vec<usize>,
-    /// Nodes per node type.
-    pub(crate) counts: [usize; 3],
-    /// Input width per node type.
-    pub(crate) in_widths: [usize; 3],
-    /// Output node type index.
-    pub(crate) out_node: usize,
-    /// Output width.
-    pub(crate) out_width: usize,
-    /// Hidden width.
-    pub(crate) hidden: usize,
-    /// Whether layers are residual.
-    pub(crate) residual: bool,
+    /// The steps every compute path executes (plain Rust, not in the record).
+    #[module(skip)]
+    pub(crate) plan: Arc<Plan>,
 }
 
 /// Node-major rows per node type; `None` for a type without nodes.
@@ -278,15 +271,19 @@ impl HgnnCore {
     ///
     /// Burn panics on mismatched shapes; [`try_forward`](Self::try_forward) checks first.
     pub fn forward(&self, inputs: [Tensor<3>; 3]) -> Tensor<3> {
-        let [batch, _, _] = inputs[self.out_node].dims();
+        let out = self.plan.out_node.index();
+        let [batch, _, _] = inputs[out].dims();
         let mut h = self.encode(inputs);
-        for layer in &self.layers {
-            h = self.layer_forward(layer, &h, batch);
+        for (layer, plan) in self.layers.iter().zip(&self.plan.layers) {
+            h = self.layer_forward(layer, plan, h, batch);
         }
-        match h[self.out_node].take() {
+        match h[out].take() {
             Some(x) => from_rows(self.decoder.forward(x), batch),
             // Unreachable for a network built by `init`, which requires output nodes.
-            None => Tensor::zeros([batch, 0, self.out_width], &self.decoder.weight.device()),
+            None => Tensor::zeros(
+                [batch, 0, self.plan.out_width],
+                &self.decoder.weight.device(),
+            ),
         }
     }
 
@@ -298,23 +295,23 @@ impl HgnnCore {
     /// node type with nodes is not `[batch, n_t, in_width_t]` (same `batch` for all).
     pub fn try_forward(&self, inputs: [Tensor<3>; 3]) -> Result<Tensor<3>, ModelError> {
         let shapes = [0, 1, 2].map(|t| inputs[t].dims());
-        check_inputs(self.counts, self.in_widths, self.out_node, shapes, None)?;
+        check_inputs(&self.plan, shapes, None)?;
         Ok(self.forward(inputs))
     }
 
     /// Nodes per node type ([`NodeType::index`] order).
     pub fn counts(&self) -> [usize; 3] {
-        self.counts
+        self.plan.counts.0
     }
 
     /// Input width per node type ([`NodeType::index`] order).
     pub fn in_widths(&self) -> [usize; 3] {
-        self.in_widths
+        self.plan.in_widths.0
     }
 
     /// Hidden width `H`.
     pub fn hidden(&self) -> usize {
-        self.hidden
+        self.plan.hidden
     }
 
     /// Number of message-passing layers `L`.
@@ -324,12 +321,17 @@ impl HgnnCore {
 
     /// The output node type.
     pub fn out_node(&self) -> NodeType {
-        NodeType::ALL[self.out_node]
+        self.plan.out_node
     }
 
     /// Output width per output node.
     pub fn out_width(&self) -> usize {
-        self.out_width
+        self.plan.out_width
+    }
+
+    /// The plan this network executes.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
     }
 
     /// `h_t = ReLU(Linear_t(x_t))` per node type with nodes.
@@ -340,17 +342,21 @@ impl HgnnCore {
     /// - output `[t]`: `[n_t * batch, H]` (node-major rows)
     fn encode(&self, inputs: [Tensor<3>; 3]) -> Features {
         let mut h: Features = Default::default();
-        for ((x, encoder), slot) in inputs.into_iter().zip(&self.encoders).zip(h.iter_mut()) {
-            if let Some(encoder) = encoder {
+        let encoded = self.plan.encoded.values();
+        let each = inputs.into_iter().zip(&self.encoders).zip(h.iter_mut());
+        for (((x, encoder), slot), &used) in each.zip(encoded) {
+            if let (Some(encoder), true) = (encoder, used) {
                 let [batch, n, width] = x.dims();
                 let y = relu(encoder.forward(x.reshape([batch * n, width])));
-                *slot = Some(to_rows(y.reshape([batch, n, self.hidden])));
+                *slot = Some(to_rows(y.reshape([batch, n, self.plan.hidden])));
             }
         }
         h
     }
 
-    /// One layer: fused relation convolutions, activation (or base MLP), residual.
+    /// One layer as its plan says: per step, the summed root product, the messages, then the
+    /// activation (or base MLP) and the residual. A type without a step is dropped (nothing
+    /// downstream reads it).
     ///
     /// `m_t = h_t (sum_e W_root_e) + sum_e b_e + sum_e W_rel_e (A_e h_{src_e})` over the
     /// relations `e` into `t`.
@@ -358,44 +364,46 @@ impl HgnnCore {
     /// # Shapes
     ///
     /// - `h[t]`, output `[t]`: `[n_t * batch, H]`
-    fn layer_forward(&self, layer: &HgnnLayer, h: &Features, batch: usize) -> Features {
-        let mut m: Features = Default::default();
-        for (t, (x, slot)) in h.iter().zip(m.iter_mut()).enumerate() {
-            let Some(x) = x else { continue };
-            let incoming = || {
-                layer
-                    .convs
-                    .iter()
-                    .zip(&self.rel_dst)
-                    .filter(move |(_, dst)| **dst == t)
-                    .map(|(conv, _)| conv)
-            };
-            let root = incoming().map(|c| c.root.weight.val()).reduce(|a, b| a + b);
-            let bias = incoming()
+    fn layer_forward(
+        &self,
+        layer: &HgnnLayer,
+        plan: &LayerPlan,
+        h: Features,
+        batch: usize,
+    ) -> Features {
+        let mut out: Features = Default::default();
+        for step in &plan.steps {
+            let t = step.dst.index();
+            let Some(x) = &h[t] else { continue };
+            let convs = || step.roots.iter().map(|&e| &layer.convs[e]);
+            let root = convs().map(|c| c.root.weight.val()).reduce(|a, b| a + b);
+            let bias = convs()
                 .filter_map(|c| c.rel.bias.as_ref().map(|b| b.val()))
                 .reduce(|a, b| a + b);
-            *slot = root.map(|w| linear(x.clone(), w, bias));
-        }
-        for (e, conv) in layer.convs.iter().enumerate() {
-            let (src, dst) = (self.rel_src[e], self.rel_dst[e]);
-            let Some(x) = &h[src] else { continue };
-            let message = conv.message_rows(x.clone(), self.adjacency[e].clone(), batch);
-            m[dst] = Some(match m[dst].take() {
-                Some(acc) => acc + message,
-                None => message,
-            });
-        }
-        let mut out: Features = Default::default();
-        for (t, (m, slot)) in m.into_iter().zip(out.iter_mut()).enumerate() {
-            let Some(m) = m else { continue };
-            let o = match (&self.base_mlp, t == NodeType::Base.index()) {
-                (Some(mlp), true) => mlp.forward(m),
+            let Some(root) = root else { continue };
+            let mut m = linear(x.clone(), root, bias);
+            for msg in &step.messages {
+                let Some(src) = &h[msg.src.index()] else {
+                    continue;
+                };
+                let conv = &layer.convs[msg.relation];
+                m = m + conv.message_rows(
+                    src.clone(),
+                    self.adjacency[msg.relation].clone(),
+                    batch,
+                    msg.side,
+                );
+            }
+            out[t] = Some(match (step.activation, &self.base_mlp) {
+                (Activation::BaseMlp, Some(mlp)) => mlp.forward(m),
                 _ => relu(m),
-            };
-            *slot = Some(match (&h[t], self.residual) {
-                (Some(x), true) => o + x.clone(),
-                _ => o,
             });
+        }
+        for step in plan.steps.iter().filter(|s| s.residual) {
+            let t = step.dst.index();
+            if let (Some(o), Some(x)) = (out[t].take(), &h[t]) {
+                out[t] = Some(o + x.clone());
+            }
         }
         out
     }
@@ -410,22 +418,20 @@ impl HgnnCore {
 /// [`ModelError::EmptyBatch`] for a zero batch, [`ModelError::InputShape`] for the first node type
 /// whose input does not fit.
 pub(crate) fn check_inputs(
-    counts: [usize; 3],
-    in_widths: [usize; 3],
-    out_node: usize,
+    plan: &Plan,
     shapes: [[usize; 3]; 3],
     lens: Option<[usize; 3]>,
 ) -> Result<usize, ModelError> {
-    let batch = shapes[out_node][0];
+    let batch = shapes[plan.out_node.index()][0];
     if batch == 0 {
         return Err(ModelError::EmptyBatch);
     }
     for t in NodeType::ALL {
         let i = t.index();
-        if counts[i] == 0 {
+        if plan.counts[t] == 0 {
             continue;
         }
-        let expected = [batch, counts[i], in_widths[i]];
+        let expected = [batch, plan.counts[t], plan.in_widths[t]];
         let actual = shapes[i];
         let short = lens.is_some_and(|l| l[i] != expected.iter().product::<usize>());
         if actual != expected || short {

@@ -15,7 +15,7 @@ use burn::tensor::Tensor;
 pub(crate) fn read_host<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
     tensor
         .try_into_vec_as::<f32>()
-        .map_err(|e| ModelError::TensorRead(e.to_string()))
+        .map_err(ModelError::TensorRead)
 }
 
 /// Batch-major `[batch, n, width]` to node-major rows `[n * batch, width]`.

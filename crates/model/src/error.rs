@@ -57,7 +57,7 @@ pub enum TopologyError {
 }
 
 /// Why a network cannot be built, run or inspected.
-#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ModelError {
     /// The model spec does not fit the robot or its group.
@@ -65,10 +65,10 @@ pub enum ModelError {
     Spec(String),
     /// The robot or its symmetry file could not be used.
     #[error("{0}")]
-    Robot(String),
+    Robot(#[from] mshgnn_morphology::MorphologyError),
     /// The graph could not be built.
     #[error("{0}")]
-    Graph(String),
+    Graph(#[from] mshgnn_graph::GraphError),
     /// The topology is invalid.
     #[error("invalid topology: {0}")]
     Topology(#[from] TopologyError),
@@ -131,20 +131,8 @@ pub enum ModelError {
     },
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
-    TensorRead(String),
+    TensorRead(#[from] burn::tensor::TensorReadError),
     /// The topology given to the reference does not match the network.
     #[error("topology does not match the network: {0}")]
     TopologyMismatch(String),
-}
-
-impl From<mshgnn_morphology::MorphologyError> for ModelError {
-    fn from(e: mshgnn_morphology::MorphologyError) -> Self {
-        ModelError::Robot(e.to_string())
-    }
-}
-
-impl From<mshgnn_graph::GraphError> for ModelError {
-    fn from(e: mshgnn_graph::GraphError) -> Self {
-        ModelError::Graph(e.to_string())
-    }
 }

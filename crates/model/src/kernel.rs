@@ -137,21 +137,6 @@ impl PackedWeight {
         }
     }
 
-    /// Rows (inputs).
-    pub fn k(&self) -> usize {
-        self.k
-    }
-
-    /// Columns (outputs).
-    pub fn n(&self) -> usize {
-        self.n
-    }
-
-    /// The path it was packed for.
-    pub fn isa(&self) -> Isa {
-        self.isa
-    }
-
     fn full(&self) -> usize {
         self.n - self.tail.len() / self.k.max(1)
     }
@@ -528,7 +513,7 @@ mod tests {
                 let w = values(k * n, 2);
                 let y0 = values(m * n, 3);
                 let packed = PackedWeight::for_isa(&w, k, n, isa);
-                assert!(packed.isa() == isa || !isa.available());
+                assert!(packed.isa == isa || !isa.available());
                 let mut y = y0.clone();
                 gemm_acc(&x, m, &packed, &mut y);
                 let want = naive(&x, m, k, &w, n, &y0);
@@ -567,6 +552,6 @@ mod tests {
     #[test]
     fn the_detected_isa_is_available() {
         assert!(Isa::detect().available());
-        assert_eq!(PackedWeight::new(&[1.0; 6], 2, 3).n(), 3);
+        assert_eq!(PackedWeight::new(&[1.0; 6], 2, 3).n, 3);
     }
 }

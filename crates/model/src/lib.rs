@@ -2,6 +2,8 @@
 //! network for legged robots, on Burn.
 //!
 //! - [`topology`]: the fixed graph as dense per-relation aggregation matrices;
+//! - [`plan`]: [`Plan`], the topology and the core's settings lowered once into the steps every
+//!   compute path below executes;
 //! - [`conv`]: [`RelationConv`], PyG's `GraphConv` for one relation;
 //! - [`core`](mod@core): [`HgnnCore`], encoder, `L` message-passing layers and decoder, batched and
 //!   dense (the Burn 0.22 API notes are at the top of that module);
@@ -23,12 +25,14 @@ pub mod encoder;
 pub mod equivariance;
 pub mod error;
 pub mod frozen;
-pub mod kernel;
+mod host;
+mod kernel;
 mod liveness;
 pub mod loss;
 pub mod model;
 pub mod network;
 pub mod normalize;
+pub mod plan;
 #[doc(hidden)]
 pub mod reference;
 mod sparse;
@@ -40,6 +44,7 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
+pub use crate::backend::Backend;
 pub use crate::backprop::Backprop;
 pub use crate::batch::{encode_batch, encode_host, HostBatch};
 pub use crate::channels::{Channel, ChannelKind};
@@ -47,8 +52,10 @@ pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};
 pub use crate::equivariance::{check_equivariance, check_equivariance_with, EquivarianceReport};
 pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
+pub use crate::host::DecoderMaps;
 pub use crate::loss::task_loss;
 pub use crate::model::{ModelOutput, MsHgnn};
 pub use crate::network::Network;
 pub use crate::normalize::{normalize_window, normalize_window_with};
+pub use crate::plan::Plan;
 pub use crate::spec::{ModelKind, ModelSpec, Task, WindowNorm};

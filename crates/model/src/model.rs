@@ -8,8 +8,10 @@
 use crate::core::HgnnCore;
 use crate::decoder::OutputDecoder;
 use crate::error::ModelError;
+use crate::host::DecoderMaps;
 use burn::module::Module;
 use burn::tensor::{Device, Tensor, TensorData};
+use std::sync::Arc;
 
 /// MS-HGNN (or MI-HGNN) with its task head.
 #[derive(Module, Debug)]
@@ -20,8 +22,9 @@ pub struct MsHgnn {
     pub(crate) per_instance_t: Tensor<2>,
     /// Averaging onto physical outputs, transposed: `[N, n_out]`.
     pub(crate) pool_t: Tensor<2>,
-    pub(crate) nodes: usize,
-    pub(crate) node_width: usize,
+    /// The same maps on the host, for the host paths.
+    #[module(skip)]
+    pub(crate) maps: Arc<DecoderMaps>,
 }
 
 /// What one forward pass gives.
@@ -34,6 +37,11 @@ pub struct ModelOutput {
 }
 
 impl MsHgnn {
+    /// The decoder's fixed maps on the host.
+    pub fn decoder_maps(&self) -> &DecoderMaps {
+        &self.maps
+    }
+
     /// Wraps a core with the decoder's fixed maps.
     pub fn new(
         core: HgnnCore,
@@ -48,32 +56,18 @@ impl MsHgnn {
                 "decoder does not match the core's output nodes".into(),
             ));
         }
-        let transpose = |m: &[f32], rows: usize, cols: usize| -> Vec<f32> {
-            let mut t = vec![0.0; rows * cols];
-            for r in 0..rows {
-                for c in 0..cols {
-                    t[c * rows + r] = m[r * cols + c];
-                }
-            }
-            t
-        };
-        let per_instance_t = Tensor::<2>::from_data(
-            TensorData::new(transpose(&decoder.per_instance, n, n), [n, n]),
-            device,
-        );
+        let maps = DecoderMaps::new(decoder);
+        let per_instance_t =
+            Tensor::<2>::from_data(TensorData::new(maps.per_instance_t.clone(), [n, n]), device);
         let pool_t = Tensor::<2>::from_data(
-            TensorData::new(
-                transpose(&decoder.pool, decoder.n_out, n),
-                [n, decoder.n_out],
-            ),
+            TensorData::new(maps.pool_t.clone(), [n, decoder.n_out]),
             device,
         );
         Ok(Self {
             core,
             per_instance_t,
             pool_t,
-            nodes: decoder.nodes,
-            node_width: decoder.node_width,
+            maps: Arc::new(maps),
         })
     }
 
@@ -91,7 +85,7 @@ impl MsHgnn {
             .matmul(self.per_instance_t.clone());
         let prediction = flat.clone().matmul(self.pool_t.clone());
         ModelOutput {
-            instances: flat.reshape([batch, self.nodes, self.node_width]),
+            instances: flat.reshape([batch, self.maps.nodes, self.maps.node_width]),
             prediction,
         }
     }

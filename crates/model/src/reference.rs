@@ -64,7 +64,7 @@ fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f64>, ModelError> {
     tensor
         .try_into_vec_as::<f32>()
         .map(|v| v.into_iter().map(f64::from).collect())
-        .map_err(|e| ModelError::TensorRead(e.to_string()))
+        .map_err(ModelError::TensorRead)
 }
 
 /// One edge `src_node -> dst_node` with its aggregation weight `A[dst, src]`.
@@ -93,7 +93,7 @@ pub struct RelationWeights<L = DenseLinear> {
 /// # Errors
 ///
 /// The first error of `read`.
-pub(crate) fn read_relations<L>(
+fn read_relations<L>(
     core: &HgnnCore,
     read: impl Fn(&Linear) -> Result<L, ModelError>,
 ) -> Result<Vec<Vec<RelationWeights<L>>>, ModelError> {
@@ -141,12 +141,8 @@ impl ReferenceModel {
     /// [`ModelError::TopologyMismatch`] if `topology` is not the network's;
     /// [`ModelError::TensorRead`] if a weight cannot be read.
     pub fn from_core(core: &HgnnCore, topology: &Topology) -> Result<Self, ModelError> {
-        let same_relations =
-            topology.relations.len() == core.rel_src.len()
-                && topology.relations.iter().enumerate().all(|(e, r)| {
-                    r.src.index() == core.rel_src[e] && r.dst.index() == core.rel_dst[e]
-                });
-        if topology.counts != core.counts || !same_relations {
+        let relations: Vec<_> = topology.relations.iter().map(|r| (r.src, r.dst)).collect();
+        if topology.counts != core.counts() || relations != core.plan().relations {
             return Err(ModelError::TopologyMismatch(
                 "node counts or relations differ".into(),
             ));
@@ -183,11 +179,11 @@ impl ReferenceModel {
             None => None,
         };
         Ok(Self {
-            counts: core.counts,
-            in_widths: core.in_widths,
-            hidden: core.hidden,
-            out_node: core.out_node,
-            residual: core.residual,
+            counts: core.counts(),
+            in_widths: core.in_widths(),
+            hidden: core.hidden(),
+            out_node: core.out_node().index(),
+            residual: core.plan().residual,
             relations,
             encoders,
             layers,

@@ -1,28 +1,12 @@
-//! A Burn `Linear` read out to host buffers, the gradient buffers of one worker, and the
+//! The training pass's side of a host `Linear` ([`HostLinear`], read out of Burn by
+//! `crate::host`): its forward and backward products, the gradient buffers of one worker, and the
 //! registration of gradients for Burn's optimiser.
 
 use super::gemm::{matmul, MatRef};
-use crate::dense::read_host;
-use crate::error::ModelError;
+pub(crate) use crate::host::HostLinear;
 use crate::kernel::{add_inplace, fill_rows};
-use burn::module::ParamId;
-use burn::nn::Linear;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor, TensorData};
-
-/// `y = x w + b` on host rows, `w` row-major `[d_in, d_out]` as Burn stores it.
-#[derive(Debug, Clone)]
-pub(crate) struct HostLinear {
-    pub(crate) w_id: ParamId,
-    pub(crate) b_id: Option<ParamId>,
-    pub(crate) d_in: usize,
-    pub(crate) d_out: usize,
-    pub(crate) w: Vec<f32>,
-    /// Zeros when the `Linear` has no bias.
-    pub(crate) b: Vec<f32>,
-    /// Index of this layer's [`Grad`] in a worker's gradient list.
-    pub(crate) slot: usize,
-}
 
 /// The gradients of one `Linear` from one worker's share of a batch.
 ///
@@ -118,37 +102,6 @@ pub(crate) fn combine_into(parts: &[(f32, &[f32])], out: &mut Vec<f32>) {
 }
 
 impl HostLinear {
-    /// Reads `linear`'s parameters (any device, with or without autodiff).
-    pub(crate) fn read(linear: &Linear) -> Result<Self, ModelError> {
-        let [d_in, d_out] = linear.weight.val().dims();
-        let mut this = Self {
-            w_id: linear.weight.id,
-            b_id: linear.bias.as_ref().map(|b| b.id),
-            d_in,
-            d_out,
-            w: Vec::new(),
-            b: Vec::new(),
-            slot: 0,
-        };
-        this.refresh(linear)?;
-        Ok(this)
-    }
-
-    /// Reads the current values again (after an optimiser step).
-    pub(crate) fn refresh(&mut self, linear: &Linear) -> Result<(), ModelError> {
-        if linear.weight.id != self.w_id {
-            return Err(ModelError::Spec(
-                "the model's parameters are not the ones this pass was built from".into(),
-            ));
-        }
-        self.w = read_param(linear.weight.val())?;
-        self.b = match &linear.bias {
-            Some(b) => read_param(b.val())?,
-            None => vec![0.0; self.d_out],
-        };
-        Ok(())
-    }
-
     /// `y = x w + b` over `rows` rows of `x`; `y` is resized.
     pub(crate) fn forward(&self, x: &[f32], rows: usize, y: &mut Vec<f32>) {
         fill_rows(y, &self.b, rows);
@@ -229,12 +182,4 @@ pub(crate) fn add_column_sums(acc: &mut [f32], m: &[f32], width: usize) {
             *a += v;
         }
     }
-}
-
-/// A parameter's values, read every step. NdArray hands out the values of an array it shares
-/// (the module keeps the parameter) one element at a time, which cost a third of a training step
-/// at the paper's size; a product with 1 (exact, signs of zeros included) off the autodiff graph
-/// makes a fresh array that it hands over whole.
-fn read_param<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
-    read_host(tensor.inner().mul_scalar(1.0))
 }

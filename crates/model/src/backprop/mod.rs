@@ -57,6 +57,7 @@ use crate::model::MsHgnn;
 use crate::spec::Task;
 use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;
+use mshgnn_graph::NodeType;
 
 /// One parameter's Adam step: its state, its values and its shares' weighted gradients.
 type AdamJob<'a> = (
@@ -164,9 +165,9 @@ impl Backprop {
         let net = &self.net;
         let decoded = |batch| Decoded {
             batch,
-            nodes: net.nodes,
-            width: net.node_width,
-            n_out: net.n_out,
+            nodes: net.maps.nodes,
+            width: net.maps.node_width,
+            n_out: net.maps.n_out,
         };
         let target_width = decoded(batch).target_width(task);
         if targets.len() != batch * target_width {
@@ -182,9 +183,9 @@ impl Backprop {
             .collect();
         let run = |worker: &mut Worker, (start, end): (usize, usize)| -> f32 {
             let rows = end - start;
-            let x = [0, 1, 2].map(|t| {
-                let per = net.counts[t] * net.in_widths[t];
-                &inputs.data[t][start * per..end * per]
+            let x = NodeType::ALL.map(|t| {
+                let per = net.plan.counts[t] * net.plan.in_widths[t];
+                &inputs.data[t.index()][start * per..end * per]
             });
             let y = &targets[start * target_width..end * target_width];
             net.forward(&mut worker.cache, x, rows);
@@ -196,7 +197,7 @@ impl Backprop {
                 &c.flat,
                 &c.pred,
                 y,
-                &net.pool_t,
+                &net.maps.pool_t,
                 &mut dflat,
             );
             net.backward(&mut worker.cache, &mut worker.grads, &dflat, rows);
@@ -330,14 +331,7 @@ impl Backprop {
 
     /// The batch size, after checking every input against the model.
     fn check(&self, inputs: &HostBatch) -> Result<usize, ModelError> {
-        let net = &self.net;
         let lens = [0, 1, 2].map(|t| inputs.data[t].len());
-        check_inputs(
-            net.counts,
-            net.in_widths,
-            net.out_node,
-            inputs.shapes,
-            Some(lens),
-        )
+        check_inputs(&self.net.plan, inputs.shapes, Some(lens))
     }
 }

@@ -1,27 +1,22 @@
-//! The network's weights on the host, and its forward and backward pass on one share of a batch.
-
-// Loops over the three node types index several parallel per-type arrays at once.
-#![allow(clippy::needless_range_loop)]
+//! The network's weights on the host, and its forward and backward pass on one share of a batch,
+//! executing the network's [`Plan`].
 
 use super::gemm::{matmul, MatRef};
 use super::linear::{add_column_sums, Grad, HostLinear};
-use crate::dense::read_host;
 use crate::error::ModelError;
+use crate::host::{DecoderMaps, HostWeights};
 use crate::kernel::{add_inplace, fill_rows, relu_inplace};
-use crate::liveness::live_outputs;
 use crate::model::MsHgnn;
-use crate::reference::{read_relations, RelationWeights};
-use crate::sparse::SparseRows;
-use mshgnn_graph::NodeType;
+use crate::plan::{Activation, LayerPlan, Plan, ProductSide};
+use mshgnn_graph::{NodeType, PerType};
+use std::sync::Arc;
 
-/// One layer's relations and the per-node-type sums of their root weights and biases to fill.
+/// One layer's steps with its relations' weights, and the per-step sums of their root weights and
+/// biases to fill.
 type RootSumJob<'a> = (
-    &'a Vec<Conv>,
-    (&'a mut [Vec<f32>; 3], &'a mut [Vec<f32>; 3]),
+    (&'a LayerPlan, &'a Vec<crate::host::RelationLinears>),
+    &'a mut Vec<(Vec<f32>, Vec<f32>)>,
 );
-
-/// One relation's two `Linear`s.
-pub(crate) type Conv = RelationWeights<HostLinear>;
 
 /// Values kept from the forward pass for the backward pass, and scratch buffers, reused from
 /// step to step.
@@ -53,118 +48,51 @@ pub(crate) struct Cache {
     grad_bias: Vec<f32>,
 }
 
-/// An [`MsHgnn`]'s weights and fixed maps, read out (shared by the workers of a pass).
+/// An [`MsHgnn`]'s plan, weights and fixed maps, read out (shared by the workers of a pass).
 #[derive(Debug, Clone)]
 pub(crate) struct Net {
-    pub(crate) counts: [usize; 3],
-    pub(crate) in_widths: [usize; 3],
-    hidden: usize,
-    residual: bool,
-    pub(crate) out_node: usize,
-    encoders: [Option<HostLinear>; 3],
-    layers: Vec<Vec<Conv>>,
-    mlp: Option<[HostLinear; 2]>,
-    decoder: HostLinear,
-    adjacency: Vec<SparseRows>,
-    rel_src: Vec<usize>,
-    rel_dst: Vec<usize>,
-    per_instance_t: Vec<f32>,
-    pub(crate) pool_t: Vec<f32>,
-    pub(crate) nodes: usize,
-    pub(crate) node_width: usize,
-    pub(crate) n_out: usize,
-    /// Per layer, the node types whose outputs reach the decoder ([`crate::liveness`]): the
-    /// forward pass computes only those.
-    live: Vec<[bool; 3]>,
-    /// `sum_e W_root_e` and `sum_e b_e` over the relations into each node type, per layer (empty
-    /// for a type nothing flows into): summed once per step for all workers
-    /// ([`sum_roots`](Self::sum_roots)).
-    root_sum: Vec<[Vec<f32>; 3]>,
-    bias_sum: Vec<[Vec<f32>; 3]>,
+    pub(crate) plan: Arc<Plan>,
+    pub(crate) maps: Arc<DecoderMaps>,
+    weights: HostWeights,
+    /// Per layer and step: `sum_e W_root_e` and `sum_e b_e` over the step's roots, summed once
+    /// per step for all workers ([`sum_roots`](Self::sum_roots)).
+    root_sum: Vec<Vec<(Vec<f32>, Vec<f32>)>>,
 }
 
 impl Net {
-    /// Reads `model`'s weights and fixed maps; every `Linear` gets its slot, in
-    /// [`linears`](Self::linears) order.
+    /// Reads `model`'s plan, weights and fixed maps.
     pub(crate) fn read(model: &MsHgnn) -> Result<Self, ModelError> {
-        let core = &model.core;
-        let mut encoders: [Option<HostLinear>; 3] = Default::default();
-        for (slot, lin) in encoders.iter_mut().zip(&core.encoders) {
-            *slot = lin.as_ref().map(HostLinear::read).transpose()?;
-        }
-        let layers = read_relations(core, HostLinear::read)?;
-        let mlp = match &core.base_mlp {
-            Some(m) => Some([HostLinear::read(&m.lin1)?, HostLinear::read(&m.lin2)?]),
-            None => None,
-        };
-        let adjacency = core
-            .adjacency
-            .iter()
-            .zip(core.rel_src.iter().zip(&core.rel_dst))
-            .map(|(a, (&s, &d))| {
-                Ok(SparseRows::from_dense(
-                    &read_host(a.clone())?,
-                    core.counts[d],
-                    core.counts[s],
-                ))
-            })
-            .collect::<Result<Vec<_>, ModelError>>()?;
-        let pool_t = read_host(model.pool_t.clone())?;
-        let n = model.nodes * model.node_width;
         let mut net = Self {
-            counts: core.counts,
-            in_widths: core.in_widths,
-            hidden: core.hidden,
-            residual: core.residual,
-            out_node: core.out_node,
-            encoders,
-            layers,
-            mlp,
-            decoder: HostLinear::read(&core.decoder)?,
-            adjacency,
-            live: live_outputs(
-                &core.rel_src,
-                &core.rel_dst,
-                core.layers.len(),
-                core.out_node,
-            ),
+            plan: Arc::clone(&model.core.plan),
+            maps: Arc::clone(&model.maps),
+            weights: HostWeights::read(&model.core)?,
             root_sum: Vec::new(),
-            bias_sum: Vec::new(),
-            rel_src: core.rel_src.clone(),
-            rel_dst: core.rel_dst.clone(),
-            per_instance_t: read_host(model.per_instance_t.clone())?,
-            n_out: pool_t.len() / n.max(1),
-            pool_t,
-            nodes: model.nodes,
-            node_width: model.node_width,
         };
-        for (i, lin) in net.linears_mut().enumerate() {
-            lin.slot = i;
-        }
         net.sum_roots(1);
         Ok(net)
     }
 
-    /// Sums the root weights and relation biases into each node type (after the weights change),
-    /// the layers dealt out to `threads` threads.
+    /// Sums the root weights and relation biases of every step (after the weights change), the
+    /// layers dealt out to `threads` threads.
     pub(crate) fn sum_roots(&mut self, threads: usize) {
-        let layers = self.layers.len();
-        self.root_sum.resize_with(layers, Default::default);
-        self.bias_sum.resize_with(layers, Default::default);
-        let rel_dst = &self.rel_dst;
-        let mut jobs: Vec<_> = self
+        let layers = self.plan.layers.len();
+        self.root_sum.resize_with(layers, Vec::new);
+        let mut jobs: Vec<RootSumJob> = self
+            .plan
             .layers
             .iter()
-            .zip(self.root_sum.iter_mut().zip(self.bias_sum.iter_mut()))
+            .zip(&self.weights.layers)
+            .zip(self.root_sum.iter_mut())
             .collect();
         let per = layers.div_ceil(threads.max(1)).max(1);
         let sum = |jobs: &mut [RootSumJob]| {
-            for (convs, (root, bias)) in jobs {
-                for t in 0..3 {
-                    let (ws, bs) = (&mut root[t], &mut bias[t]);
+            for ((plan, convs), sums) in jobs {
+                sums.resize_with(plan.steps.len(), Default::default);
+                for (step, (ws, bs)) in plan.steps.iter().zip(sums.iter_mut()) {
                     ws.clear();
                     bs.clear();
-                    for (conv, _) in convs.iter().zip(rel_dst).filter(|(_, d)| **d == t) {
+                    for &e in &step.roots {
+                        let conv = &convs[e];
                         if ws.is_empty() {
                             ws.extend_from_slice(&conv.root.w);
                             bs.extend_from_slice(&conv.rel.b);
@@ -190,251 +118,196 @@ impl Net {
 
     /// Reads `model`'s current weights (after an optimiser step).
     pub(crate) fn refresh(&mut self, model: &MsHgnn) -> Result<(), ModelError> {
-        let core = &model.core;
-        if core.layers.len() != self.layers.len() {
-            return Err(ModelError::Spec(
-                "the model does not have this pass's layers".into(),
-            ));
-        }
-        for (slot, lin) in self.encoders.iter_mut().zip(&core.encoders) {
-            if let (Some(s), Some(l)) = (slot, lin) {
-                s.refresh(l)?;
-            }
-        }
-        for (mine, layer) in self.layers.iter_mut().zip(&core.layers) {
-            for (c, conv) in mine.iter_mut().zip(&layer.convs) {
-                c.rel.refresh(&conv.rel)?;
-                c.root.refresh(&conv.root)?;
-            }
-        }
-        if let (Some([a, b]), Some(m)) = (&mut self.mlp, &core.base_mlp) {
-            a.refresh(&m.lin1)?;
-            b.refresh(&m.lin2)?;
-        }
-        self.decoder.refresh(&core.decoder)?;
+        self.weights.refresh(&model.core)?;
         self.sum_roots(1);
         Ok(())
     }
 
     /// Every `Linear`, in slot order.
     pub(crate) fn linears(&self) -> impl Iterator<Item = &HostLinear> {
-        self.encoders
-            .iter()
-            .flatten()
-            .chain(self.layers.iter().flatten().flat_map(|c| [&c.rel, &c.root]))
-            .chain(self.mlp.iter().flatten())
-            .chain(std::iter::once(&self.decoder))
+        self.weights.linears()
     }
 
     pub(crate) fn linears_mut(&mut self) -> impl Iterator<Item = &mut HostLinear> {
-        self.encoders
-            .iter_mut()
-            .flatten()
-            .chain(
-                self.layers
-                    .iter_mut()
-                    .flatten()
-                    .flat_map(|c| [&mut c.rel, &mut c.root]),
-            )
-            .chain(self.mlp.iter_mut().flatten())
-            .chain(std::iter::once(&mut self.decoder))
+        self.weights.linears_mut()
     }
 
     /// The forward pass on one share of a batch (`inputs[t]`: `[batch, n_t, in_t]` row-major),
     /// keeping in `c` what the backward pass needs; ends with `c.flat` and `c.pred`.
     pub(crate) fn forward(&self, c: &mut Cache, inputs: [&[f32]; 3], batch: usize) {
-        let (hid, layers) = (self.hidden, self.layers.len());
+        let (plan, w) = (&*self.plan, &self.weights);
+        let (hid, layers) = (plan.hidden, plan.layers.len());
         c.h.resize_with(layers + 1, Default::default);
         c.m.resize_with(layers, Default::default);
         c.u.resize_with(layers, Default::default);
         c.v.resize_with(layers, Default::default);
         c.g.resize_with(layers, Default::default);
-        for t in 0..3 {
-            let (n, w) = (self.counts[t], self.in_widths[t]);
-            swap_leading_axes(inputs[t], batch, n, w, &mut c.x[t]);
-            if let Some(enc) = &self.encoders[t] {
-                enc.forward(&c.x[t], n * batch, &mut c.h[0][t]);
-                relu_inplace(&mut c.h[0][t]);
+        for t in NodeType::ALL {
+            let (n, i) = (plan.counts[t], t.index());
+            swap_leading_axes(inputs[i], batch, n, plan.in_widths[t], &mut c.x[i]);
+            if let (Some(enc), true) = (&w.encoders[t], plan.encoded[t]) {
+                enc.forward(&c.x[i], n * batch, &mut c.h[0][i]);
+                relu_inplace(&mut c.h[0][i]);
             }
         }
-        for (l, convs) in self.layers.iter().enumerate() {
+        for (l, (layer, convs)) in plan.layers.iter().zip(&w.layers).enumerate() {
             let (before, after) = c.h.split_at_mut(l + 1);
             let (h, out) = (&before[l], &mut after[0]);
-            // m_t = h_t (sum_e W_root_e) + sum_e b_e.
-            for t in 0..3 {
-                let rows = self.counts[t] * batch;
-                let (ws, bs) = (&self.root_sum[l][t], &self.bias_sum[l][t]);
-                let m = &mut c.m[l][t];
-                if ws.is_empty() || !self.live[l][t] {
-                    m.clear();
-                    continue;
-                }
+            c.m[l].iter_mut().for_each(Vec::clear);
+            c.g[l].resize_with(convs.len(), Vec::new);
+            c.g[l].iter_mut().for_each(Vec::clear);
+            let block = batch * hid;
+            for (step, (ws, bs)) in layer.steps.iter().zip(&self.root_sum[l]) {
+                // m_t = h_t (sum_e W_root_e) + sum_e b_e.
+                let dst = step.dst.index();
+                let rows = plan.counts[step.dst] * batch;
+                let m = &mut c.m[l][dst];
                 fill_rows(m, bs, rows);
                 matmul(
                     m,
-                    MatRef::new(&h[t], rows, hid),
+                    MatRef::new(&h[dst], rows, hid),
                     MatRef::new(ws, hid, hid),
                     true,
                 );
-            }
-            // m_dst += W_rel_e (A_e h_src), with W_rel applied on the fewer rows.
-            c.g[l].resize_with(convs.len(), Vec::new);
-            for (e, conv) in convs.iter().enumerate() {
-                let (src, dst) = (self.rel_src[e], self.rel_dst[e]);
-                if !self.live[l][dst] {
-                    c.g[l][e].clear();
-                    continue;
-                }
-                let a = &self.adjacency[e];
-                let block = batch * hid;
-                let g = &mut c.g[l][e];
-                if a.n_src() < a.n_dst() {
-                    g.clear();
-                    c.tmp.resize(a.n_src() * block, 0.0);
-                    matmul(
-                        &mut c.tmp,
-                        MatRef::new(&h[src], a.n_src() * batch, hid),
-                        MatRef::new(&conv.rel.w, hid, hid),
-                        false,
-                    );
-                    a.apply(&c.tmp, block, &mut c.m[l][dst], true);
-                } else {
-                    g.resize(a.n_dst() * block, 0.0);
-                    a.apply(&h[src], block, g, false);
-                    matmul(
-                        &mut c.m[l][dst],
-                        MatRef::new(g, a.n_dst() * batch, hid),
-                        MatRef::new(&conv.rel.w, hid, hid),
-                        true,
-                    );
+                // m_t += W_rel_e (A_e h_src) on the side the plan says.
+                for msg in &step.messages {
+                    let (a, src) = (&msg.adjacency, msg.src.index());
+                    let rel = &convs[msg.relation].rel;
+                    match msg.side {
+                        ProductSide::WeightFirst => {
+                            c.tmp.resize(a.n_src() * block, 0.0);
+                            matmul(
+                                &mut c.tmp,
+                                MatRef::new(&h[src], a.n_src() * batch, hid),
+                                MatRef::new(&rel.w, hid, hid),
+                                false,
+                            );
+                            a.apply(&c.tmp, block, &mut c.m[l][dst], true);
+                        }
+                        ProductSide::AggregateFirst => {
+                            let g = &mut c.g[l][msg.relation];
+                            g.resize(a.n_dst() * block, 0.0);
+                            a.apply(&h[src], block, g, false);
+                            matmul(
+                                &mut c.m[l][dst],
+                                MatRef::new(g, a.n_dst() * batch, hid),
+                                MatRef::new(&rel.w, hid, hid),
+                                true,
+                            );
+                        }
+                    }
                 }
             }
             // Activation (or the base MLP), then the residual.
-            for t in 0..3 {
-                let m = &c.m[l][t];
-                let o = &mut out[t];
-                if m.is_empty() {
-                    o.clear();
-                    continue;
-                }
-                let rows = self.counts[t] * batch;
-                match (&self.mlp, t == NodeType::Base.index()) {
-                    (Some([lin1, lin2]), true) => {
+            out.iter_mut().for_each(Vec::clear);
+            for step in &layer.steps {
+                let t = step.dst.index();
+                let (m, o) = (&c.m[l][t], &mut out[t]);
+                let rows = plan.counts[step.dst] * batch;
+                match (step.activation, &w.base_mlp) {
+                    (Activation::BaseMlp, Some([lin1, lin2])) => {
                         lin1.forward(m, rows, &mut c.u[l]);
                         c.v[l].clear();
                         c.v[l].extend(c.u[l].iter().map(|v| v.max(0.0)));
                         lin2.forward(&c.v[l], rows, o);
                     }
-                    _ => {
-                        o.clear();
-                        o.extend(m.iter().map(|v| v.max(0.0)));
-                    }
+                    _ => o.extend(m.iter().map(|v| v.max(0.0))),
                 }
-                if self.residual {
+                if step.residual {
                     add_inplace(o, &h[t]);
                 }
             }
         }
         // Decoder: y = h_out W_dec + b, instances = y rho(g_p), prediction = instances pool.
-        let (p, w, n) = (self.nodes, self.node_width, self.nodes * self.node_width);
-        self.decoder
-            .forward(&c.h[layers][self.out_node], p * batch, &mut c.y);
-        swap_leading_axes(&c.y, p, batch, w, &mut c.tmp);
+        let maps = &*self.maps;
+        let (p, width, n) = (maps.nodes, maps.node_width, maps.nodes * maps.node_width);
+        w.decoder
+            .forward(&c.h[layers][plan.out_node.index()], p * batch, &mut c.y);
+        swap_leading_axes(&c.y, p, batch, width, &mut c.tmp);
         c.flat.resize(batch * n, 0.0);
         matmul(
             &mut c.flat,
             MatRef::new(&c.tmp, batch, n),
-            MatRef::new(&self.per_instance_t, n, n),
+            MatRef::new(&maps.per_instance_t, n, n),
             false,
         );
-        c.pred.resize(batch * self.n_out, 0.0);
+        c.pred.resize(batch * maps.n_out, 0.0);
         matmul(
             &mut c.pred,
             MatRef::new(&c.flat, batch, n),
-            MatRef::new(&self.pool_t, n, self.n_out),
+            MatRef::new(&maps.pool_t, n, maps.n_out),
             false,
         );
     }
 
     /// The backward pass of the last [`forward`](Self::forward) on `c`, from `dflat` (the loss's
     /// gradient with respect to `c.flat`), into `g` (one [`Grad`] per `Linear`, by slot).
+    ///
+    /// Only the plan's steps get gradients, as in Burn: the loss depends on nothing else.
     pub(crate) fn backward(&self, c: &mut Cache, g: &mut [Grad], dflat: &[f32], batch: usize) {
-        let (hid, layers) = (self.hidden, self.layers.len());
+        let (plan, w, maps) = (&*self.plan, &self.weights, &*self.maps);
+        let (hid, layers) = (plan.hidden, plan.layers.len());
         for g in g.iter_mut() {
             g.clear();
         }
-        let (p, w, n) = (self.nodes, self.node_width, self.nodes * self.node_width);
+        let (p, width, n) = (maps.nodes, maps.node_width, maps.nodes * maps.node_width);
         // Decoder.
         c.tmp.resize(batch * n, 0.0);
         matmul(
             &mut c.tmp,
             MatRef::new(dflat, batch, n),
-            MatRef::new(&self.per_instance_t, n, n).t(),
+            MatRef::new(&maps.per_instance_t, n, n).t(),
             false,
         );
-        swap_leading_axes(&c.tmp, batch, p, w, &mut c.dy);
-        let out = self.out_node;
-        self.decoder.accumulate_grads(
-            &mut g[self.decoder.slot],
-            &c.h[layers][out],
-            &c.dy,
-            p * batch,
-        );
-        for t in 0..3 {
-            let rows = self.counts[t] * batch;
-            if t == out {
-                self.decoder
-                    .backward_input(&c.dy, rows, &mut c.dh[t], false);
+        swap_leading_axes(&c.tmp, batch, p, width, &mut c.dy);
+        let out = plan.out_node.index();
+        w.decoder
+            .accumulate_grads(&mut g[w.decoder.slot], &c.h[layers][out], &c.dy, p * batch);
+        for t in NodeType::ALL {
+            let (i, rows) = (t.index(), plan.counts[t] * batch);
+            if i == out {
+                w.decoder.backward_input(&c.dy, rows, &mut c.dh[i], false);
             } else {
-                c.dh[t].clear();
-                c.dh[t].resize(rows * hid, 0.0);
+                c.dh[i].clear();
+                c.dh[i].resize(rows * hid, 0.0);
             }
         }
-        // Node types whose features the loss depends on (only those get gradients, as in Burn).
-        let mut live = [false; 3];
-        live[out] = true;
-        for (l, convs) in self.layers.iter().enumerate().rev() {
+        for (l, (layer, convs)) in plan.layers.iter().zip(&w.layers).enumerate().rev() {
             let h = &c.h[l];
             // d m_t from d h_{l+1, t}.
-            for t in 0..3 {
-                let m = &c.m[l][t];
-                let dm = &mut c.dm[t];
-                if m.is_empty() || !live[t] {
-                    dm.clear();
-                    continue;
-                }
-                let rows = self.counts[t] * batch;
-                match (&self.mlp, t == NodeType::Base.index()) {
-                    (Some([lin1, lin2]), true) => {
+            c.dm.iter_mut().for_each(Vec::clear);
+            for step in &layer.steps {
+                let t = step.dst.index();
+                let (m, dm) = (&c.m[l][t], &mut c.dm[t]);
+                let rows = plan.counts[step.dst] * batch;
+                match (step.activation, &w.base_mlp) {
+                    (Activation::BaseMlp, Some([lin1, lin2])) => {
                         lin2.accumulate_grads(&mut g[lin2.slot], &c.v[l], &c.dh[t], rows);
                         lin2.backward_input(&c.dh[t], rows, &mut c.tmp, false);
                         relu_mask(&mut c.tmp, &c.u[l]);
                         lin1.accumulate_grads(&mut g[lin1.slot], m, &c.tmp, rows);
                         lin1.backward_input(&c.tmp, rows, dm, false);
                     }
-                    _ => {
-                        dm.clear();
-                        dm.extend(c.dh[t].iter().zip(m).map(|(&d, &p)| relu_grad(d, p)));
-                    }
+                    _ => dm.extend(c.dh[t].iter().zip(m).map(|(&d, &p)| relu_grad(d, p))),
                 }
             }
             // d h_l: the residual's identity, the root products and the messages.
-            for t in 0..3 {
-                let dh_in = &mut c.dh_in[t];
+            let residual: PerType<bool> =
+                PerType::from_fn(|t| plan.step(l, t).is_some_and(|s| s.residual));
+            for t in NodeType::ALL {
+                let dh_in = &mut c.dh_in[t.index()];
                 dh_in.clear();
-                if self.residual && live[t] && !c.m[l][t].is_empty() {
+                if residual[t] {
                     // The identity passes d h_{l+1} on as it is; `dh` is not read again.
-                    std::mem::swap(dh_in, &mut c.dh[t]);
+                    std::mem::swap(dh_in, &mut c.dh[t.index()]);
                 } else {
-                    dh_in.resize(self.counts[t] * batch * hid, 0.0);
+                    dh_in.resize(plan.counts[t] * batch * hid, 0.0);
                 }
             }
-            for t in 0..3 {
+            for (step, (root_sum, _)) in layer.steps.iter().zip(&self.root_sum[l]) {
+                let t = step.dst.index();
                 let dm = &c.dm[t];
-                if dm.is_empty() {
-                    continue;
-                }
-                let rows = self.counts[t] * batch;
+                let rows = plan.counts[step.dst] * batch;
                 // Every W_root_e into t gets h_t^T dM_t, every relation bias sum_rows dM_t.
                 c.grad_root.resize(hid * hid, 0.0);
                 matmul(
@@ -446,73 +319,63 @@ impl Net {
                 c.grad_bias.clear();
                 c.grad_bias.resize(hid, 0.0);
                 add_column_sums(&mut c.grad_bias, dm, hid);
-                for (conv, _) in convs.iter().zip(&self.rel_dst).filter(|(_, d)| **d == t) {
-                    g[conv.root.slot].add_weight(&c.grad_root);
-                    add_inplace(g[conv.rel.slot].bias_sink(), &c.grad_bias);
+                for &e in &step.roots {
+                    g[convs[e].root.slot].add_weight(&c.grad_root);
+                    add_inplace(g[convs[e].rel.slot].bias_sink(), &c.grad_bias);
                 }
                 matmul(
                     &mut c.dh_in[t],
                     MatRef::new(dm, rows, hid),
-                    MatRef::new(&self.root_sum[l][t], hid, hid).t(),
+                    MatRef::new(root_sum, hid, hid).t(),
                     true,
                 );
             }
-            for (e, conv) in convs.iter().enumerate() {
-                let (src, dst) = (self.rel_src[e], self.rel_dst[e]);
-                let a = &self.adjacency[e];
+            for step in &layer.steps {
+                let dm = &c.dm[step.dst.index()];
                 let block = batch * hid;
-                let dm = &c.dm[dst];
-                if dm.is_empty() {
-                    continue;
-                }
-                if a.n_src() < a.n_dst() {
-                    // P = h_src W_rel, m += A P: dP = A^T dM.
-                    let rows = a.n_src() * batch;
-                    c.tmp.clear();
-                    c.tmp.resize(rows * hid, 0.0);
-                    a.apply_transposed(dm, block, &mut c.tmp);
-                    let (w, accumulate) = g[conv.rel.slot].weight_sink();
-                    matmul(
-                        w,
-                        MatRef::new(&h[src], rows, hid).t(),
-                        MatRef::new(&c.tmp, rows, hid),
-                        accumulate,
-                    );
-                    conv.rel
-                        .backward_input(&c.tmp, rows, &mut c.dh_in[src], true);
-                } else {
-                    // G = A h_src, m += G W_rel: dG = dM W_rel^T.
-                    let rows = a.n_dst() * batch;
-                    let (w, accumulate) = g[conv.rel.slot].weight_sink();
-                    matmul(
-                        w,
-                        MatRef::new(&c.g[l][e], rows, hid).t(),
-                        MatRef::new(dm, rows, hid),
-                        accumulate,
-                    );
-                    conv.rel.backward_input(dm, rows, &mut c.tmp2, false);
-                    a.apply_transposed(&c.tmp2, block, &mut c.dh_in[src]);
+                for msg in &step.messages {
+                    let (a, src) = (&msg.adjacency, msg.src.index());
+                    let rel = &convs[msg.relation].rel;
+                    match msg.side {
+                        ProductSide::WeightFirst => {
+                            // P = h_src W_rel, m += A P: dP = A^T dM.
+                            let rows = a.n_src() * batch;
+                            c.tmp.clear();
+                            c.tmp.resize(rows * hid, 0.0);
+                            a.apply_transposed(dm, block, &mut c.tmp);
+                            let (gw, accumulate) = g[rel.slot].weight_sink();
+                            matmul(
+                                gw,
+                                MatRef::new(&h[src], rows, hid).t(),
+                                MatRef::new(&c.tmp, rows, hid),
+                                accumulate,
+                            );
+                            rel.backward_input(&c.tmp, rows, &mut c.dh_in[src], true);
+                        }
+                        ProductSide::AggregateFirst => {
+                            // G = A h_src, m += G W_rel: dG = dM W_rel^T.
+                            let rows = a.n_dst() * batch;
+                            let (gw, accumulate) = g[rel.slot].weight_sink();
+                            matmul(
+                                gw,
+                                MatRef::new(&c.g[l][msg.relation], rows, hid).t(),
+                                MatRef::new(dm, rows, hid),
+                                accumulate,
+                            );
+                            rel.backward_input(dm, rows, &mut c.tmp2, false);
+                            a.apply_transposed(&c.tmp2, block, &mut c.dh_in[src]);
+                        }
+                    }
                 }
             }
             std::mem::swap(&mut c.dh, &mut c.dh_in);
-            let mut reached = [false; 3];
-            for t in 0..3 {
-                reached[t] = !c.dm[t].is_empty();
-            }
-            for (e, &src) in self.rel_src.iter().enumerate() {
-                reached[src] |= !c.dm[self.rel_dst[e]].is_empty();
-            }
-            for (r, l) in reached.iter_mut().zip(live) {
-                *r |= self.residual && l;
-            }
-            live = reached;
         }
-        // Encoders: h_0 = ReLU(x W + b).
-        for t in 0..3 {
-            if let (Some(enc), true) = (&self.encoders[t], live[t]) {
-                let rows = self.counts[t] * batch;
-                relu_mask(&mut c.dh[t], &c.h[0][t]);
-                enc.accumulate_grads(&mut g[enc.slot], &c.x[t], &c.dh[t], rows);
+        // Encoders: h_0 = ReLU(x W + b), for the types the first layer reads.
+        for t in NodeType::ALL {
+            if let (Some(enc), true) = (&w.encoders[t], plan.encoded[t]) {
+                let (i, rows) = (t.index(), plan.counts[t] * batch);
+                relu_mask(&mut c.dh[i], &c.h[0][i]);
+                enc.accumulate_grads(&mut g[enc.slot], &c.x[i], &c.dh[i], rows);
             }
         }
         for g in g.iter_mut() {

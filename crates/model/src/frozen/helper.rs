@@ -2,7 +2,7 @@
 //!
 //! Why not a thread per call: spawning and joining a thread costs tens of microseconds and the new
 //! thread starts on cold caches, which ate the whole gain of splitting a 0.35 ms forward over two
-//! cores (issue 7). The helper here lives as long as its workspace. Between calls it spins on an
+//! cores. The helper here lives as long as its workspace. Between calls it spins on an
 //! atomic counter for [`SPIN`], so a control loop calling at 1 kHz or faster never waits for it to
 //! wake; after that it parks, and the next call pays one wake-up. Spinning keeps the second core
 //! busy while calls keep coming: the price of the shorter latency.
@@ -10,12 +10,19 @@
 //! The caller does not wait for the helper to report a call finished: after the last meeting the
 //! helper touches no buffer, and a caller that gave up on it ([`super::meet`]) must not wait at
 //! all. The next call checks that the helper is idle ([`Helper::wait_idle`]) before it posts.
+//!
+//! The buffers of two-thread calls live here, in the state the helper thread shares by `Arc`, not
+//! in the [`Workspace`](super::Workspace): a workspace may be moved (returned, pushed into a `Vec`)
+//! while the helper still finishes an abandoned call, and the helper must find its buffers where
+//! they were. Its job holds raw views of their heap data, taken while it was idle.
 
 use super::meet::Meet;
 use super::split::Shared;
-use super::Folded;
+use super::{Buffers, Folded};
 use std::cell::UnsafeCell;
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+#[cfg(test)]
+use std::sync::atomic::AtomicU32;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -30,7 +37,6 @@ pub(super) struct Job {
     pub net: Option<Arc<Folded>>,
     pub batch: usize,
     pub shared: Shared,
-    pub input: *const [Vec<f32>; 3],
 }
 
 impl Job {
@@ -38,7 +44,6 @@ impl Job {
         net: None,
         batch: 0,
         shared: Shared::NULL,
-        input: std::ptr::null(),
     };
 }
 
@@ -54,20 +59,27 @@ struct Slot {
     /// Written by the caller only while no job is in flight (`finished == posted`), taken by the
     /// helper only after it has seen `posted` move.
     job: UnsafeCell<Job>,
+    /// The buffers of two-thread calls: written through `&mut` by the caller only while no job
+    /// is in flight ([`Helper::lent_mut`]), otherwise only through the job's raw views.
+    lent: UnsafeCell<Buffers>,
     meet: Meet,
     /// Test support ([`Helper::pause_once`]): the meeting before which the next job pauses
-    /// (0: none), and for how many microseconds.
+    /// (`u32::MAX`: none; 0: before the job starts), and for how many microseconds.
+    #[cfg(test)]
     pause_at: AtomicU32,
+    #[cfg(test)]
     pause_us: AtomicU64,
 }
 
-// SAFETY: `job` is the only non-`Sync` field; the protocol on `posted`/`finished` above makes
-// its writes and reads happen-before each other (release on post, acquire on seeing it; the
-// helper takes the job before it releases `finished`, and the caller acquires `finished` before
-// it writes again).
+// SAFETY: `job` and `lent` are the non-`Sync` fields. For `job`, the protocol on
+// `posted`/`finished` makes its writes and reads happen-before each other (release on post,
+// acquire on seeing it; the helper takes the job before it releases `finished`, and the caller
+// acquires `finished` before it writes again). `lent` is borrowed (`&mut`) only by the caller and
+// only while no job is in flight; during a job both threads reach it through the job's raw views
+// alone, writing disjoint columns between meetings (see `split`).
 unsafe impl Sync for Slot {}
-// SAFETY: as for `Sync`; the raw pointers in `Job` point at a workspace's lent buffers, which
-// the workspace leaves alone until the job has finished and outlive the helper thread.
+// SAFETY: as for `Sync`; the raw pointers in `Job` point into `lent`, which lives as long as the
+// last `Arc` of this slot, the helper thread's included.
 unsafe impl Send for Slot {}
 
 /// The helper thread and its mailbox.
@@ -97,8 +109,11 @@ impl Helper {
             sleeping: AtomicBool::new(false),
             quit: AtomicBool::new(false),
             job: UnsafeCell::new(Job::IDLE),
+            lent: UnsafeCell::new(Buffers::default()),
             meet: Meet::default(),
-            pause_at: AtomicU32::new(0),
+            #[cfg(test)]
+            pause_at: AtomicU32::new(u32::MAX),
+            #[cfg(test)]
             pause_us: AtomicU64::new(0),
         });
         let theirs = Arc::clone(&slot);
@@ -131,14 +146,27 @@ impl Helper {
         true
     }
 
+    /// The buffers of two-thread calls, for the caller to fill before it posts a job.
+    ///
+    /// # Safety
+    ///
+    /// The helper must be idle ([`Self::wait_idle`] said so, and nothing was posted since), and
+    /// the borrow must end before the next [`Self::post`]: during a job the buffers are reached
+    /// only through the job's raw views.
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn lent_mut(&self) -> &mut Buffers {
+        // SAFETY: the caller's contract: no job is in flight, so no other access exists.
+        unsafe { &mut *self.slot.lent.get() }
+    }
+
     /// Hands `job` to the helper, which runs its half of the call at [`Self::meet`]. Returns
     /// whether the helper was parked (and had to be woken).
     ///
     /// # Safety
     ///
     /// The helper must be idle ([`Self::wait_idle`] said so, and nothing was posted since), and
-    /// the buffers behind `job` must stay valid and untouched by anyone but the two halves until
-    /// it is idle again.
+    /// `job`'s views must point into [`Self::lent_mut`]'s buffers, which must not be borrowed
+    /// again until the helper is idle.
     pub unsafe fn post(&self, job: Job) -> bool {
         let slot = &*self.slot;
         // SAFETY: the helper is idle, so it does not read `job` now; the old job was taken.
@@ -159,7 +187,8 @@ impl Helper {
         &self.slot.meet
     }
 
-    /// Test support: the next job sleeps `pause` before meeting `meeting`.
+    /// Test support: the next job sleeps `pause` before meeting `meeting` (0: before it starts).
+    #[cfg(test)]
     pub fn pause_once(&self, meeting: u32, pause: Duration) {
         let us = u64::try_from(pause.as_micros()).unwrap_or(u64::MAX);
         self.slot.pause_us.store(us, Ordering::Relaxed);
@@ -210,25 +239,34 @@ fn serve(slot: &Slot) {
         // SAFETY: `posted` moved (acquire), so the caller wrote this job before posting it, and
         // it writes the cell again only after `finished` below.
         let job = unsafe { std::mem::replace(&mut *slot.job.get(), Job::IDLE) };
-        let pause_at = slot.pause_at.swap(0, Ordering::Relaxed);
-        let pause = Duration::from_micros(slot.pause_us.load(Ordering::Relaxed));
+        #[cfg(test)]
+        let (pause_at, pause) = (
+            slot.pause_at.swap(u32::MAX, Ordering::Relaxed),
+            Duration::from_micros(slot.pause_us.load(Ordering::Relaxed)),
+        );
+        #[cfg(test)]
+        if pause_at == 0 {
+            std::thread::sleep(pause);
+        }
         let mut met = 0u32;
         let mut arrive = || {
             met += 1;
+            #[cfg(test)]
             if met == pause_at {
                 std::thread::sleep(pause);
             }
             slot.meet.helper_arrives(met)
         };
         if let Some(net) = &job.net {
-            // SAFETY: the job's buffers stay valid and untouched by others until `finished`
-            // (`Helper::post`'s contract), and the caller runs the other half at the same meetings.
+            // SAFETY: the job's views point into `slot.lent`, which nobody borrows until
+            // `finished` (`Helper::post`'s contract), and the caller runs the other half at the
+            // same meetings.
             let half = std::panic::AssertUnwindSafe(|| unsafe {
-                net.half(
+                // Where the call ended is the caller's business: it reads the buffers itself.
+                let _ = net.half(
                     job.batch,
-                    (net.split, net.hidden),
+                    (net.split, net.plan.hidden),
                     job.shared,
-                    &*job.input,
                     &mut tmp,
                     &mut arrive,
                 );

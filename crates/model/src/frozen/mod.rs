@@ -1,39 +1,47 @@
 //! The frozen inference path: a trained [`MsHgnn`] read out of Burn once, its weights folded, and
-//! run on plain buffers that are reused from call to call (a control loop's path: issue 7).
+//! run on plain buffers that are reused from call to call (a control loop's path).
 //!
-//! It computes the same function as [`MsHgnn::forward`] on [`encode_batch`](crate::encode_batch)
-//! inputs (tests check 1e-5 against Burn and against the per-edge reference), with these folds:
+//! It executes the network's [`Plan`] and computes the same function as [`MsHgnn::forward`] on
+//! [`encode_batch`](crate::encode_batch) inputs (tests check 1e-5 against Burn and against the
+//! per-edge reference), with these folds:
 //!
-//! - per destination node type and layer, the `W_root_e` of all incoming relations and their
-//!   biases `b_e` are summed once (Burn's path sums them on every call);
-//! - each relation's `W_rel_e (A_e h)` multiplies `W_rel_e` with the fewer of `n_src`, `n_dst`
-//!   rows, and `A_e` is a sparse row list (it holds a handful of non-zeros);
+//! - per plan step, the `W_root_e` of its relations and their biases `b_e` are summed once
+//!   (Burn's path sums them on every call);
+//! - each message multiplies `W_rel_e` on the side the plan chose, and `A_e` is a sparse row list
+//!   (it holds a handful of non-zeros);
 //! - the output `Linear`, `rho(g_p)` of every output node and the averaging onto physical
 //!   targets are one `[H, n_out]` matrix per output node and one bias: the decoder is linear;
-//! - the products whose results never reach the decoder (the last layers' messages into node
-//!   types other than the output's: `liveness.rs`) are left out.
+//! - the products whose results never reach the decoder have no step in the plan and are not
+//!   run.
 //!
 //! Rows are node-major, `node * batch + sample`, as in Burn's path, so a `Linear` shared by a
 //! node type is one product over all its nodes and samples.
+//!
+//! # Two threads
+//!
+//! `Workspace::with_threads(2)` is opt-in. It splits every product's output columns between the
+//! calling thread and a helper thread ([`helper`], [`split`]); the price is a second core that
+//! spins for [`HELPER_SPIN`] after every call, so a loop calling at 1 kHz keeps it busy all the
+//! time. The tuning below ([`HELPER_PATIENCE`], the lateness debt, the one-thread spells) was
+//! measured with `mshgnn bench --infer-threads 2` on a 2-vCPU VM, alternating runs; the figures
+//! are in the repository's `docs/performance.md`.
 
-use crate::dense::read_host;
 use crate::encoder::InputEncoder;
 use crate::error::ModelError;
-use crate::kernel::{
-    add_inplace, axpy, fill_rows, gemm_acc, relu_inplace, split_point, PackedWeight,
-};
-use crate::liveness::{live_inputs, live_outputs};
+use crate::host::{DecoderMaps, HostLinear, HostWeights};
+use crate::kernel::{add_inplace, fill_rows, gemm_acc, relu_inplace, split_point, PackedWeight};
 use crate::model::MsHgnn;
 use crate::normalize::normalize_window_with;
-use crate::sparse::SparseRows;
-use burn::nn::Linear;
-use mshgnn_graph::NodeType;
+use crate::plan::{Activation, Plan, ProductSide};
+use mshgnn_graph::PerType;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 mod helper;
 mod meet;
 mod split;
+#[cfg(test)]
+mod two_thread_tests;
 
 pub use helper::SPIN as HELPER_SPIN;
 
@@ -42,7 +50,7 @@ pub use helper::SPIN as HELPER_SPIN;
 /// before the meeting if that is longer (large batches).
 ///
 /// A phase between meetings takes 5-20 us on the K4 contact net at batch 1, so a helper this
-/// late has almost always lost its core (on the 2-vCPU VM of issue 7 such stalls last 0.3-5
+/// late has almost always lost its core (on the 2-vCPU VM it was tuned on such stalls last 0.3-5
 /// ms); finishing alone then costs at most one layer twice plus the rest of the call at
 /// one-thread speed. Chosen by measurement (`mshgnn bench --infer-threads 2`, alternating runs):
 /// 40 us gave up on 3-20 % of calls on a quiet host, for a p99 of 0.51-0.62 ms; 80 us on 1-4 %,
@@ -70,37 +78,6 @@ const DEBT_LIMIT: u32 = 12;
 const FIRST_SPELL: Duration = Duration::from_millis(10);
 const MAX_SPELL: Duration = Duration::from_secs(1);
 
-/// A `Linear` read out: `y = x w + b`, `w` row-major `[d_in, d_out]` (before packing).
-#[derive(Debug, Clone)]
-struct Raw {
-    w: Vec<f32>,
-    b: Vec<f32>,
-    d_in: usize,
-    d_out: usize,
-}
-
-impl Raw {
-    fn from_linear(linear: &Linear) -> Result<Self, ModelError> {
-        let [d_in, d_out] = linear.weight.val().dims();
-        Ok(Self {
-            w: read_host(linear.weight.val())?,
-            b: match &linear.bias {
-                Some(b) => read_host(b.val())?,
-                None => vec![0.0; d_out],
-            },
-            d_in,
-            d_out,
-        })
-    }
-
-    fn pack(self) -> Dense {
-        Dense {
-            w: PackedWeight::new(&self.w, self.d_in, self.d_out),
-            b: self.b,
-        }
-    }
-}
-
 /// A `Linear` ready to run: packed weight and bias.
 #[derive(Debug, Clone)]
 struct Dense {
@@ -109,8 +86,16 @@ struct Dense {
 }
 
 impl Dense {
-    fn from_linear(linear: &Linear) -> Result<Self, ModelError> {
-        Ok(Raw::from_linear(linear)?.pack())
+    /// `w` (`[d_in, d_out]` row-major) packed, with its bias.
+    fn new(w: &[f32], b: &[f32], d_in: usize, d_out: usize) -> Self {
+        Self {
+            w: PackedWeight::new(w, d_in, d_out),
+            b: b.to_vec(),
+        }
+    }
+
+    fn from_host(lin: &HostLinear) -> Self {
+        Self::new(&lin.w, &lin.b, lin.d_in, lin.d_out)
     }
 
     /// `y = x w + b` over `rows` rows; `y` is resized.
@@ -120,25 +105,12 @@ impl Dense {
     }
 }
 
-/// One relation's message term `W_rel (A h_src)`.
+/// A plan step's weights, folded: `sum_e W_root_e` and `sum_e b_e` over its roots, and each
+/// message's `W_rel`, in the step's order.
 #[derive(Debug, Clone)]
-struct Message {
-    src: usize,
-    dst: usize,
-    /// `W_rel`, `[H, H]`.
-    w: PackedWeight,
-    /// Non-zeros of `A` per destination node.
-    rows: SparseRows,
-    /// `A (h W)` (fewer source nodes) rather than `(A h) W`.
-    product_first: bool,
-}
-
-/// One message-passing layer, folded.
-#[derive(Debug, Clone)]
-struct Layer {
-    /// Per node type: `sum_e W_root_e` and `sum_e b_e` over the relations into it.
-    root: [Option<Dense>; 3],
-    messages: Vec<Message>,
+struct StepWeights {
+    root: Dense,
+    rels: Vec<PackedWeight>,
 }
 
 /// A trained network ready for fast inference on the CPU, without Burn.
@@ -148,18 +120,16 @@ struct Layer {
 #[derive(Debug, Clone)]
 pub struct FrozenNet(Arc<Folded>);
 
-/// The folded weights behind a [`FrozenNet`].
+/// The folded weights behind a [`FrozenNet`], in the order of the network's [`Plan`].
 #[derive(Debug)]
 struct Folded {
     encoder: InputEncoder,
-    counts: [usize; 3],
-    hidden: usize,
-    in_widths: [usize; 3],
-    encoders: [Option<Dense>; 3],
-    layers: Vec<Layer>,
+    plan: Arc<Plan>,
+    /// Per node type the plan encodes.
+    encoders: PerType<Option<Dense>>,
+    /// Per layer, per step.
+    steps: Vec<Vec<StepWeights>>,
     base_mlp: Option<(Dense, Dense)>,
-    residual: bool,
-    out_node: usize,
     /// Per output node `p`: `W_dec P_p`, `[H, n_out]`.
     decoder: Vec<PackedWeight>,
     /// `sum_p b_dec P_p`.
@@ -190,8 +160,8 @@ struct Folded {
 /// [`Workspace::solo_calls`] counts the calls that ran alone.
 #[derive(Debug, Default)]
 pub struct Workspace {
-    /// Declared first so that it drops first: dropping the helper joins its thread, which may
-    /// still be finishing an abandoned call in `lent`.
+    /// The helper thread and the buffers it shares with the caller (dropping it joins the
+    /// thread, which may still be finishing an abandoned call).
     helper: HelperCell,
     threads: usize,
     patience: Option<Duration>,
@@ -203,11 +173,10 @@ pub struct Workspace {
     /// Calls keep to one thread until then (the end of the last spell).
     solo_until: Option<Instant>,
     scratch: Scratch,
-    /// The caller's own buffers: one-thread calls and the rest of an abandoned call.
+    /// The caller's own buffers: one-thread calls and the rest of an abandoned call. The
+    /// buffers of two-thread calls belong to the helper's shared state ([`helper::Helper`]):
+    /// nothing the helper reads moves with the workspace.
     own: Buffers,
-    /// The buffers of two-thread calls, which the helper reads and writes; untouched while it
-    /// may still be in an abandoned call.
-    lent: Buffers,
     out: Vec<f32>,
 }
 
@@ -235,9 +204,9 @@ struct Scratch {
 /// The node inputs and feature buffers of one forward.
 #[derive(Debug, Default)]
 struct Buffers {
-    input: [Vec<f32>; 3],
-    h: [Vec<f32>; 3],
-    m: [Vec<f32>; 3],
+    input: PerType<Vec<f32>>,
+    h: PerType<Vec<f32>>,
+    m: PerType<Vec<f32>>,
     tmp: Vec<f32>,
     mlp: Vec<f32>,
 }
@@ -328,10 +297,11 @@ impl Workspace {
         }
     }
 
-    /// Test support: the helper sleeps for `pause` before it arrives at meeting `meeting` (1 is
-    /// the end of the encoders) of the next call, as if its core had been taken.
-    #[doc(hidden)]
-    pub fn pause_helper_once(&mut self, meeting: u32, pause: Duration) {
+    /// Test support: the helper sleeps for `pause` before it arrives at meeting `meeting` of the
+    /// next call (0: before it starts the call; 1: the end of the encoders), as if its core had
+    /// been taken.
+    #[cfg(test)]
+    pub(crate) fn pause_helper_once(&mut self, meeting: u32, pause: Duration) {
         if let Some(helper) = self.helper.start() {
             helper.pause_once(meeting, pause);
         }
@@ -352,89 +322,70 @@ impl FrozenNet {
     /// [`ModelError::TensorRead`] if a weight cannot be read back; [`ModelError::Spec`] if the
     /// encoder does not match the model's input widths.
     pub fn new(model: &MsHgnn, encoder: &InputEncoder) -> Result<Self, ModelError> {
-        let core = &model.core;
-        if encoder.in_widths() != core.in_widths() {
+        let weights = HostWeights::read(&model.core)?;
+        Self::fold(&model.core.plan, &weights, &model.maps, encoder)
+    }
+
+    /// Folds host weights laid out as `plan` says (the plain-Rust half of [`FrozenNet::new`]).
+    fn fold(
+        plan: &Arc<Plan>,
+        weights: &HostWeights,
+        maps: &DecoderMaps,
+        encoder: &InputEncoder,
+    ) -> Result<Self, ModelError> {
+        if encoder.in_widths() != plan.in_widths.0 {
             return Err(ModelError::Spec(format!(
                 "encoder widths {:?} do not match the model's {:?}",
                 encoder.in_widths(),
-                core.in_widths()
+                plan.in_widths.0
             )));
         }
-        let h = core.hidden;
-        let live = live_outputs(
-            &core.rel_src,
-            &core.rel_dst,
-            core.layers.len(),
-            core.out_node,
-        );
-        let mut encoded = [false; 3];
-        encoded[core.out_node] = true;
-        if let Some(first) = live.first() {
-            encoded = live_inputs(&core.rel_src, &core.rel_dst, *first);
-        }
-        let mut encoders: [Option<Dense>; 3] = Default::default();
-        for (t, (slot, lin)) in encoders.iter_mut().zip(&core.encoders).enumerate() {
-            if encoded[t] {
-                *slot = lin.as_ref().map(Dense::from_linear).transpose()?;
-            }
-        }
-        let mut layers = Vec::with_capacity(core.layers.len());
-        for (layer, live) in core.layers.iter().zip(&live) {
-            let mut root: [Option<Raw>; 3] = Default::default();
-            let mut messages = Vec::new();
-            for (e, conv) in layer.convs.iter().enumerate() {
-                let (src, dst) = (core.rel_src[e], core.rel_dst[e]);
-                if !live[dst] {
-                    continue;
-                }
-                let r = Raw::from_linear(&conv.root)?;
-                let rel = Raw::from_linear(&conv.rel)?;
-                let acc = root[dst].get_or_insert_with(|| Raw {
-                    w: vec![0.0; h * h],
-                    b: vec![0.0; h],
-                    d_in: h,
-                    d_out: h,
-                });
-                add_inplace(&mut acc.w, &r.w);
-                add_inplace(&mut acc.b, &rel.b);
-                let (n_dst, n_src) = (core.counts[dst], core.counts[src]);
-                let a = read_host(core.adjacency[e].clone())?;
-                let rows = SparseRows::from_dense(&a, n_dst, n_src);
-                messages.push(Message {
-                    src,
-                    dst,
-                    w: PackedWeight::new(&rel.w, h, h),
-                    rows,
-                    product_first: n_src < n_dst,
-                });
-            }
-            layers.push(Layer {
-                root: root.map(|r| r.map(Raw::pack)),
-                messages,
-            });
-        }
-        let base_mlp = match &core.base_mlp {
-            Some(mlp) => Some((
-                Dense::from_linear(&mlp.lin1)?,
-                Dense::from_linear(&mlp.lin2)?,
-            )),
-            None => None,
-        };
-        let (decoder, decoder_bias, n_out) = fold_decoder(model)?;
-        let split = layers
+        let h = plan.hidden;
+        let encoders = PerType::from_fn(|t| match (&weights.encoders[t], plan.encoded[t]) {
+            (Some(lin), true) => Some(Dense::from_host(lin)),
+            _ => None,
+        });
+        let steps: Vec<Vec<StepWeights>> = plan
+            .layers
+            .iter()
+            .zip(&weights.layers)
+            .map(|(layer, convs)| {
+                layer
+                    .steps
+                    .iter()
+                    .map(|step| {
+                        let (mut w, mut b) = (vec![0.0; h * h], vec![0.0; h]);
+                        for &e in &step.roots {
+                            add_inplace(&mut w, &convs[e].root.w);
+                            add_inplace(&mut b, &convs[e].rel.b);
+                        }
+                        StepWeights {
+                            root: Dense::new(&w, &b, h, h),
+                            rels: step
+                                .messages
+                                .iter()
+                                .map(|m| PackedWeight::new(&convs[m.relation].rel.w, h, h))
+                                .collect(),
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let base_mlp = weights
+            .base_mlp
+            .as_ref()
+            .map(|[a, b]| (Dense::from_host(a), Dense::from_host(b)));
+        let (decoder, decoder_bias, n_out) = fold_decoder(&weights.decoder, maps);
+        let split = steps
             .first()
-            .and_then(|l| l.root.iter().flatten().next())
-            .map_or(0, |d| split_point(&d.w));
+            .and_then(|l| l.first())
+            .map_or(0, |s| split_point(&s.root.w));
         Ok(Self(Arc::new(Folded {
             encoder: encoder.clone(),
-            counts: core.counts,
-            hidden: h,
-            in_widths: core.in_widths,
+            plan: Arc::clone(plan),
             encoders,
-            layers,
+            steps,
             base_mlp,
-            residual: core.residual,
-            out_node: core.out_node,
             decoder,
             decoder_bias,
             n_out,
@@ -490,11 +441,16 @@ impl FrozenNet {
                 .start()
                 .is_some_and(|helper| helper.wait_idle(patience))
         };
-        let in_own = if helper_free {
-            net.encode(windows, &mut ws.scratch, &mut ws.lent.input);
-            let (abandoned, woke) = self.forward_split(batch, ws);
+        let lent_out = if helper_free {
+            let Some(helper) = ws.helper.get() else {
+                unreachable!("the helper was just found idle")
+            };
+            // SAFETY: the helper is idle (`wait_idle` said so) and nothing was posted since.
+            let lent = unsafe { helper.lent_mut() };
+            net.encode(windows, &mut ws.scratch, &mut lent.input);
+            let (out, abandoned, woke) = self.forward_split(batch, ws);
             ws.record(abandoned, woke);
-            abandoned
+            out
         } else {
             // Counted: in a one-thread spell, or the helper is still in an abandoned call (not
             // when the OS had no thread for it).
@@ -506,18 +462,21 @@ impl FrozenNet {
             net.encode(windows, &mut ws.scratch, &mut ws.own.input);
             let own = &mut ws.own;
             net.encoders(&own.input, batch, &mut own.h);
-            for layer in &net.layers {
-                net.layer(layer, batch, own);
+            for l in 0..net.steps.len() {
+                net.layer(l, batch, own);
             }
-            true
+            None
         };
         // Decoder: out[b] = c + sum_p h_out[p * batch + b] D_p.
-        let hid = net.hidden;
+        let hid = net.plan.hidden;
+        let out_node = net.plan.out_node;
+        let len = net.plan.counts[out_node] * batch * hid;
         fill_rows(&mut ws.out, &net.decoder_bias, batch);
-        let h_out = if in_own {
-            &ws.own.h[net.out_node]
-        } else {
-            &ws.lent.h[net.out_node]
+        let h_out = match lent_out {
+            // SAFETY: the final features of a two-thread call the helper finished with the caller:
+            // complete since the last meeting, after which the helper writes nothing.
+            Some(p) => unsafe { std::slice::from_raw_parts(p, len) },
+            None => &ws.own.h[out_node][..len],
         };
         for (p, d) in net.decoder.iter().enumerate() {
             let rows = &h_out[p * batch * hid..(p + 1) * batch * hid];
@@ -529,11 +488,12 @@ impl FrozenNet {
 
 impl Folded {
     /// Normalises and encodes each window, then lays the node inputs out node-major in `input`.
-    fn encode(&self, windows: &[&[f32]], sc: &mut Scratch, input: &mut [Vec<f32>; 3]) {
+    fn encode(&self, windows: &[&[f32]], sc: &mut Scratch, input: &mut PerType<Vec<f32>>) {
         let batch = windows.len();
-        for (t, input) in input.iter_mut().enumerate() {
+        let plan = &*self.plan;
+        for (t, input) in input.iter_mut() {
             input.clear();
-            input.resize(self.counts[t] * batch * self.in_widths[t], 0.0);
+            input.resize(plan.counts[t] * batch * plan.in_widths[t], 0.0);
         }
         for (b, w) in windows.iter().enumerate() {
             sc.window.clear();
@@ -548,10 +508,10 @@ impl Folded {
             sc.encoded.iter_mut().for_each(Vec::clear);
             self.encoder
                 .encode_into(&sc.window, &mut sc.columns, &mut sc.encoded);
-            for (t, input) in input.iter_mut().enumerate() {
-                let width = self.in_widths[t];
-                for node in 0..self.counts[t] {
-                    let src = &sc.encoded[t][node * width..(node + 1) * width];
+            for (t, input) in input.iter_mut() {
+                let width = plan.in_widths[t];
+                for node in 0..plan.counts[t] {
+                    let src = &sc.encoded[t.index()][node * width..(node + 1) * width];
                     let at = (node * batch + b) * width;
                     input[at..at + width].copy_from_slice(src);
                 }
@@ -560,71 +520,55 @@ impl Folded {
     }
 
     /// The morphological encoders on one thread: `h[t] = ReLU(input[t] W_t + b_t)`.
-    fn encoders(&self, input: &[Vec<f32>; 3], batch: usize, h: &mut [Vec<f32>; 3]) {
-        for t in 0..3 {
-            if let Some(enc) = &self.encoders[t] {
-                enc.forward(&input[t], self.counts[t] * batch, &mut h[t]);
+    fn encoders(&self, input: &PerType<Vec<f32>>, batch: usize, h: &mut PerType<Vec<f32>>) {
+        for (t, enc) in self.encoders.iter() {
+            if let Some(enc) = enc {
+                enc.forward(&input[t], self.plan.counts[t] * batch, &mut h[t]);
                 relu_inplace(&mut h[t]);
             }
         }
     }
 
-    /// One layer (see [`crate::HgnnCore`]) on one thread: messages into every type from the old
-    /// features, then activation (or the base MLP) and the residual.
-    fn layer(&self, layer: &Layer, batch: usize, ws: &mut Buffers) {
-        let hid = self.hidden;
-        let block = batch * hid;
-        for t in 0..3 {
-            match &layer.root[t] {
-                Some(root) => root.forward(&ws.h[t], self.counts[t] * batch, &mut ws.m[t]),
-                None => ws.m[t].clear(),
-            }
-        }
-        for msg in &layer.messages {
-            let (n_src, n_dst) = (self.counts[msg.src], self.counts[msg.dst]);
-            let src = &ws.h[msg.src];
-            let dst = &mut ws.m[msg.dst];
-            ws.tmp.clear();
-            if msg.product_first {
-                ws.tmp.resize(n_src * block, 0.0);
-                gemm_acc(src, n_src * batch, &msg.w, &mut ws.tmp);
-                for (i, row) in msg.rows.rows().iter().enumerate() {
-                    for &(j, a) in row {
-                        axpy(
-                            a,
-                            &ws.tmp[j * block..(j + 1) * block],
-                            &mut dst[i * block..(i + 1) * block],
-                        );
+    /// Layer `l` of the plan on one thread: every step's pre-activation from the old features,
+    /// then its activation (or the base MLP) and residual.
+    fn layer(&self, l: usize, batch: usize, ws: &mut Buffers) {
+        let plan = &*self.plan;
+        let block = batch * plan.hidden;
+        let steps = &plan.layers[l].steps;
+        for (step, weights) in steps.iter().zip(&self.steps[l]) {
+            let t = step.dst;
+            weights
+                .root
+                .forward(&ws.h[t], plan.counts[t] * batch, &mut ws.m[t]);
+            for (msg, w) in step.messages.iter().zip(&weights.rels) {
+                let (a, src, dst) = (&msg.adjacency, &ws.h[msg.src], &mut ws.m[t]);
+                ws.tmp.clear();
+                match msg.side {
+                    ProductSide::WeightFirst => {
+                        ws.tmp.resize(a.n_src() * block, 0.0);
+                        gemm_acc(src, a.n_src() * batch, w, &mut ws.tmp);
+                        a.apply(&ws.tmp, block, dst, true);
+                    }
+                    ProductSide::AggregateFirst => {
+                        ws.tmp.resize(a.n_dst() * block, 0.0);
+                        a.apply(src, block, &mut ws.tmp, true);
+                        gemm_acc(&ws.tmp, a.n_dst() * batch, w, dst);
                     }
                 }
-            } else {
-                ws.tmp.resize(n_dst * block, 0.0);
-                for (i, row) in msg.rows.rows().iter().enumerate() {
-                    for &(j, a) in row {
-                        axpy(
-                            a,
-                            &src[j * block..(j + 1) * block],
-                            &mut ws.tmp[i * block..(i + 1) * block],
-                        );
-                    }
-                }
-                gemm_acc(&ws.tmp, n_dst * batch, &msg.w, dst);
             }
         }
-        for t in 0..3 {
-            if ws.m[t].is_empty() {
-                continue;
-            }
-            match (&self.base_mlp, t == NodeType::Base.index()) {
-                (Some((lin1, lin2)), true) => {
-                    let rows = self.counts[t] * batch;
+        for step in steps {
+            let t = step.dst;
+            match (step.activation, &self.base_mlp) {
+                (Activation::BaseMlp, Some((lin1, lin2))) => {
+                    let rows = plan.counts[t] * batch;
                     lin1.forward(&ws.m[t], rows, &mut ws.mlp);
                     relu_inplace(&mut ws.mlp);
                     lin2.forward(&ws.mlp, rows, &mut ws.m[t]);
                 }
                 _ => relu_inplace(&mut ws.m[t]),
             }
-            if self.residual {
+            if step.residual {
                 add_inplace(&mut ws.m[t], &ws.h[t]);
             }
             std::mem::swap(&mut ws.h[t], &mut ws.m[t]);
@@ -635,13 +579,10 @@ impl Folded {
 /// Folds the output `Linear`, `rho(g_p)` per output node and the averaging into one `[H, n_out]`
 /// matrix per output node and a bias (all linear, so composing them once is exact up to
 /// rounding).
-fn fold_decoder(model: &MsHgnn) -> Result<(Vec<PackedWeight>, Vec<f32>, usize), ModelError> {
-    let dec = Raw::from_linear(&model.core.decoder)?;
-    let (nodes, width) = (model.nodes, model.node_width);
+fn fold_decoder(dec: &HostLinear, maps: &DecoderMaps) -> (Vec<PackedWeight>, Vec<f32>, usize) {
+    let (nodes, width, n_out) = (maps.nodes, maps.node_width, maps.n_out);
     let n = nodes * width;
-    let per = read_host(model.per_instance_t.clone())?;
-    let pool = read_host(model.pool_t.clone())?;
-    let n_out = pool.len() / n.max(1);
+    let (per, pool) = (&maps.per_instance_t, &maps.pool_t);
     // P = per_instance_t [n, n] x pool_t [n, n_out].
     let mut p = vec![0.0f64; n * n_out];
     for r in 0..n {
@@ -671,11 +612,11 @@ fn fold_decoder(model: &MsHgnn) -> Result<(Vec<PackedWeight>, Vec<f32>, usize), 
         let d: Vec<f32> = d.into_iter().map(|v| v as f32).collect();
         per_node.push(PackedWeight::new(&d, h, n_out));
     }
-    Ok((
+    (
         per_node,
         bias.into_iter().map(|v| v as f32).collect(),
         n_out,
-    ))
+    )
 }
 
 #[cfg(test)]

@@ -112,20 +112,20 @@ fn init_rejects_bad_configurations() {
     let device = mshgnn_model::backend::ndarray();
     let t = common::mi_hgnn();
     let err = |c: HgnnCoreConfig, t: &Topology| c.init(t, &device).err();
-    assert_eq!(
+    assert!(matches!(
         err(config().with_hidden(0), &t),
         Some(ModelError::ZeroHidden)
-    );
-    assert_eq!(
+    ));
+    assert!(matches!(
         err(HgnnCoreConfig::new([6, 4, 5], NodeType::Foot, 0), &t),
         Some(ModelError::ZeroOutWidth)
-    );
-    assert_eq!(
+    ));
+    assert!(matches!(
         err(HgnnCoreConfig::new([6, 0, 5], NodeType::Foot, 2), &t),
         Some(ModelError::ZeroInWidth {
             node_type: NodeType::Joint
         })
-    );
+    ));
     let mut bad = t.clone();
     bad.relations[0].adjacency.clear();
     assert!(matches!(err(config(), &bad), Some(ModelError::Topology(_))));
@@ -135,12 +135,12 @@ fn init_rejects_bad_configurations() {
     no_base
         .relations
         .retain(|r| r.src != NodeType::Base && r.dst != NodeType::Base);
-    assert_eq!(
+    assert!(matches!(
         err(HgnnCoreConfig::new([6, 4, 5], NodeType::Base, 2), &no_base),
         Some(ModelError::EmptyOutNode {
             node_type: NodeType::Base
         })
-    );
+    ));
 }
 
 #[test]
@@ -176,19 +176,22 @@ fn try_forward_rejects_bad_input_shapes() {
             Tensor::zeros([2, 4, 5], &device),
         ]
     };
-    assert_eq!(
+    assert!(matches!(
         model.try_forward(inputs([2, 12, 3])).err(),
         Some(ModelError::InputShape {
             node_type: NodeType::Joint,
             expected: [2, 12, 4],
             actual: [2, 12, 3],
         })
-    );
+    ));
     assert!(model.try_forward(inputs([2, 12, 4])).is_ok());
     let empty = [
         Tensor::zeros([0, 1, 6], &device),
         Tensor::zeros([0, 12, 4], &device),
         Tensor::zeros([0, 4, 5], &device),
     ];
-    assert_eq!(model.try_forward(empty).err(), Some(ModelError::EmptyBatch));
+    assert!(matches!(
+        model.try_forward(empty).err(),
+        Some(ModelError::EmptyBatch)
+    ));
 }
