@@ -334,6 +334,27 @@ impl HgnnCore {
         &self.plan
     }
 
+    /// The encoder of each node type ([`NodeType::index`] order; `None` for a type without
+    /// nodes).
+    pub fn encoders(&self) -> &[Option<Linear>] {
+        &self.encoders
+    }
+
+    /// The message-passing layers, each with one convolution per relation of the topology.
+    pub fn layers(&self) -> &[HgnnLayer] {
+        &self.layers
+    }
+
+    /// The shared base MLP (MS-HGNN).
+    pub fn base_mlp(&self) -> Option<&BaseMlp> {
+        self.base_mlp.as_ref()
+    }
+
+    /// The output `Linear`.
+    pub fn decoder(&self) -> &Linear {
+        &self.decoder
+    }
+
     /// `h_t = ReLU(Linear_t(x_t))` per node type with nodes.
     ///
     /// # Shapes

@@ -132,7 +132,4 @@ pub enum ModelError {
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
     TensorRead(#[from] burn::tensor::TensorReadError),
-    /// The topology given to the reference does not match the network.
-    #[error("topology does not match the network: {0}")]
-    TopologyMismatch(String),
 }

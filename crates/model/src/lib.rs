@@ -11,7 +11,6 @@
 //!   CPU training with Burn's optimiser;
 //! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
 //!   fast CPU inference (a control loop's path);
-//! - `reference`: a plain `f64` per-edge implementation to test against (not API).
 
 pub mod backend;
 pub mod backprop;
@@ -33,8 +32,6 @@ pub mod model;
 pub mod network;
 pub mod normalize;
 pub mod plan;
-#[doc(hidden)]
-pub mod reference;
 mod sparse;
 pub mod spec;
 pub mod topology;

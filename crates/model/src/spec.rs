@@ -48,7 +48,7 @@ pub enum WindowNorm {
     /// the window RMS of its centred norm (one factor for its three components). Commutes with
     /// every orthogonal `R_g`.
     PerVector,
-    /// The paper's per-channel std (FACTS.md); commutes only when every `R_g` is diagonal.
+    /// The paper's per-channel std (docs/reference.md#window-normalisation); commutes only when every `R_g` is diagonal.
     PerChannel,
 }
 

@@ -5,7 +5,7 @@
 #[path = "it/common/mod.rs"]
 mod common;
 
-use mshgnn_model::reference::ReferenceModel;
+use common::reference::ReferenceModel;
 
 #[test]
 fn same_seed_gives_same_weights_different_seed_different_weights() {

@@ -98,7 +98,7 @@ impl KinematicTree {
     }
 
     /// Centroidal momentum `[linear(3), angular about the CoM(3)]` with the base fixed at the identity
-    /// (FACTS.md: the Solo data set's label), from merged bodies' inertias.
+    /// (the Solo data set's label, docs/reference.md#data-formats), from merged bodies' inertias.
     pub fn centroidal_momentum(&self, q: &[f64], dq: &[f64]) -> Result<[f64; 6]> {
         let s = self.body_states(q, dq)?;
         let mut mass = 0.0;

@@ -1,4 +1,4 @@
-//! Random robot states, as the Solo momentum data set draws them (FACTS.md): joint positions
+//! Random robot states, as the Solo momentum data set draws them (docs/reference.md#data-formats): joint positions
 //! uniform within the URDF limits clipped to [-pi, pi], velocities uniform within
 //! +-min(velocity limit, pi).
 

@@ -1,5 +1,5 @@
 //! A hand-written training pass: the forward and backward of [`MsHgnn`] and its task loss as one
-//! sequence of large products on host buffers, instead of Burn's autodiff graph (issue 7).
+//! sequence of large products on host buffers, instead of Burn's autodiff graph.
 //!
 //! # Why
 //!

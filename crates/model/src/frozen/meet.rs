@@ -4,7 +4,7 @@
 //! microseconds apart, so both sides spin (`std::sync::Barrier` parks on a futex, which costs tens
 //! of microseconds per wake-up). Unlike a barrier, the meeting is lopsided: the calling thread waits
 //! for the helper only for its patience. On a shared machine the helper's core is sometimes taken
-//! for a millisecond or more (measured on the 2-vCPU VM of issue 7: in slow calls about half the
+//! for a millisecond or more (measured on a 2-vCPU VM: in slow calls about half the
 //! time went on waiting for the helper), and a control loop would rather finish the call alone than
 //! wait. The caller then *gives up* on the helper: one compare-and-swap that the helper's own arrival
 //! races against, so exactly one of "the helper arrived" and "the caller went on alone" happens, and

@@ -19,7 +19,7 @@ fn contact_spec(group: &str) -> ModelSpec {
 #[test]
 fn contact_inputs_have_the_reference_widths() {
     let net = Network::new(&contact_spec("k4"), &robot("mini_cheetah")).unwrap();
-    // Base 6 x 150, joint 2 x 150, foot 6 x 150 (FACTS.md).
+    // Base 6 x 150, joint 2 x 150, foot 6 x 150 (docs/reference.md#parameter-counts).
     assert_eq!(net.encoder.in_widths(), [900, 300, 900]);
     assert_eq!(net.encoder.layout.width, 6 + 24 + 24);
 }

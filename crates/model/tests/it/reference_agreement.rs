@@ -2,9 +2,9 @@
 
 use crate::common;
 
+use crate::common::reference::ReferenceModel;
 use crate::common::{random_inputs, to_vec, Rng, PAPER_IN_WIDTHS};
 use burn::tensor::{Tensor, TensorData};
-use mshgnn_model::reference::ReferenceModel;
 use mshgnn_model::RelationConvConfig;
 
 /// `max |dense - reference| / max |reference|`.
@@ -72,8 +72,8 @@ fn relation_conv_forward_matches_per_edge_formula() {
         Tensor::<3>::from_data(TensorData::new(xd.clone(), [batch, n_dst, h]), &device),
         Tensor::<2>::from_data(TensorData::new(adjacency.clone(), [n_dst, n_src]), &device),
     );
-    let rel = mshgnn_model::reference::DenseLinear::from_linear(&conv.rel).unwrap();
-    let root = mshgnn_model::reference::DenseLinear::from_linear(&conv.root).unwrap();
+    let rel = crate::common::reference::DenseLinear::from_linear(&conv.rel).unwrap();
+    let root = crate::common::reference::DenseLinear::from_linear(&conv.root).unwrap();
     let mut expected = Vec::new();
     for b in 0..batch {
         for i in 0..n_dst {

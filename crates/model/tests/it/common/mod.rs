@@ -2,6 +2,8 @@
 //! small helpers shared by the integration tests and the bench.
 #![allow(dead_code)]
 
+pub mod reference;
+
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_graph::{Aggregation, NodeType};
 use mshgnn_model::{

@@ -1,15 +1,14 @@
-//! A plain `f64` implementation of the [`HgnnCore`] forward pass, to test the dense one against.
+//! A plain `f64` implementation of the [`HgnnCore`] forward pass, to test every compute path
+//! against. It is independent of the crate's plan: it runs the formula per edge.
 //!
 //! Per sample, per relation, per edge, per node, with explicit loops and no Burn: one message
 //! per edge `(j -> i)` with weight `A_ij`, summed at `i`, then
 //! `out_i += W_rel agg_i + b + W_root x_i` for every relation into `i`'s type.
 
-use crate::core::HgnnCore;
-use crate::error::ModelError;
-use crate::topology::Topology;
 use burn::nn::Linear;
 use burn::tensor::Tensor;
 use mshgnn_graph::NodeType;
+use mshgnn_model::{HgnnCore, Topology};
 
 /// A linear map `y = x W + b` with `W` row-major `[d_in, d_out]` (Burn's layout).
 #[derive(Debug, Clone, PartialEq)]
@@ -29,8 +28,8 @@ impl DenseLinear {
     ///
     /// # Errors
     ///
-    /// [`ModelError::TensorRead`] if a weight cannot be read back.
-    pub fn from_linear(linear: &Linear) -> Result<Self, ModelError> {
+    /// A weight that cannot be read back.
+    pub fn from_linear(linear: &Linear) -> Result<Self, String> {
         let [d_in, d_out] = linear.weight.dims();
         let weight = read(linear.weight.val())?;
         let bias = match &linear.bias {
@@ -60,11 +59,11 @@ impl DenseLinear {
     }
 }
 
-fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f64>, ModelError> {
+fn read<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f64>, String> {
     tensor
         .try_into_vec_as::<f32>()
         .map(|v| v.into_iter().map(f64::from).collect())
-        .map_err(ModelError::TensorRead)
+        .map_err(|e| e.to_string())
 }
 
 /// One edge `src_node -> dst_node` with its aggregation weight `A[dst, src]`.
@@ -78,7 +77,7 @@ pub struct Edge {
     pub weight: f64,
 }
 
-/// The weights of one relation in one layer, read out of its [`RelationConv`](crate::RelationConv)
+/// The weights of one relation in one layer, read out of its `RelationConv`
 /// as `L` (here [`DenseLinear`]; the fused training pass reads them into its own host layers).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RelationWeights<L = DenseLinear> {
@@ -95,9 +94,9 @@ pub struct RelationWeights<L = DenseLinear> {
 /// The first error of `read`.
 fn read_relations<L>(
     core: &HgnnCore,
-    read: impl Fn(&Linear) -> Result<L, ModelError>,
-) -> Result<Vec<Vec<RelationWeights<L>>>, ModelError> {
-    core.layers
+    read: impl Fn(&Linear) -> Result<L, String>,
+) -> Result<Vec<Vec<RelationWeights<L>>>, String> {
+    core.layers()
         .iter()
         .map(|layer| {
             layer
@@ -138,14 +137,13 @@ impl ReferenceModel {
     ///
     /// # Errors
     ///
-    /// [`ModelError::TopologyMismatch`] if `topology` is not the network's;
-    /// [`ModelError::TensorRead`] if a weight cannot be read.
-    pub fn from_core(core: &HgnnCore, topology: &Topology) -> Result<Self, ModelError> {
+    /// If `topology` is not the network's, or a weight cannot be read.
+    pub fn from_core(core: &HgnnCore, topology: &Topology) -> Result<Self, String> {
         let relations: Vec<_> = topology.relations.iter().map(|r| (r.src, r.dst)).collect();
         if topology.counts != core.counts() || relations != core.plan().relations {
-            return Err(ModelError::TopologyMismatch(
-                "node counts or relations differ".into(),
-            ));
+            return Err(
+                "topology does not match the network: node counts or relations differ".into(),
+            );
         }
         let relations = topology
             .relations
@@ -166,12 +164,12 @@ impl ReferenceModel {
             })
             .collect();
         let encoders = core
-            .encoders
+            .encoders()
             .iter()
             .map(|e| e.as_ref().map(DenseLinear::from_linear).transpose())
             .collect::<Result<_, _>>()?;
         let layers = read_relations(core, DenseLinear::from_linear)?;
-        let base_mlp = match &core.base_mlp {
+        let base_mlp = match core.base_mlp() {
             Some(mlp) => Some((
                 DenseLinear::from_linear(&mlp.lin1)?,
                 DenseLinear::from_linear(&mlp.lin2)?,
@@ -188,7 +186,7 @@ impl ReferenceModel {
             encoders,
             layers,
             base_mlp,
-            decoder: DenseLinear::from_linear(&core.decoder)?,
+            decoder: DenseLinear::from_linear(core.decoder())?,
         })
     }
 
@@ -199,17 +197,16 @@ impl ReferenceModel {
     ///
     /// # Errors
     ///
-    /// [`ModelError::InputShape`] if an input of a type with nodes has the wrong length.
-    pub fn forward(&self, inputs: &[Vec<f64>; 3], batch: usize) -> Result<Vec<f64>, ModelError> {
+    /// If an input of a type with nodes has the wrong length.
+    pub fn forward(&self, inputs: &[Vec<f64>; 3], batch: usize) -> Result<Vec<f64>, String> {
         for t in NodeType::ALL {
             let i = t.index();
             let expected = [batch, self.counts[i], self.in_widths[i]];
             if self.counts[i] > 0 && inputs[i].len() != expected.iter().product::<usize>() {
-                return Err(ModelError::InputShape {
-                    node_type: t,
-                    expected,
-                    actual: [inputs[i].len(), 1, 1],
-                });
+                return Err(format!(
+                    "input of {t} has {} values, expected {expected:?}",
+                    inputs[i].len()
+                ));
             }
         }
         let mut output = Vec::new();
