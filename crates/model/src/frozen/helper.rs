@@ -16,8 +16,8 @@
 //! while the helper still finishes an abandoned call, and the helper must find its buffers where
 //! they were. Its job holds raw views of their heap data, taken while it was idle.
 
+use super::forward::Shared;
 use super::meet::Meet;
-use super::split::Shared;
 use super::{Buffers, Folded};
 use std::cell::UnsafeCell;
 #[cfg(test)]
@@ -76,7 +76,7 @@ struct Slot {
 // acquire on seeing it; the helper takes the job before it releases `finished`, and the caller
 // acquires `finished` before it writes again). `lent` is borrowed (`&mut`) only by the caller and
 // only while no job is in flight; during a job both threads reach it through the job's raw views
-// alone, writing disjoint columns between meetings (see `split`).
+// alone, writing disjoint columns between meetings (see `forward`).
 unsafe impl Sync for Slot {}
 // SAFETY: as for `Sync`; the raw pointers in `Job` point into `lent`, which lives as long as the
 // last `Arc` of this slot, the helper thread's included.
@@ -267,6 +267,7 @@ fn serve(slot: &Slot) {
                     job.batch,
                     (net.split, net.plan.hidden),
                     job.shared,
+                    None,
                     &mut tmp,
                     &mut arrive,
                 );

@@ -20,7 +20,7 @@
 //! # Two threads
 //!
 //! `Workspace::with_threads(2)` is opt-in. It splits every product's output columns between the
-//! calling thread and a helper thread ([`helper`], [`split`]); the price is a second core that
+//! calling thread and a helper thread ([`helper`], [`forward`]); the price is a second core that
 //! spins for [`HELPER_SPIN`] after every call, so a loop calling at 1 kHz keeps it busy all the
 //! time. The tuning below ([`HELPER_PATIENCE`], the lateness debt, the one-thread spells) was
 //! measured with `mshgnn bench --infer-threads 2` on a 2-vCPU VM, alternating runs; the figures
@@ -29,17 +29,17 @@
 use crate::encoder::InputEncoder;
 use crate::error::ModelError;
 use crate::host::{DecoderMaps, HostLinear, HostWeights};
-use crate::kernel::{add_inplace, fill_rows, gemm_acc, relu_inplace, split_point, PackedWeight};
+use crate::kernel::{add_inplace, fill_rows, gemm_acc, split_point, PackedWeight};
 use crate::model::MsHgnn;
 use crate::normalize::normalize_window_with;
-use crate::plan::{Activation, Plan, ProductSide};
+use crate::plan::Plan;
 use mshgnn_graph::PerType;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+mod forward;
 mod helper;
 mod meet;
-mod split;
 #[cfg(test)]
 mod two_thread_tests;
 
@@ -96,12 +96,6 @@ impl Dense {
 
     fn from_host(lin: &HostLinear) -> Self {
         Self::new(&lin.w, &lin.b, lin.d_in, lin.d_out)
-    }
-
-    /// `y = x w + b` over `rows` rows; `y` is resized.
-    fn forward(&self, x: &[f32], rows: usize, y: &mut Vec<f32>) {
-        fill_rows(y, &self.b, rows);
-        gemm_acc(x, rows, &self.w, y);
     }
 }
 
@@ -441,7 +435,7 @@ impl FrozenNet {
                 .start()
                 .is_some_and(|helper| helper.wait_idle(patience))
         };
-        let lent_out = if helper_free {
+        let h_out = if helper_free {
             let Some(helper) = ws.helper.get() else {
                 unreachable!("the helper was just found idle")
             };
@@ -460,24 +454,16 @@ impl FrozenNet {
                 ws.charge(DEBT_PER_BUSY);
             }
             net.encode(windows, &mut ws.scratch, &mut ws.own.input);
-            let own = &mut ws.own;
-            net.encoders(&own.input, batch, &mut own.h);
-            for l in 0..net.steps.len() {
-                net.layer(l, batch, own);
-            }
-            None
+            net.alone(batch, &mut ws.own, None)
         };
         // Decoder: out[b] = c + sum_p h_out[p * batch + b] D_p.
         let hid = net.plan.hidden;
         let out_node = net.plan.out_node;
         let len = net.plan.counts[out_node] * batch * hid;
         fill_rows(&mut ws.out, &net.decoder_bias, batch);
-        let h_out = match lent_out {
-            // SAFETY: the final features of a two-thread call the helper finished with the caller:
-            // complete since the last meeting, after which the helper writes nothing.
-            Some(p) => unsafe { std::slice::from_raw_parts(p, len) },
-            None => &ws.own.h[out_node][..len],
-        };
+        // SAFETY: the final features of the call, complete: on the caller's own buffers, or on
+        // the helper's after the last meeting, after which the helper writes nothing.
+        let h_out = unsafe { std::slice::from_raw_parts(h_out, len) };
         for (p, d) in net.decoder.iter().enumerate() {
             let rows = &h_out[p * batch * hid..(p + 1) * batch * hid];
             gemm_acc(rows, batch, d, &mut ws.out);
@@ -516,62 +502,6 @@ impl Folded {
                     input[at..at + width].copy_from_slice(src);
                 }
             }
-        }
-    }
-
-    /// The morphological encoders on one thread: `h[t] = ReLU(input[t] W_t + b_t)`.
-    fn encoders(&self, input: &PerType<Vec<f32>>, batch: usize, h: &mut PerType<Vec<f32>>) {
-        for (t, enc) in self.encoders.iter() {
-            if let Some(enc) = enc {
-                enc.forward(&input[t], self.plan.counts[t] * batch, &mut h[t]);
-                relu_inplace(&mut h[t]);
-            }
-        }
-    }
-
-    /// Layer `l` of the plan on one thread: every step's pre-activation from the old features,
-    /// then its activation (or the base MLP) and residual.
-    fn layer(&self, l: usize, batch: usize, ws: &mut Buffers) {
-        let plan = &*self.plan;
-        let block = batch * plan.hidden;
-        let steps = &plan.layers[l].steps;
-        for (step, weights) in steps.iter().zip(&self.steps[l]) {
-            let t = step.dst;
-            weights
-                .root
-                .forward(&ws.h[t], plan.counts[t] * batch, &mut ws.m[t]);
-            for (msg, w) in step.messages.iter().zip(&weights.rels) {
-                let (a, src, dst) = (&msg.adjacency, &ws.h[msg.src], &mut ws.m[t]);
-                ws.tmp.clear();
-                match msg.side {
-                    ProductSide::WeightFirst => {
-                        ws.tmp.resize(a.n_src() * block, 0.0);
-                        gemm_acc(src, a.n_src() * batch, w, &mut ws.tmp);
-                        a.apply(&ws.tmp, block, dst, true);
-                    }
-                    ProductSide::AggregateFirst => {
-                        ws.tmp.resize(a.n_dst() * block, 0.0);
-                        a.apply(src, block, &mut ws.tmp, true);
-                        gemm_acc(&ws.tmp, a.n_dst() * batch, w, dst);
-                    }
-                }
-            }
-        }
-        for step in steps {
-            let t = step.dst;
-            match (step.activation, &self.base_mlp) {
-                (Activation::BaseMlp, Some((lin1, lin2))) => {
-                    let rows = plan.counts[t] * batch;
-                    lin1.forward(&ws.m[t], rows, &mut ws.mlp);
-                    relu_inplace(&mut ws.mlp);
-                    lin2.forward(&ws.mlp, rows, &mut ws.m[t]);
-                }
-                _ => relu_inplace(&mut ws.m[t]),
-            }
-            if step.residual {
-                add_inplace(&mut ws.m[t], &ws.h[t]);
-            }
-            std::mem::swap(&mut ws.h[t], &mut ws.m[t]);
         }
     }
 }

@@ -1,11 +1,13 @@
-//! The two-thread forward of [`FrozenNet`]: every product's output columns split at one panel
-//! boundary between the calling thread and the workspace's helper thread ([`super::helper`]),
-//! which meet ([`super::meet`]) wherever a product needs whole rows (after the encoders, before
-//! and inside the base MLP, at the end of each layer). When the helper is late at a meeting the
-//! caller redoes the stage it was in (the encoders, or the whole layer, from that layer's
-//! complete input) on its own buffers and finishes the call with the one-thread code. Bit-for-bit
-//! the same result as one thread either way: every output element is computed by the same kernel
-//! code in the same order.
+//! The forward pass of [`FrozenNet`], one function ([`Folded::half`]) for one thread and for two.
+//!
+//! On one thread it computes every output column (`0..H`) and its meetings are no-ops. On two,
+//! every product's output columns are split at one panel boundary between the calling thread and
+//! the workspace's helper thread ([`super::helper`]), which meet ([`super::meet`]) wherever a
+//! product needs whole rows (after the encoders, before and inside the base MLP, at the end of
+//! each layer). When the helper is late at a meeting the caller redoes the stage it was in (the
+//! encoders, or the whole layer, from that layer's complete input) on its own buffers and
+//! finishes the call on one thread. Bit-for-bit the same result however a call runs: every output
+//! element is computed by the same code in the same order.
 //!
 //! # Memory
 //!
@@ -16,7 +18,7 @@
 //! writes in that phase (shared slices, [`whole`], [`seg_ref`]).
 
 use super::helper::{abort_halfway, Job};
-use super::{Folded, FrozenNet, Workspace};
+use super::{Buffers, Folded, FrozenNet, Workspace};
 use crate::kernel::{add_inplace, axpy, gemm_acc_cols, relu_inplace};
 use crate::plan::{Activation, ProductSide};
 use mshgnn_graph::{NodeType, PerType};
@@ -83,53 +85,79 @@ unsafe fn whole<'a>(p: *const f32, len: usize) -> &'a [f32] {
     unsafe { std::slice::from_raw_parts(p, len) }
 }
 
+impl Buffers {
+    /// Raw views of these buffers for a forward of `batch` samples, the feature buffers sized
+    /// for the node types `net` encodes (their contents are kept: every value is written before it
+    /// is read, and an abandoned call's layer input may already be in `h`).
+    fn views(&mut self, net: &Folded, batch: usize) -> Shared {
+        let plan = &*net.plan;
+        for (t, &len) in net.feature_lens(batch).iter() {
+            self.h[t].resize(len, 0.0);
+            self.m[t].resize(len, 0.0);
+        }
+        self.mlp
+            .resize(plan.counts[NodeType::Base] * batch * plan.hidden, 0.0);
+        Shared {
+            input: PerType::from_fn(|t| (self.input[t].as_ptr(), self.input[t].len())),
+            h: PerType::from_fn(|t| self.h[t].as_mut_ptr()),
+            m: PerType::from_fn(|t| self.m[t].as_mut_ptr()),
+            mlp: self.mlp.as_mut_ptr(),
+        }
+    }
+}
+
+impl Folded {
+    /// Values of each node type's feature buffer for `batch` samples (0 for a type the plan
+    /// does not encode, which no layer computes).
+    fn feature_lens(&self, batch: usize) -> PerType<usize> {
+        let plan = &*self.plan;
+        PerType::from_fn(|t| {
+            if self.encoders[t].is_some() {
+                plan.counts[t] * batch * plan.hidden
+            } else {
+                0
+            }
+        })
+    }
+
+    /// The forward on this thread alone, on `own` (whose `input` holds the node inputs, or, from
+    /// layer `from`, whose `h` holds that layer's input features). Returns where the final
+    /// features are (inside `own`).
+    pub(super) fn alone(&self, batch: usize, own: &mut Buffers, from: Option<usize>) -> *const f32 {
+        let shared = own.views(self, batch);
+        let hid = self.plan.hidden;
+        // SAFETY: `shared` points into `own`'s buffers, sized by `views`, which nothing else
+        // reaches while this thread runs every column of the call (`tmp` is another buffer).
+        let done = unsafe { self.half(batch, (0, hid), shared, from, &mut own.tmp, &mut || true) };
+        match done {
+            Ok(h) => h[self.plan.out_node].cast_const(),
+            Err(_) => unreachable!("a call on one thread has no one to wait for"),
+        }
+    }
+}
+
 impl FrozenNet {
     /// Encoders and layers with every product's output columns split at [`Folded::split`]: this
     /// thread computes columns `0..split`, the workspace's helper thread `split..H`, meeting
     /// wherever a product needs whole rows. The node inputs must be in the helper's buffers
     /// (`Helper::lent_mut`), and the helper must be idle (`Helper::wait_idle`).
     ///
-    /// Returns where the final features are when the helper finished the call with this thread
-    /// (`None`: it was late, this thread finished alone, and they are in `ws.own.h`), whether it
-    /// was late, and whether it had to be woken.
+    /// Returns where the final features are, whether the helper was late (this thread then
+    /// finished alone, on `ws.own`), and whether it had to be woken.
     pub(super) fn forward_split(
         &self,
         batch: usize,
         ws: &mut Workspace,
-    ) -> (Option<*const f32>, bool, bool) {
+    ) -> (*const f32, bool, bool) {
         let net = &*self.0;
         let plan = &*net.plan;
-        let hid = plan.hidden;
         let patience = ws.patience();
         let Some(helper) = ws.helper.get() else {
             unreachable!("forward_split runs only with an idle helper")
         };
-        let lens = PerType::from_fn(|t| {
-            if plan.counts[t] > 0 && net.encoders[t].is_some() {
-                plan.counts[t] * batch * hid
-            } else {
-                0
-            }
-        });
-        let shared = {
-            // SAFETY: the helper is idle (the caller's contract); this borrow ends before the post.
-            let lent = unsafe { helper.lent_mut() };
-            for (t, &len) in lens.iter() {
-                for buf in [&mut lent.h[t], &mut lent.m[t]] {
-                    buf.clear();
-                    buf.resize(len, 0.0);
-                }
-            }
-            lent.mlp.clear();
-            lent.mlp
-                .resize(plan.counts[NodeType::Base] * batch * hid, 0.0);
-            Shared {
-                input: PerType::from_fn(|t| (lent.input[t].as_ptr(), lent.input[t].len())),
-                h: PerType::from_fn(|t| lent.h[t].as_mut_ptr()),
-                m: PerType::from_fn(|t| lent.m[t].as_mut_ptr()),
-                mlp: lent.mlp.as_mut_ptr(),
-            }
-        };
+        let lens = net.feature_lens(batch);
+        // SAFETY: the helper is idle (the caller's contract); this borrow ends before the post.
+        let shared = unsafe { helper.lent_mut() }.views(net, batch);
         let job = Job {
             net: Some(Arc::clone(&self.0)),
             batch,
@@ -155,13 +183,20 @@ impl FrozenNet {
         };
         // SAFETY: the helper runs the other half of the same columns over the same buffers.
         let mine = std::panic::AssertUnwindSafe(|| unsafe {
-            net.half(batch, (0, net.split), shared, &mut ws.own.tmp, &mut arrive)
+            net.half(
+                batch,
+                (0, net.split),
+                shared,
+                None,
+                &mut ws.own.tmp,
+                &mut arrive,
+            )
         });
         // The helper reads and writes the same buffers: a panic here (a bug; user data cannot
         // cause one) must not unwind past it.
         let stop = std::panic::catch_unwind(mine).unwrap_or_else(|_| abort_halfway());
         let stop = match stop {
-            Ok(done) => return (Some(done[plan.out_node].cast_const()), false, woke),
+            Ok(done) => return (done[plan.out_node].cast_const(), false, woke),
             Err(stop) => stop,
         };
         // The helper was late: finish alone on the own buffers, from the start of the stage the
@@ -176,7 +211,6 @@ impl FrozenNet {
                     dst.clear();
                     dst.extend_from_slice(input);
                 }
-                net.encoders(&own.input, batch, &mut own.h);
             }
             Some(_) => {
                 for (t, dst) in own.h.iter_mut() {
@@ -189,10 +223,7 @@ impl FrozenNet {
                 }
             }
         }
-        for l in stop.layer.unwrap_or(0)..net.steps.len() {
-            net.layer(l, batch, own);
-        }
-        (None, true, woke)
+        (net.alone(batch, own, stop.layer), true, woke)
     }
 }
 
@@ -205,8 +236,9 @@ pub(super) struct Stop {
 }
 
 impl Folded {
-    /// One thread's columns `c0..c1` of [`FrozenNet::forward_split`]. `arrive` is this side's
-    /// meeting ([`super::meet::Meet`]); when it returns `false` the call stops there, and the
+    /// One thread's columns `c0..c1` of the forward, from the encoders (`from` `None`) or from
+    /// layer `from`'s input in `h`. `arrive` is this side's meeting ([`super::meet::Meet`], or
+    /// always `true` on one thread); when it returns `false` the call stops there, and the
     /// caller learns where (`Err`). Otherwise returns where the final features are.
     ///
     /// # Safety
@@ -214,12 +246,13 @@ impl Folded {
     /// `shared` points at buffers of `counts[t] * batch * H` values (and the base count for
     /// `mlp`, the input widths for `input`) that outlive the call; exactly two threads run
     /// `half` with the same `shared` and one [`super::meet::Meet`], one with columns `0..split`,
-    /// the other `split..H`.
+    /// the other `split..H`; or one thread runs it alone with columns `0..H`.
     pub(super) unsafe fn half(
         &self,
         batch: usize,
         (c0, c1): (usize, usize),
         shared: Shared,
+        from: Option<usize>,
         tmp: &mut Vec<f32>,
         arrive: &mut dyn FnMut() -> bool,
     ) -> Result<PerType<*mut f32>, Stop> {
@@ -228,7 +261,8 @@ impl Folded {
         let width = c1 - c0;
         let rows = plan.counts.map(|n| n * batch);
         let (mut h, mut m) = (shared.h, shared.m);
-        for (t, enc) in self.encoders.iter() {
+        let encoders = self.encoders.iter().filter(|_| from.is_none());
+        for (t, enc) in encoders {
             let Some(enc) = enc else {
                 continue;
             };
@@ -244,7 +278,7 @@ impl Folded {
                 relu_inplace(unsafe { seg(h[t], r, hid, c0, c1) });
             }
         }
-        if !arrive() {
+        if from.is_none() && !arrive() {
             return Err(Stop {
                 layer: None,
                 h: h.map(<*mut f32>::cast_const),
@@ -252,7 +286,8 @@ impl Folded {
         }
         let block = batch * width;
         let base = NodeType::Base;
-        for (l, (layer, weights)) in plan.layers.iter().zip(&self.steps).enumerate() {
+        let layers = plan.layers.iter().zip(&self.steps).enumerate();
+        for (l, (layer, weights)) in layers.skip(from.unwrap_or(0)) {
             let stop = || Stop {
                 layer: Some(l),
                 h: h.map(<*mut f32>::cast_const),
