@@ -2,10 +2,10 @@
 //! that never cross two sequences, train/val/test splits, and (for history-1 tasks) data-set
 //! standardisation that commutes with the group.
 
-use crate::data::store::{load_store, Manifest, Sequence};
 use crate::experiment::Experiment;
 use crate::standardize::Standardizer;
 use anyhow::{bail, Context, Result};
+use mshgnn_data::store::{load_store, Manifest, Sequence};
 use mshgnn_model::{Network, Task};
 use mshgnn_morphology::Representation;
 use rand::seq::SliceRandom;

@@ -5,7 +5,6 @@ use crate::dataset::Dataset;
 use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host, metrics_json, predict};
 use crate::experiment::Experiment;
-use crate::output::write_atomic;
 use crate::robots::load_robot;
 use crate::run_info::{git_commit, now_utc, RunInfo};
 use crate::standardize::Standardizer;
@@ -14,6 +13,7 @@ use burn::module::Module;
 use burn::optim::AdamConfig;
 use burn::store::ModuleRecord;
 use indicatif::{ProgressBar, ProgressStyle};
+use mshgnn_data::write_atomic;
 use mshgnn_model::{MsHgnn, Network};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -93,7 +93,7 @@ pub mod files {
 pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
     let dir = experiment.data.store.clone();
     if let Some(g) = &experiment.data.generate {
-        crate::data::solo::ensure_solo_store(&dir, &experiment.model.robot, g.samples, g.seed)?;
+        crate::solo::ensure_solo_store(&dir, &experiment.model.robot, g.samples, g.seed)?;
     } else if !dir.join("manifest.json").exists() {
         bail!(
             "{}: no preprocessed data set here (run `mshgnn preprocess ... --output {}` first)",
@@ -382,5 +382,5 @@ fn save_model(model: &MsHgnn, path: &Path) -> Result<()> {
         .into_record()
         .into_bytes()
         .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e:?}"))?;
-    write_atomic(path, &bytes)
+    Ok(write_atomic(path, &bytes)?)
 }

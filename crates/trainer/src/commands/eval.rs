@@ -1,13 +1,13 @@
 //! `mshgnn eval`: a checkpoint's metrics on its run's test split, or on other data sets.
 
 use crate::checkpoint::load_checkpoint;
-use crate::data::store::load_store;
 use crate::dataset::Dataset;
 use crate::evaluate::{metrics_json, predict};
 use crate::output::print_json;
 use crate::run_info::RunInfo;
 use crate::train::{ensure_data, files};
 use anyhow::{bail, Context, Result};
+use mshgnn_data::store::load_store;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -43,7 +43,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             let (m, seqs) =
                 load_store(path).with_context(|| format!("loading {}", path.display()))?;
             if let Some(first) = &manifest {
-                let first: &crate::data::store::Manifest = first;
+                let first: &mshgnn_data::store::Manifest = first;
                 if first.channels != m.channels || first.targets != m.targets {
                     bail!(
                         "{}: channels or targets differ from {}",

@@ -1,8 +1,9 @@
 //! `mshgnn graph`: the heterogeneous graph of a robot and group, as JSON, DOT or SVG.
 
-use crate::output::{print_json, write_atomic};
+use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
+use mshgnn_data::write_atomic;
 use mshgnn_graph::HeteroGraph;
 use mshgnn_morphology::Robot;
 use serde_json::json;

@@ -1,23 +1,25 @@
 //! `mshgnn preprocess`: raw data (or a generated set) -> a preprocessed store (`manifest.json` +
 //! one `.npz` per sequence) that `train` and `eval` read.
 
-use crate::data::convert::{expand_inputs, MatConverter, ReadOptions};
-use crate::data::formats::Format;
-use crate::data::solo::{warn_defect, write_solo_store};
-use crate::data::store::{write_store, Manifest};
 use crate::output::print_json;
 use crate::robots::load_robot;
+use crate::solo::{warn_defect, StderrProgress};
 use anyhow::{bail, Context, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use mshgnn_data::convert::{expand_inputs, MatConverter, ReadOptions};
+use mshgnn_data::formats::Format;
+use mshgnn_data::solo::write_solo_store_with;
+use mshgnn_data::store::{write_store, Manifest};
 use std::path::PathBuf;
 
-/// Default number of generated samples for `solo-com` (FACTS.md).
+/// Default number of generated samples for `solo-com` (the size of the paper's Solo set).
 pub const DEFAULT_SOLO_SAMPLES: usize = 100_000;
 
 /// Arguments of `mshgnn preprocess`.
 #[derive(Debug, clap::Args)]
 pub struct PreprocessArgs {
     /// Raw data format.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = format_parser())]
     pub format: Format,
     /// `.mat` files or folders (all `*.mat` inside, sorted); for `solo-com` the robot (NAME|PATH).
     #[arg(long, required = true, num_args = 1..)]
@@ -44,6 +46,14 @@ pub struct PreprocessArgs {
     /// Print one JSON object on stdout instead of the text summary.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--format`'s parser: the names of [`Format::ALL`], each with its description in `--help`.
+fn format_parser() -> impl TypedValueParser<Value = Format> {
+    PossibleValuesParser::new(
+        Format::ALL.map(|f| PossibleValue::new(f.name()).help(f.description())),
+    )
+    .try_map(|name| name.parse::<Format>())
 }
 
 /// Runs `mshgnn preprocess`.
@@ -116,8 +126,15 @@ fn run_solo(args: &PreprocessArgs) -> Result<Manifest> {
     let seed = args.seed.unwrap_or(0);
     let robot = load_robot(&label, None)?;
     let started = std::time::Instant::now();
-    let (manifest, store) = write_solo_store(&args.output, &robot, &label, samples, seed)
-        .with_context(|| format!("writing the store in {}", args.output.display()))?;
+    let (manifest, store) = write_solo_store_with(
+        &args.output,
+        &robot,
+        &label,
+        samples,
+        seed,
+        &mut StderrProgress::default(),
+    )
+    .with_context(|| format!("writing the store in {}", args.output.display()))?;
     warn_defect(&store);
     for s in &manifest.sequences {
         eprintln!("{}: {} samples", s.name, s.samples);

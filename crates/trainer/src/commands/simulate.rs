@@ -1,11 +1,12 @@
 //! `mshgnn simulate`: run the physics simulator (stand, walk, trot, pace, bound, pronk; flat or
 //! rough ground; optional sensor noise) and write a `.mat` recording that the umich-contact and
-//! quadsdk-grf readers accept.
+//! quadsdk-grf readers accept. The flags become [`SimOptions`]; where the simulator refuses an
+//! option, the message names the flag it came from.
 
 use crate::output::print_json;
 use crate::robots::load_robot;
-use crate::sim::{layout_for, simulate, write_recording, Gait, SimConfig, Terrain};
-use anyhow::Result;
+use anyhow::{Context, Result};
+use mshgnn_sim::{layout_for, simulate, write_recording, Gait, SimError, SimOptions, Terrain};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -50,10 +51,16 @@ pub struct SimulateArgs {
 
 /// Runs `mshgnn simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let gait = Gait::parse(&args.gait)?;
-    let terrain = Terrain::parse(&args.terrain)?;
+    let gait: Gait = args
+        .gait
+        .parse()
+        .with_context(|| format!("--gait {}", args.gait))?;
+    let terrain: Terrain = args
+        .terrain
+        .parse()
+        .with_context(|| format!("--terrain {}", args.terrain))?;
     let robot = load_robot(&args.robot, None)?;
-    let config = SimConfig {
+    let config = SimOptions {
         gait,
         seconds: args.seconds,
         speed: args.speed,
@@ -62,9 +69,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         terrain,
         noise: args.noise,
         seed: args.seed,
-        ..SimConfig::default()
+        ..SimOptions::default()
     };
-    let rec = simulate(&robot, &config)?;
+    let rec = simulate(&robot, &config).map_err(with_flag)?;
     write_recording(&args.out, &rec, &robot)?;
     let layout = layout_for(&robot);
     print_json(&json!({
@@ -82,4 +89,22 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         "summary": rec.summary(config.seconds.min(2.0) / 2.0),
         "foot_names": robot.tree.foot_names(),
     }))
+}
+
+/// Names the flag an option came from: `--seconds: seconds = -1: must be positive`.
+fn with_flag(e: SimError) -> anyhow::Error {
+    let flag = match &e {
+        SimError::InvalidOption { field, .. } => match *field {
+            "seconds" => Some("--seconds"),
+            "speed" => Some("--speed"),
+            "turn" => Some("--turn"),
+            "friction" => Some("--friction"),
+            _ => None,
+        },
+        _ => None,
+    };
+    match flag {
+        Some(flag) => anyhow::Error::new(e).context(flag),
+        None => e.into(),
+    }
 }

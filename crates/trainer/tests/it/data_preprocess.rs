@@ -6,7 +6,7 @@ use clap::Parser;
 use mshgnn_trainer::commands::preprocess;
 
 use crate::fixtures_data::{quadsdk_arrays, umich_arrays, write};
-use mshgnn_trainer::data::store::load_store;
+use mshgnn_data::store::load_store;
 
 #[derive(Parser)]
 struct Wrap {

@@ -1,16 +1,14 @@
 //! The crate's integration tests, one module per file, linked into one test binary: one link of
 //! the dependencies instead of one per file keeps a clean build's disk use and link time down.
+//! The data and simulator libraries test themselves (`crates/data/tests`, `crates/sim/tests`);
+//! these are the command line's tests.
 
 mod cli_robot_graph;
-mod data_errors;
-mod data_mat;
 mod data_preprocess;
-mod data_quadsdk;
-mod data_solo;
-mod data_store;
-mod data_umich;
+/// The data crate's `.mat` fixtures, one copy for both crates.
+#[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
 mod sim_command;
-mod sim_physics;
+mod solo_store;
 mod train_eval;
 mod train_windows;

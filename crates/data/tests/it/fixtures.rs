@@ -1,9 +1,10 @@
-//! Shared helpers of the `data_*` tests: raw `.mat` fixtures in the real layouts, written with the
+//! Shared helpers of the data tests (and, through `#[path]`, the trainer's preprocess and
+//! training tests): raw `.mat` fixtures in the real layouts, written with the
 //! project's own MAT writer, where each value encodes (array, row, column).
 
 #![allow(dead_code)]
 
-use mshgnn_trainer::data::mat_writer::{write_mat, MatArray};
+use mshgnn_data::mat_writer::{write_mat, MatArray};
 use std::path::Path;
 
 /// One array of a fixture: name, rows, columns, row-major values.

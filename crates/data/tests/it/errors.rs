@@ -1,14 +1,14 @@
 //! Bad raw files and tampered stores end in clear errors naming the file and the array.
 
-use crate::fixtures_data::{encoded, quadsdk_arrays, set, umich_arrays, write, Arr};
-use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
-use mshgnn_trainer::data::formats::{QUADSDK_GRF, UMICH_CONTACT};
-use mshgnn_trainer::data::store::{load_store, write_store};
-use mshgnn_trainer::data::DataError;
-use mshgnn_trainer::robots::load_robot;
+use crate::fixtures::{encoded, quadsdk_arrays, set, umich_arrays, write, Arr};
+use crate::load_robot;
+use mshgnn_data::convert::{MatConverter, ReadOptions};
+use mshgnn_data::formats::{QUADSDK_GRF, UMICH_CONTACT};
+use mshgnn_data::store::{load_store, write_store};
+use mshgnn_data::DataError;
 use std::path::Path;
 
-fn convert(path: &Path, options: ReadOptions) -> Result<mshgnn_trainer::data::Sequence, DataError> {
+fn convert(path: &Path, options: ReadOptions) -> Result<mshgnn_data::Sequence, DataError> {
     let robot = load_robot("mini_cheetah", None).unwrap();
     let conv = MatConverter::new(&UMICH_CONTACT, &robot, "mini_cheetah", options).unwrap();
     conv.convert(path)

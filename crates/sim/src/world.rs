@@ -1,14 +1,14 @@
 //! The robot as a rapier3d reduced-coordinate multibody: a free-floating base, one revolute joint
 //! per actuated joint (with the URDF limits), the merged bodies' masses and inertias from the
 //! morphology crate, a sphere per foot, a box for the trunk, flat ground or a heightfield
-//! ([`super::terrain`]), gravity -Z.
+//! ([`crate::terrain`]), gravity -Z.
 //!
 //! rapier works in `f32` glam types; everything here converts at the boundary and hands out
 //! nalgebra `f64` values.
 
-use super::terrain::{HeightMap, ROUGH_CELL};
+use crate::error::SimError;
+use crate::terrain::{HeightMap, ROUGH_CELL};
 use ::nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
-use anyhow::{bail, Context, Result};
 use mshgnn_morphology::{KinematicTree, Motion};
 use rapier3d::prelude::*;
 
@@ -86,6 +86,14 @@ fn iso(p: &Pose) -> Isometry3<f64> {
     )
 }
 
+/// The error of a multibody joint handle that rapier does not know.
+fn no_multibody() -> SimError {
+    SimError::Multibody {
+        part: "multibody".into(),
+        problem: "not in the world".into(),
+    }
+}
+
 /// A rotation taking the x axis onto `axis`.
 fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
@@ -100,13 +108,12 @@ impl SimWorld {
         base_pose: &Isometry3<f64>,
         q0: &[f64],
         options: &WorldOptions,
-    ) -> Result<Self> {
+    ) -> Result<Self, SimError> {
         if q0.len() != tree.joints.len() {
-            bail!(
-                "q0 has {} values, the robot {} joints",
-                q0.len(),
-                tree.joints.len()
-            );
+            return Err(SimError::InitialPosture {
+                values: q0.len(),
+                joints: tree.joints.len(),
+            });
         }
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -GRAVITY as f32);
@@ -153,7 +160,9 @@ impl SimWorld {
 
         // Bodies at their forward-kinematics poses.
         let zeros = vec![0.0; q0.len()];
-        let states = tree.body_states(q0, &zeros).context("forward kinematics")?;
+        let states = tree
+            .body_states(q0, &zeros)
+            .map_err(SimError::kinematics("forward kinematics"))?;
         let mut body_handles = Vec::with_capacity(tree.bodies.len());
         for (b, body) in tree.bodies.iter().enumerate() {
             let world_pose = base_pose * states.poses[b];
@@ -210,7 +219,9 @@ impl SimWorld {
         for j in order {
             let joint = &tree.joints[j];
             let Motion::Revolute(axis) = joint.motion else {
-                bail!("joint {}: only revolute joints are simulated", joint.name);
+                return Err(SimError::UnsupportedJoint {
+                    joint: joint.name.clone(),
+                });
             };
             joint_axes[j] = axis.into_inner();
             let align = x_to(&axis);
@@ -232,8 +243,9 @@ impl SimWorld {
                     builder,
                     true,
                 )
-                .with_context(|| {
-                    format!("joint {}: rapier refused the multibody joint", joint.name)
+                .ok_or_else(|| SimError::Multibody {
+                    part: format!("joint {}", joint.name),
+                    problem: "rapier refused the multibody joint".into(),
                 })?;
             joint_handles[j] = Some(h);
         }
@@ -255,7 +267,7 @@ impl SimWorld {
         Ok(sim)
     }
 
-    fn set_joint_positions(&mut self, q0: &[f64]) -> Result<()> {
+    fn set_joint_positions(&mut self, q0: &[f64]) -> Result<(), SimError> {
         let n = self.joint_handles.len();
         let first = self.joint_handles[0];
         {
@@ -263,14 +275,13 @@ impl SimWorld {
                 .world
                 .multibody_joints
                 .get_mut(first)
-                .context("multibody")?;
+                .ok_or_else(no_multibody)?;
             mb.forward_kinematics(&self.world.bodies, true);
             if mb.ndofs() != 6 + n {
-                bail!(
-                    "the multibody has {} degrees of freedom, expected {}",
-                    mb.ndofs(),
-                    6 + n
-                );
+                return Err(SimError::Multibody {
+                    part: "multibody".into(),
+                    problem: format!("{} degrees of freedom, expected {}", mb.ndofs(), 6 + n),
+                });
             }
         }
         let ids: Vec<usize> = self
@@ -285,7 +296,7 @@ impl SimWorld {
             .world
             .multibody_joints
             .get_mut(first)
-            .context("multibody")?;
+            .ok_or_else(no_multibody)?;
         let mut disp = vec![0.0f32; 6 + n];
         for (j, &id) in ids.iter().enumerate() {
             disp[id] = q0[j] as f32;

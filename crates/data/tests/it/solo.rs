@@ -1,12 +1,14 @@
 //! The Solo centroidal momentum set: determinism, split sizes, the test set's group orbit.
 
-use mshgnn_trainer::data::formats::{Format, TargetKind};
-use mshgnn_trainer::data::solo::{
-    build_solo_store, ensure_solo_store, generate_solo, largest_group, orbit_defect, orbit_extend,
-    split_indices, split_sizes, write_solo_store, SOLO_COM_FILE,
+use crate::load_robot;
+use mshgnn_data::formats::{Format, TargetKind};
+use mshgnn_data::solo::{
+    build_solo_store, check_solo_store, generate_solo, generate_solo_with, largest_group,
+    orbit_defect, orbit_extend, split_indices, split_sizes, store_exists, write_solo_store,
+    Progress, SOLO_COM_FILE,
 };
-use mshgnn_trainer::data::store::{load_store, read_npz};
-use mshgnn_trainer::robots::load_robot;
+use mshgnn_data::store::{load_store, read_npz};
+use mshgnn_data::DataError;
 
 #[test]
 fn same_seed_same_bytes() {
@@ -161,31 +163,54 @@ fn columns_follow_robot_joint_order() {
 }
 
 #[test]
-fn ensure_generates_once_then_checks() {
+fn check_accepts_its_own_store_and_names_what_differs() {
+    let robot = load_robot("solo", None).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let store = dir.path().join("solo-store");
-    ensure_solo_store(&store, "solo", 100, 2).unwrap();
-    let before = std::fs::read(store.join("manifest.json")).unwrap();
-    ensure_solo_store(&store, "solo", 100, 2).unwrap();
-    assert_eq!(std::fs::read(store.join("manifest.json")).unwrap(), before);
-    let e = ensure_solo_store(&store, "solo", 100, 3)
-        .unwrap_err()
-        .to_string();
+    assert!(!store_exists(&store));
+    write_solo_store(&store, &robot, "solo", 100, 2).unwrap();
+    assert!(store_exists(&store));
+    let m = check_solo_store(&store, "solo", 100, 2).unwrap();
+    assert_eq!(m.format, Format::SoloCom);
+    let e = check_solo_store(&store, "solo", 100, 3).unwrap_err();
     assert!(
-        e.contains("generator.seed") && e.contains("the store has 2, asked for 3"),
+        matches!(&e, DataError::StoreMismatch { key, .. } if key == "generator.seed"),
         "{e}"
     );
-    let e = ensure_solo_store(&store, "solo", 200, 2)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("generator.samples"), "{e}");
-    // A tampered store is caught on the check.
-    let f = store.join("val.npz");
-    let mut b = std::fs::read(&f).unwrap();
-    let n = b.len();
-    b[n - 100] ^= 0x10;
-    std::fs::write(&f, b).unwrap();
-    assert!(ensure_solo_store(&store, "solo", 100, 2).is_err());
+    assert!(
+        e.to_string().contains("the store has 2, asked for 3"),
+        "{e}"
+    );
+    let e = check_solo_store(&store, "solo", 200, 2).unwrap_err();
+    assert!(e.to_string().contains("generator.samples"), "{e}");
+    let e = check_solo_store(&store, "a1", 100, 2).unwrap_err();
+    assert!(e.to_string().contains("robot"), "{e}");
+}
+
+#[test]
+fn progress_is_told_how_far_the_sampling_got() {
+    #[derive(Default)]
+    struct Log(Vec<(&'static str, usize, usize)>, bool);
+    impl Progress for Log {
+        fn update(&mut self, what: &'static str, done: usize, total: usize) {
+            self.0.push((what, done, total));
+        }
+        fn finish(&mut self) {
+            self.1 = true;
+        }
+    }
+    let robot = load_robot("solo", None).unwrap();
+    let mut log = Log::default();
+    let a = generate_solo_with(&robot, 5000, 1, &mut log).unwrap();
+    assert_eq!(a, generate_solo(&robot, 5000, 1).unwrap());
+    assert_eq!(
+        log.0,
+        vec![
+            ("sampling states", 0, 5000),
+            ("sampling states", 4096, 5000)
+        ]
+    );
+    assert!(log.1);
 }
 
 /// Times the generation of the full 100,000-sample set (run with `--ignored --nocapture` in a

@@ -1,9 +1,9 @@
 //! quadsdk-grf: legs FL, RL, FR, RR onto the A1 by name; forces from the world into the base frame.
 
-use crate::fixtures_data::{code, force, quadsdk_arrays, write, QUADSDK_BASES};
-use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
-use mshgnn_trainer::data::formats::{TargetKind, QUADSDK_GRF};
-use mshgnn_trainer::robots::load_robot;
+use crate::fixtures::{code, force, quadsdk_arrays, write, QUADSDK_BASES};
+use crate::load_robot;
+use mshgnn_data::convert::{MatConverter, ReadOptions};
+use mshgnn_data::formats::{TargetKind, QUADSDK_GRF};
 
 fn base(name: &str) -> f64 {
     QUADSDK_BASES.iter().find(|b| b.0 == name).unwrap().2

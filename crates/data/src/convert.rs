@@ -185,7 +185,8 @@ impl<'r> MatConverter<'r> {
                     _ => {
                         return Err(DataError::Invalid {
                             what: format!("format table {format}"),
-                            problem: "--fk needs q and dq arrays".into(),
+                            problem: "forward kinematics (ReadOptions::fk) needs q and dq arrays"
+                                .into(),
                         })
                     }
                 };

@@ -1,16 +1,26 @@
-//! A physics simulator for the legged robots (rapier3d multibodies): stand, walk, trot, pace,
-//! bound and pronk on flat or rough ground, recording what the real data sets hold (IMU, joints,
-//! torques, feet, contacts and ground reaction forces), optionally with sensor noise, so that
-//! simulated sequences go through the same readers.
+//! A physics simulator for legged robots (rapier3d reduced-coordinate multibodies): stand, walk,
+//! trot, pace, bound and pronk on flat or rough ground, recording what the real data sets of the
+//! MS-HGNN experiments hold (IMU, joints, torques, feet, contacts and ground reaction forces),
+//! optionally with sensor noise, and writing it in their `.mat` layouts (the tables of
+//! [`mshgnn_data::formats`]), so that simulated sequences go through the same readers as real ones.
+//! `datasets/README.md` describes what it models and the shipped samples it made.
+//!
+//! It is a library of its own so that the physics (and its large rapier dependency) stays out of
+//! the model and the data crates, and speaks in its own types: a run is described by
+//! [`SimOptions`] (with [`Gait`] and [`Terrain`] enums), and every failure is a [`SimError`] that
+//! names the field, joint or computation it is about. Turning command-line flags into options is
+//! the trainer's job.
 //!
 //! - [`world`]: robot -> rapier3d multibody, ground, contact forces;
 //! - [`controller`]: leg IK, joint PD with stance feed-forward and attitude feedback, foot targets;
 //! - [`gait`]: gait timing, per-leg phase offsets and swing trajectories;
 //! - [`terrain`]: flat ground or a seeded rough heightfield;
 //! - [`noise`]: the optional sensor noise and its levels;
-//! - [`record`]: the recording and its `.mat` layout.
+//! - [`record`]: the recording and its `.mat` layout;
+//! - [`error`]: [`SimError`].
 
 pub mod controller;
+pub mod error;
 pub mod gait;
 pub mod noise;
 pub mod record;
@@ -18,13 +28,13 @@ pub mod terrain;
 pub mod world;
 
 pub use controller::{BaseMotion, ControlParams, Controller};
+pub use error::SimError;
 pub use gait::{Gait, GaitTiming, GAITS};
 pub use noise::SensorNoise;
 pub use record::{layout_for, recording_mat_bytes, write_recording, Recording, Summary};
-pub use terrain::{HeightMap, Terrain};
+pub use terrain::{HeightMap, Terrain, TERRAINS};
 pub use world::{SimWorld, WorldOptions};
 
-use anyhow::Result;
 use mshgnn_morphology::Robot;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -39,9 +49,9 @@ pub const PHYSICS_DT: f64 = 0.001;
 const ATT_KP: f64 = 6.0;
 const ATT_KD: f64 = 0.4;
 
-/// What to simulate.
+/// What to simulate. [`simulate`] checks the numeric fields ([`SimOptions::validate`]).
 #[derive(Debug, Clone, Copy)]
-pub struct SimConfig {
+pub struct SimOptions {
     /// Gait.
     pub gait: Gait,
     /// Simulated time (s).
@@ -68,7 +78,7 @@ pub struct SimConfig {
     pub seed: u64,
 }
 
-impl Default for SimConfig {
+impl Default for SimOptions {
     fn default() -> Self {
         Self {
             gait: Gait::Stand,
@@ -85,13 +95,58 @@ impl Default for SimConfig {
     }
 }
 
+impl SimOptions {
+    /// Longest run [`simulate`] accepts (s).
+    pub const MAX_SECONDS: f64 = 3600.0;
+    /// Largest speed and turn-rate command magnitude (m/s, rad/s).
+    pub const MAX_COMMAND: f64 = 3.0;
+
+    /// Checks the numeric fields: `seconds` and `friction` finite and positive, `seconds` at most
+    /// [`MAX_SECONDS`](Self::MAX_SECONDS), `speed` and `turn` finite and within
+    /// +-[`MAX_COMMAND`](Self::MAX_COMMAND), `phase` and `yaw_jitter` finite.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidOption`] naming the first field that fails, in that order.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let invalid = |field, value, reason| {
+            Err(SimError::InvalidOption {
+                field,
+                value,
+                reason,
+            })
+        };
+        if !(self.seconds.is_finite() && self.seconds > 0.0) {
+            return invalid("seconds", self.seconds, "must be positive");
+        }
+        if !(self.friction.is_finite() && self.friction > 0.0) {
+            return invalid("friction", self.friction, "must be positive");
+        }
+        if !(self.speed.is_finite() && self.speed.abs() <= Self::MAX_COMMAND) {
+            return invalid("speed", self.speed, "must be within [-3, 3] m/s");
+        }
+        if !(self.turn.is_finite() && self.turn.abs() <= Self::MAX_COMMAND) {
+            return invalid("turn", self.turn, "must be within [-3, 3] rad/s");
+        }
+        if self.seconds > Self::MAX_SECONDS {
+            return invalid("seconds", self.seconds, "at most 3600");
+        }
+        if !self.phase.is_finite() {
+            return invalid("phase", self.phase, "must be finite");
+        }
+        if !self.yaw_jitter.is_finite() {
+            return invalid("yaw_jitter", self.yaw_jitter, "must be finite");
+        }
+        Ok(())
+    }
+}
+
 /// Sample rate of a robot's real data set: 500 Hz for `a1`, 1000 Hz otherwise.
 pub fn rate_for(robot: &Robot) -> f64 {
     layout_for(robot).rate_hz
 }
 
 /// Default controller gains and commands for `config`.
-pub fn control_params(config: &SimConfig, mass: f64) -> ControlParams {
+pub fn control_params(config: &SimOptions, mass: f64) -> ControlParams {
     ControlParams {
         attitude_kp: ATT_KP * mass,
         attitude_kd: ATT_KD * mass,
@@ -106,10 +161,10 @@ pub fn control_params(config: &SimConfig, mass: f64) -> ControlParams {
 fn new_episode(
     robot: &Robot,
     controller: &Controller,
-    config: &SimConfig,
+    config: &SimOptions,
     terrain: &Option<HeightMap>,
     rng: &mut ChaCha8Rng,
-) -> Result<SimWorld> {
+) -> Result<SimWorld, SimError> {
     let tree = &robot.tree;
     // Drawn even when the amplitude is zero, so the stream (and the episodes after a fall) do not
     // depend on it.
@@ -133,23 +188,13 @@ fn new_episode(
 }
 
 /// Simulates `config` on `robot` and records it at the robot's data-set rate.
-pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
+///
+/// # Errors
+/// [`SimError::InvalidOption`] for an option out of range (checked before anything runs);
+/// [`SimError::Kinematics`] or [`SimError::Multibody`] when the robot cannot be simulated.
+pub fn simulate(robot: &Robot, config: &SimOptions) -> Result<Recording, SimError> {
     let tree = &robot.tree;
-    if !(config.seconds.is_finite() && config.seconds > 0.0) {
-        anyhow::bail!("--seconds {}: must be positive", config.seconds);
-    }
-    if !(config.friction.is_finite() && config.friction > 0.0) {
-        anyhow::bail!("--friction {}: must be positive", config.friction);
-    }
-    if !(config.speed.is_finite() && config.speed.abs() <= 3.0) {
-        anyhow::bail!("--speed {}: must be within [-3, 3] m/s", config.speed);
-    }
-    if !(config.turn.is_finite() && config.turn.abs() <= 3.0) {
-        anyhow::bail!("--turn {}: must be within [-3, 3] rad/s", config.turn);
-    }
-    if config.seconds > 3600.0 {
-        anyhow::bail!("--seconds {}: at most 3600", config.seconds);
-    }
+    config.validate()?;
     // The map reaches past where the commanded motion could take the robot (with margin for
     // speed overshoot); walking off it would count as a fall.
     let terrain = match config.terrain {
@@ -165,9 +210,6 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
     let steps = (config.seconds / PHYSICS_DT).round() as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let params = control_params(config, tree.total_mass());
-    if !(config.yaw_jitter.is_finite() && config.phase.is_finite()) {
-        anyhow::bail!("phase and yaw jitter must be finite");
-    }
     let mut controller = Controller::new(tree, config.gait, config.gait.timing(), params)?;
     controller.phase = config.phase;
     let fresh = controller.clone();
@@ -236,7 +278,9 @@ pub fn simulate(robot: &Robot, config: &SimConfig) -> Result<Recording> {
             rec.dq.extend_from_slice(&dq);
             rec.tau.extend_from_slice(&cmd.tau);
             rec.tau_est.extend_from_slice(&tau_est);
-            let (fp, fv) = tree.foot_kinematics(&q, &dq)?;
+            let (fp, fv) = tree
+                .foot_kinematics(&q, &dq)
+                .map_err(SimError::kinematics("foot kinematics"))?;
             for k in 0..nf {
                 rec.p.extend_from_slice(&[fp[k].x, fp[k].y, fp[k].z]);
                 rec.v.extend_from_slice(&[fv[k].x, fv[k].y, fv[k].z]);

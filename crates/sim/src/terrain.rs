@@ -10,8 +10,11 @@
 //! one seed always gives the same ground; a different seed, different ground. This is the kind of
 //! uneven ground of the A1 "unseen terrain" sequences (Quad-SDK on rough patches), not stairs.
 
+use crate::error::SimError;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::fmt;
+use std::str::FromStr;
 
 /// Peak height of the rough surface (m).
 pub const ROUGH_AMPLITUDE: f64 = 0.02;
@@ -32,17 +35,33 @@ pub enum Terrain {
     Rough,
 }
 
-impl Terrain {
-    /// Parses `flat` or `rough`.
-    pub fn parse(s: &str) -> anyhow::Result<Self> {
-        match s {
-            "flat" => Ok(Terrain::Flat),
-            "rough" => Ok(Terrain::Rough),
-            _ => anyhow::bail!("--terrain {s}: unknown (terrains: flat, rough)"),
-        }
-    }
+/// Every terrain, in the order a command line lists them.
+pub const TERRAINS: [Terrain; 2] = [Terrain::Flat, Terrain::Rough];
 
-    /// The name used on the command line.
+impl FromStr for Terrain {
+    type Err = SimError;
+
+    /// Parses `flat` or `rough`.
+    fn from_str(s: &str) -> Result<Self, SimError> {
+        TERRAINS
+            .iter()
+            .copied()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| SimError::UnknownTerrain {
+                name: s.to_string(),
+                known: TERRAINS.map(Terrain::name).join(", "),
+            })
+    }
+}
+
+impl fmt::Display for Terrain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Terrain {
+    /// The terrain's name (what [`FromStr`] parses).
     pub fn name(self) -> &'static str {
         match self {
             Terrain::Flat => "flat",

@@ -2,13 +2,13 @@
 //! every gait's forces, contacts and duty factor, rough terrain, sensor noise, the mirror symmetry
 //! of the data, and the `.mat` output read back through the project's readers.
 
+use crate::load_robot;
+use mshgnn_data::convert::{MatConverter, ReadOptions};
+use mshgnn_data::formats::{QUADSDK_GRF, UMICH_CONTACT};
 use mshgnn_morphology::{Motion, Representation, Robot};
-use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
-use mshgnn_trainer::data::formats::{QUADSDK_GRF, UMICH_CONTACT};
-use mshgnn_trainer::robots::load_robot;
-use mshgnn_trainer::sim::world::GRAVITY;
-use mshgnn_trainer::sim::{
-    recording_mat_bytes, simulate, write_recording, Gait, HeightMap, Recording, SimConfig, Terrain,
+use mshgnn_sim::world::GRAVITY;
+use mshgnn_sim::{
+    recording_mat_bytes, simulate, write_recording, Gait, HeightMap, Recording, SimOptions, Terrain,
 };
 use nalgebra::{DVector, Quaternion, UnitQuaternion, Vector3};
 
@@ -20,7 +20,7 @@ fn stand(seconds: f64) -> (Robot, Recording) {
     let r = robot();
     let rec = simulate(
         &r,
-        &SimConfig {
+        &SimOptions {
             gait: Gait::Stand,
             seconds,
             ..Default::default()
@@ -147,7 +147,7 @@ fn steady_trot_carries_weight_with_consistent_contacts_and_duty() {
     let robot = robot();
     let rec = simulate(
         &robot,
-        &SimConfig {
+        &SimOptions {
             gait: Gait::Trot,
             seconds: 2.0,
             speed: 0.3,
@@ -248,7 +248,7 @@ fn written_mat_reads_back_through_the_umich_contact_reader_unchanged() {
 #[test]
 fn same_seed_gives_the_same_bytes() {
     let robot = robot();
-    let config = SimConfig {
+    let config = SimOptions {
         gait: Gait::Trot,
         seconds: 0.1,
         speed: 0.2,
@@ -257,7 +257,7 @@ fn same_seed_gives_the_same_bytes() {
     };
     let a = simulate(&robot, &config).unwrap();
     let b = simulate(&robot, &config).unwrap();
-    let layout = mshgnn_trainer::sim::layout_for(&robot);
+    let layout = mshgnn_sim::layout_for(&robot);
     assert_eq!(
         recording_mat_bytes(&a, &robot, layout).unwrap(),
         recording_mat_bytes(&b, &robot, layout).unwrap()
@@ -269,7 +269,7 @@ fn a1_stands_at_500_hz_and_reads_back_through_the_quadsdk_grf_reader() {
     let robot = load_robot("a1", None).unwrap();
     let rec = simulate(
         &robot,
-        &SimConfig {
+        &SimOptions {
             gait: Gait::Stand,
             seconds: 1.0,
             ..Default::default()
@@ -317,7 +317,7 @@ fn a1_stands_at_500_hz_and_reads_back_through_the_quadsdk_grf_reader() {
 fn check_gait(robot: &Robot, gait: Gait) {
     let rec = simulate(
         robot,
-        &SimConfig {
+        &SimOptions {
             gait,
             seconds: 2.0,
             speed: 0.4,
@@ -394,7 +394,7 @@ fn every_gait_carries_its_weight_on_a1() {
 #[test]
 fn rough_terrain_is_walkable_uneven_and_deterministic() {
     let robot = robot();
-    let config = SimConfig {
+    let config = SimOptions {
         gait: Gait::Trot,
         seconds: 2.0,
         speed: 0.5,
@@ -438,15 +438,15 @@ fn rough_terrain_is_walkable_uneven_and_deterministic() {
     println!("rough: contact foot heights {lo:.4} .. {hi:.4} m");
     assert!(hi - lo > 0.01 && hi - lo < 0.06, "{lo} .. {hi}");
     // Same seed, same bytes; another seed, another ground.
-    let short = SimConfig {
+    let short = SimOptions {
         seconds: 1.0,
         ..config
     };
-    let layout = mshgnn_trainer::sim::layout_for(&robot);
-    let bytes = |c: &SimConfig| recording_mat_bytes(&simulate(&robot, c).unwrap(), &robot, layout);
+    let layout = mshgnn_sim::layout_for(&robot);
+    let bytes = |c: &SimOptions| recording_mat_bytes(&simulate(&robot, c).unwrap(), &robot, layout);
     let a = bytes(&short).unwrap();
     assert_eq!(a, bytes(&short).unwrap());
-    assert_ne!(a, bytes(&SimConfig { seed: 5, ..short }).unwrap());
+    assert_ne!(a, bytes(&SimOptions { seed: 5, ..short }).unwrap());
     let map = HeightMap::rough(4, 3.0);
     assert_eq!(map.height(0.1, -0.2), 0.0, "level start");
     assert_ne!(
@@ -458,7 +458,7 @@ fn rough_terrain_is_walkable_uneven_and_deterministic() {
 #[test]
 fn noise_perturbs_the_sensor_channels_by_the_documented_sigma_only() {
     let robot = load_robot("a1", None).unwrap();
-    let config = SimConfig {
+    let config = SimOptions {
         gait: Gait::Trot,
         seconds: 1.0,
         speed: 0.3,
@@ -468,7 +468,7 @@ fn noise_perturbs_the_sensor_channels_by_the_documented_sigma_only() {
     let clean = simulate(&robot, &config).unwrap();
     let noisy = simulate(
         &robot,
-        &SimConfig {
+        &SimOptions {
             noise: true,
             ..config
         },
@@ -484,7 +484,7 @@ fn noise_perturbs_the_sensor_channels_by_the_documented_sigma_only() {
     ] {
         assert_eq!(a, b, "{name} must stay clean");
     }
-    use mshgnn_trainer::sim::noise::*;
+    use mshgnn_sim::noise::*;
     for (name, a, b, sigma) in [
         ("imu_acc", &clean.imu_acc, &noisy.imu_acc, SIGMA_ACC),
         ("imu_omega", &clean.imu_omega, &noisy.imu_omega, SIGMA_GYRO),
@@ -551,7 +551,7 @@ fn mirrored_command_gives_mirrored_data() {
     let tree = &robot.tree;
     let group = robot.group("c2").unwrap();
     let rep = Representation::new(&group.elements[1].action, tree);
-    let base = SimConfig {
+    let base = SimOptions {
         gait: Gait::Trot,
         seconds: 1.0,
         speed: 0.4,
@@ -563,7 +563,7 @@ fn mirrored_command_gives_mirrored_data() {
     let a = simulate(&robot, &base).unwrap();
     let b = simulate(
         &robot,
-        &SimConfig {
+        &SimOptions {
             turn: -0.5,
             phase: 0.5,
             ..base

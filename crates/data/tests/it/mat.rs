@@ -1,8 +1,8 @@
 //! The project's MAT v5 writer, read back with the `matfile` crate.
 
-use mshgnn_trainer::data::mat::{parse_mat, read_mat};
-use mshgnn_trainer::data::mat_writer::{mat_bytes, write_mat, MatArray, HEADER_TEXT};
-use mshgnn_trainer::data::DataError;
+use mshgnn_data::mat::{parse_mat, read_mat};
+use mshgnn_data::mat_writer::{mat_bytes, write_mat, MatArray, HEADER_TEXT};
+use mshgnn_data::DataError;
 use std::path::Path;
 
 #[test]

@@ -1,10 +1,10 @@
 //! umich-contact: data columns (legs FR, FL, RR, RL) land on the robot's joints and feet by name.
 
-use crate::fixtures_data::{code, contact, umich_arrays, write, UMICH_BASES};
-use mshgnn_trainer::data::convert::{MatConverter, ReadOptions};
-use mshgnn_trainer::data::formats::{Format, TargetKind, UMICH_CONTACT};
-use mshgnn_trainer::data::store::{load_store, write_store};
-use mshgnn_trainer::robots::load_robot;
+use crate::fixtures::{code, contact, umich_arrays, write, UMICH_BASES};
+use crate::load_robot;
+use mshgnn_data::convert::{MatConverter, ReadOptions};
+use mshgnn_data::formats::{Format, TargetKind, UMICH_CONTACT};
+use mshgnn_data::store::{load_store, write_store};
 
 fn base(name: &str) -> f64 {
     UMICH_BASES.iter().find(|b| b.0 == name).unwrap().2
@@ -125,7 +125,7 @@ fn columns_land_on_robot_names() {
 
 #[test]
 fn single_precision_files_are_accepted() {
-    use mshgnn_trainer::data::mat_writer::{write_mat, MatArray};
+    use mshgnn_data::mat_writer::{write_mat, MatArray};
     let dir = tempfile::tempdir().unwrap();
     let raw = dir.path().join("single.mat");
     let arrays = umich_arrays(3);

@@ -1,4 +1,5 @@
-//! Small file-system helpers: atomic file writes (temporary name beside the target, then rename).
+//! Small file-system helpers: atomic file writes (temporary name beside the target, then rename),
+//! used by the store, the `.mat` writer and the trainer's own result files.
 
 use super::error::DataError;
 use std::io::Write;
@@ -27,7 +28,10 @@ pub(crate) fn parent_of(path: &Path) -> &Path {
 
 /// Writes `bytes` to `path` atomically: a reader sees the old file or the whole new one, never a
 /// half-written file. Creates the folder if needed.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
+///
+/// # Errors
+/// [`DataError::Io`] naming the folder, the temporary file or `path`; the temporary file is removed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
     let dir = parent_of(path);
     std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
     let tmp = temp_beside(path);

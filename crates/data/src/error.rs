@@ -100,7 +100,7 @@ pub enum DataError {
         key: String,
         /// Its rows.
         rows: usize,
-        /// The minimum (`--min-rows`).
+        /// The minimum ([`ReadOptions::min_rows`](crate::ReadOptions::min_rows)).
         min_rows: usize,
     },
     /// A value is unusable (e.g. a zero-length orientation quaternion).

@@ -1,10 +1,10 @@
 //! The preprocessed store: round trip, checks on load, crash-safe rewrites.
 
-use mshgnn_trainer::data::formats::{Format, TargetKind};
-use mshgnn_trainer::data::store::{
+use mshgnn_data::formats::{Format, TargetKind};
+use mshgnn_data::store::{
     channels, load_store, npz_bytes, read_manifest, write_store, Sequence, StoreHeader, Targets,
 };
-use mshgnn_trainer::data::DataError;
+use mshgnn_data::DataError;
 use std::path::Path;
 
 fn header() -> StoreHeader {
@@ -117,7 +117,7 @@ fn replace_sequence_file(dir: &Path, file: &str, inputs: &[f32], rows: usize, co
     std::fs::write(&path, bytes).unwrap();
     // Re-sign the manifest so that only the content check can fail.
     let mut m = read_manifest(dir).unwrap();
-    m.checksum = mshgnn_trainer::data::store::store_checksum(dir, &m).unwrap();
+    m.checksum = mshgnn_data::store::store_checksum(dir, &m).unwrap();
     std::fs::write(dir.join("manifest.json"), serde_json::to_vec(&m).unwrap()).unwrap();
 }
 

@@ -2,9 +2,9 @@
 //! feed-forward, torque-limited by the URDF effort; foot targets for standing and trotting
 //! (Raibert-style foot placement from the velocity error).
 
-use super::gait::{swing_point, Gait, GaitTiming, LegPhase};
-use super::world::GRAVITY;
-use anyhow::{Context, Result};
+use crate::error::SimError;
+use crate::gait::{swing_point, Gait, GaitTiming, LegPhase};
+use crate::world::GRAVITY;
 use mshgnn_morphology::{KinematicTree, Motion};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -16,9 +16,11 @@ pub type LegJacobians = (Vec<Vector3<f64>>, Vec<Matrix3<f64>>);
 
 /// Foot positions (base frame) and, per foot, the 3x3 Jacobian of the foot position with respect to
 /// its branch's joints (base frame), at `q`.
-pub fn leg_jacobians(tree: &KinematicTree, q: &[f64]) -> Result<LegJacobians> {
+pub fn leg_jacobians(tree: &KinematicTree, q: &[f64]) -> Result<LegJacobians, SimError> {
     let zeros = vec![0.0; q.len()];
-    let s = tree.body_states(q, &zeros).context("forward kinematics")?;
+    let s = tree
+        .body_states(q, &zeros)
+        .map_err(SimError::kinematics("forward kinematics"))?;
     let mut feet = Vec::with_capacity(tree.branches.len());
     let mut jacs = Vec::with_capacity(tree.branches.len());
     for branch in &tree.branches {
@@ -50,7 +52,7 @@ pub fn solve_ik(
     q: &mut [f64],
     targets: &[Vector3<f64>],
     iterations: usize,
-) -> Result<f64> {
+) -> Result<f64, SimError> {
     let mut err = f64::INFINITY;
     for _ in 0..iterations {
         let (feet, jacs) = leg_jacobians(tree, q)?;
@@ -188,7 +190,7 @@ pub fn stance_loads(
 }
 
 /// Knee-backward initial guesses and IK for the nominal stance.
-pub fn stand_posture(tree: &KinematicTree, targets: &[Vector3<f64>]) -> Result<Vec<f64>> {
+pub fn stand_posture(tree: &KinematicTree, targets: &[Vector3<f64>]) -> Result<Vec<f64>, SimError> {
     let n = tree.joints.len();
     let mut best: Option<(f64, Vec<f64>)> = None;
     for sign in [1.0, -1.0] {
@@ -202,7 +204,9 @@ pub fn stand_posture(tree: &KinematicTree, targets: &[Vector3<f64>]) -> Result<V
         let err = solve_ik(tree, &mut q, targets, 40)?;
         // Prefer knees behind the hip (both shipped quadrupeds).
         let zeros = vec![0.0; n];
-        let s = tree.body_states(&q, &zeros)?;
+        let s = tree
+            .body_states(&q, &zeros)
+            .map_err(SimError::kinematics("forward kinematics"))?;
         let mut back = 0.0;
         for branch in &tree.branches {
             if branch.joints.len() >= 3 {
@@ -231,9 +235,11 @@ impl Controller {
         gait: Gait,
         timing: GaitTiming,
         params: ControlParams,
-    ) -> Result<Self> {
+    ) -> Result<Self, SimError> {
         let n = tree.joints.len();
-        let (p0, _) = tree.foot_kinematics(&vec![0.0; n], &vec![0.0; n])?;
+        let (p0, _) = tree
+            .foot_kinematics(&vec![0.0; n], &vec![0.0; n])
+            .map_err(SimError::kinematics("foot kinematics"))?;
         let reach = p0.iter().map(|p| -p.z).sum::<f64>() / p0.len() as f64;
         let height = 0.72 * reach;
         let nominal: Vec<Vector3<f64>> =
@@ -294,7 +300,7 @@ impl Controller {
         q: &[f64],
         dq: &[f64],
         base: &BaseMotion,
-    ) -> Result<Command> {
+    ) -> Result<Command, SimError> {
         let BaseMotion {
             orientation,
             velocity: base_velocity,
@@ -347,7 +353,10 @@ impl Controller {
         let (_, jacs) = leg_jacobians(tree, &self.q_des)?;
         let (_, jacs_now) = leg_jacobians(tree, q)?;
         let (feet_now, _) = leg_jacobians(tree, q)?;
-        let com = tree.center_of_mass(q).context("centre of mass")?.coords;
+        let com = tree
+            .center_of_mass(q)
+            .map_err(SimError::kinematics("centre of mass"))?
+            .coords;
         // Attitude feedback (the legs' own PD holds the posture only softly): a roll / pitch moment
         // from a PD on the tilt, realised by shifting the vertical loads between stance feet.
         let att = heading * tilt.scaled_axis();

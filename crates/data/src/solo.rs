@@ -1,4 +1,5 @@
-//! The Solo centroidal momentum data set (FACTS.md), generated from the robot description.
+//! The Solo centroidal momentum data set of the paper's experiments (synthetic: random joint
+//! states labelled with their centroidal momentum), generated from the robot description.
 //!
 //! - Samples: one `ChaCha8Rng::seed_from_u64(seed)` draws every state in order with
 //!   `tree.sample_state` (positions uniform in the limits clipped to [-pi, pi], velocities uniform
@@ -26,13 +27,14 @@ use nalgebra::DVector;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Name of the file holding all samples before the split.
 pub const SOLO_COM_FILE: &str = "solo-com.npz";
 
-/// Samples shown with a progress bar from this many on.
-const PROGRESS_FROM: usize = 20_000;
+/// Largest [`SoloStore::orbit_defect`] of a robot that counts as exactly symmetric under the group
+/// (above it, a caller should warn that the orbit labels are not the recomputed momenta).
+pub const ORBIT_DEFECT_TOLERANCE: f64 = 1e-6;
 
 /// Generated states and labels, row-major.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,30 +118,38 @@ fn robot_error(robot: &Robot, problem: String) -> DataError {
     }
 }
 
-fn progress(len: usize, message: &'static str) -> indicatif::ProgressBar {
-    if len < PROGRESS_FROM {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({per_sec}, {eta})")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.set_message(message);
-    bar
+/// Told how far a long generation has got, so that a caller can draw a progress bar; the library
+/// draws nothing itself. `()` reports nowhere.
+pub trait Progress {
+    /// `done` of `total` items of the step `what` (e.g. "sampling states") are finished. Called
+    /// every few thousand items, not for each one.
+    fn update(&mut self, what: &'static str, done: usize, total: usize);
+
+    /// The step is finished.
+    fn finish(&mut self) {}
+}
+
+impl Progress for () {
+    fn update(&mut self, _what: &'static str, _done: usize, _total: usize) {}
 }
 
 /// Draws `samples` states with one RNG seeded by `seed` and labels each with its centroidal
 /// momentum. Deterministic: the same robot, count and seed give the same values.
 pub fn generate_solo(robot: &Robot, samples: usize, seed: u64) -> Result<SoloSamples, DataError> {
+    generate_solo_with(robot, samples, seed, &mut ())
+}
+
+/// [`generate_solo`], reporting to `progress` as it goes.
+pub fn generate_solo_with(
+    robot: &Robot,
+    samples: usize,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<SoloSamples, DataError> {
+    const WHAT: &str = "sampling states";
     let tree = &robot.tree;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = SoloSamples::with_capacity(tree.joints.len(), samples);
-    let bar = progress(samples, "sampling states");
     for i in 0..samples {
         let (q, dq) = tree.sample_state(&mut rng);
         let h = tree
@@ -147,10 +157,10 @@ pub fn generate_solo(robot: &Robot, samples: usize, seed: u64) -> Result<SoloSam
             .map_err(|e| robot_error(robot, format!("sample {i}: centroidal momentum: {e}")))?;
         out.push(&q, &dq, &h);
         if i % 4096 == 0 {
-            bar.set_position(i as u64);
+            progress.update(WHAT, i, samples);
         }
     }
-    bar.finish_and_clear();
+    progress.finish();
     Ok(out)
 }
 
@@ -272,13 +282,24 @@ pub fn build_solo_store(
     samples: usize,
     seed: u64,
 ) -> Result<SoloStore, DataError> {
+    build_solo_store_with(robot, robot_label, samples, seed, &mut ())
+}
+
+/// [`build_solo_store`], reporting the sampling to `progress`.
+pub fn build_solo_store_with(
+    robot: &Robot,
+    robot_label: &str,
+    samples: usize,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<SoloStore, DataError> {
     if samples == 0 {
         return Err(DataError::Invalid {
-            what: "--samples".into(),
+            what: "samples".into(),
             problem: "must be at least 1".into(),
         });
     }
-    let data = generate_solo(robot, samples, seed)?;
+    let data = generate_solo_with(robot, samples, seed, progress)?;
     let split = split_indices(samples, seed);
     let group = largest_group(robot)?;
     let test = orbit_extend(robot, &group, &data.select(&split.test));
@@ -335,7 +356,19 @@ pub fn write_solo_store(
     samples: usize,
     seed: u64,
 ) -> Result<(Manifest, SoloStore), DataError> {
-    let mut store = build_solo_store(robot, robot_label, samples, seed)?;
+    write_solo_store_with(dir, robot, robot_label, samples, seed, &mut ())
+}
+
+/// [`write_solo_store`], reporting the sampling to `progress`.
+pub fn write_solo_store_with(
+    dir: &Path,
+    robot: &Robot,
+    robot_label: &str,
+    samples: usize,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<(Manifest, SoloStore), DataError> {
+    let mut store = build_solo_store_with(robot, robot_label, samples, seed, progress)?;
     let extra = vec![(
         SOLO_COM_FILE.to_string(),
         std::mem::take(&mut store.com_npz),
@@ -347,26 +380,26 @@ pub fn write_solo_store(
     Ok((manifest, store))
 }
 
-/// Makes sure `dir` holds the Solo store for `robot` (name or symmetry-file path, compared as
-/// given), `samples` and `seed`: generates it when `dir/manifest.json` is missing, otherwise loads
-/// and checks it (format, robot, generator settings, shapes, values, checksum). Returns `dir`.
-pub fn ensure_solo_store(
+/// Whether `dir` holds a store at all (its `manifest.json` exists); [`check_solo_store`] tells
+/// whether it is the one asked for.
+pub fn store_exists(dir: &Path) -> bool {
+    dir.join(MANIFEST).exists()
+}
+
+/// Checks that `dir` holds the Solo store for `robot_label` (compared as given), `samples` and
+/// `seed`: format, robot, generator settings, then the whole store as [`load_store`] checks it
+/// (shapes, values, checksum). Returns its manifest.
+///
+/// # Errors
+/// [`DataError::StoreMismatch`] naming the manifest key that differs, or whatever
+/// [`load_store`] finds.
+pub fn check_solo_store(
     dir: &Path,
-    robot: &str,
+    robot_label: &str,
     samples: usize,
     seed: u64,
-) -> anyhow::Result<PathBuf> {
+) -> Result<Manifest, DataError> {
     let manifest_file = dir.join(MANIFEST);
-    if !manifest_file.exists() {
-        let loaded = crate::robots::load_robot(robot, None)?;
-        eprintln!(
-            "generating the solo-com store in {} ({samples} samples, seed {seed})",
-            dir.display()
-        );
-        let (_, store) = write_solo_store(dir, &loaded, robot, samples, seed)?;
-        warn_defect(&store);
-        return Ok(dir.to_path_buf());
-    }
     let manifest = read_manifest(dir)?;
     let mismatch = |key: &str, found: String, wanted: String| DataError::StoreMismatch {
         path: manifest_file.clone(),
@@ -375,10 +408,18 @@ pub fn ensure_solo_store(
         wanted,
     };
     if manifest.format != Format::SoloCom {
-        return Err(mismatch("format", manifest.format.to_string(), "solo-com".into()).into());
+        return Err(mismatch(
+            "format",
+            manifest.format.to_string(),
+            "solo-com".into(),
+        ));
     }
-    if manifest.robot != robot {
-        return Err(mismatch("robot", manifest.robot.clone(), robot.to_string()).into());
+    if manifest.robot != robot_label {
+        return Err(mismatch(
+            "robot",
+            manifest.robot.clone(),
+            robot_label.to_string(),
+        ));
     }
     match &manifest.generator {
         None => {
@@ -386,34 +427,24 @@ pub fn ensure_solo_store(
                 "generator",
                 "none".into(),
                 format!("samples {samples}, seed {seed}"),
-            )
-            .into())
+            ))
         }
         Some(g) if g.samples != samples => {
             return Err(mismatch(
                 "generator.samples",
                 g.samples.to_string(),
                 samples.to_string(),
-            )
-            .into())
+            ))
         }
         Some(g) if g.seed != seed => {
-            return Err(mismatch("generator.seed", g.seed.to_string(), seed.to_string()).into())
+            return Err(mismatch(
+                "generator.seed",
+                g.seed.to_string(),
+                seed.to_string(),
+            ))
         }
         Some(_) => {}
     }
-    load_store(dir)?;
-    Ok(dir.to_path_buf())
-}
-
-/// Prints a warning on stderr when the robot is not exactly symmetric under the group used for
-/// the test orbit.
-pub fn warn_defect(store: &SoloStore) {
-    if store.orbit_defect > 1e-6 {
-        eprintln!(
-            "warning: the robot is not exactly symmetric under {}: orbit labels differ from the \
-             recomputed momentum by up to {:.2e} (relative)",
-            store.group.key, store.orbit_defect
-        );
-    }
+    let (manifest, _) = load_store(dir)?;
+    Ok(manifest)
 }

@@ -21,7 +21,10 @@
 //! holds duty 0.6 with a short period: the joint-PD controller has no ballistic planner, so the
 //! flight phase (all four feet up, 0.12 s) is kept short enough that the legs catch the body.
 
+use crate::error::SimError;
 use serde::Serialize;
+use std::fmt;
+use std::str::FromStr;
 
 /// A gait the simulator can run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -42,7 +45,7 @@ pub enum Gait {
     Pronk,
 }
 
-/// Every gait, in the order `--help` lists them.
+/// Every gait, in the order a command line lists them.
 pub const GAITS: [Gait; 6] = [
     Gait::Stand,
     Gait::Walk,
@@ -52,20 +55,30 @@ pub const GAITS: [Gait; 6] = [
     Gait::Pronk,
 ];
 
-impl Gait {
+impl FromStr for Gait {
+    type Err = SimError;
+
     /// Parses a gait name (`stand, walk, trot, pace, bound, pronk`).
-    pub fn parse(s: &str) -> anyhow::Result<Self> {
+    fn from_str(s: &str) -> Result<Self, SimError> {
         GAITS
             .iter()
             .copied()
             .find(|g| g.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = GAITS.iter().map(|g| g.name()).collect();
-                anyhow::anyhow!("--gait {s}: unknown (gaits: {})", names.join(", "))
+            .ok_or_else(|| SimError::UnknownGait {
+                name: s.to_string(),
+                known: GAITS.map(Gait::name).join(", "),
             })
     }
+}
 
-    /// The name used on the command line.
+impl fmt::Display for Gait {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Gait {
+    /// The gait's name (what [`FromStr`] parses).
     pub fn name(self) -> &'static str {
         match self {
             Gait::Stand => "stand",
@@ -226,9 +239,14 @@ mod tests {
     #[test]
     fn every_gait_parses_back_from_its_name() {
         for g in GAITS {
-            assert_eq!(Gait::parse(g.name()).unwrap(), g);
+            assert_eq!(g.name().parse::<Gait>().unwrap(), g);
         }
-        assert!(Gait::parse("gallop").is_err());
+        let e = "gallop".parse::<Gait>().unwrap_err();
+        assert!(matches!(&e, SimError::UnknownGait { name, .. } if name == "gallop"));
+        assert_eq!(
+            e.to_string(),
+            "unknown gait gallop (gaits: stand, walk, trot, pace, bound, pronk)"
+        );
     }
 
     #[test]

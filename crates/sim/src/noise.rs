@@ -1,4 +1,4 @@
-//! Optional sensor noise (`mshgnn simulate --noise`): zero-mean Gaussian, independent per channel
+//! Optional sensor noise ([`SimOptions::noise`](crate::SimOptions::noise)): zero-mean Gaussian, independent per channel
 //! and sample, added to what a robot's sensors would report, never to the ground truth.
 //!
 //! | channel | sigma | why this size |

@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::PathBuf;
 
-/// A data format: what `--format` names and a store's manifest records.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+/// A data format: what a command line names and a store's manifest records ([`Format::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Format {
     /// Mini-Cheetah contact detection (real robot, 1000 Hz `.mat` sequences).
@@ -23,6 +23,24 @@ pub enum Format {
 }
 
 impl Format {
+    /// Every format, in the order a command line lists them.
+    pub const ALL: [Format; 3] = [Format::UmichContact, Format::QuadsdkGrf, Format::SoloCom];
+
+    /// One line on what the format holds (for a command line's help).
+    pub fn description(self) -> &'static str {
+        match self {
+            Format::UmichContact => {
+                "Mini-Cheetah contact detection (real robot, 1000 Hz `.mat` sequences)"
+            }
+            Format::QuadsdkGrf => {
+                "A1 ground reaction forces (Quad-SDK/Gazebo, 500 Hz `.mat` sequences)"
+            }
+            Format::SoloCom => {
+                "Solo centroidal momentum (synthetic, generated from the robot description)"
+            }
+        }
+    }
+
     /// The name used on the command line and in manifests.
     pub fn name(self) -> &'static str {
         match self {
@@ -60,7 +78,7 @@ impl fmt::Display for Format {
 impl std::str::FromStr for Format {
     type Err = DataError;
     fn from_str(s: &str) -> Result<Self, DataError> {
-        [Format::UmichContact, Format::QuadsdkGrf, Format::SoloCom]
+        Format::ALL
             .into_iter()
             .find(|f| f.name() == s)
             .ok_or_else(|| DataError::Invalid {
@@ -146,7 +164,7 @@ pub struct ArraySpec {
 pub struct MatLayout {
     /// The format.
     pub format: Format,
-    /// The robot used when `--robot` is not given.
+    /// The robot used when none is named.
     pub default_robot: &'static str,
     /// Sample rate of the recordings.
     pub rate_hz: f64,
@@ -163,7 +181,7 @@ pub struct MatLayout {
 /// Store channel order: base (imu_acc, imu_omega), joints (q, dq, tau), feet (p, v).
 pub const CHANNEL_ORDER: [&str; 7] = ["imu_acc", "imu_omega", "q", "dq", "tau", "p", "v"];
 
-/// Mini-Cheetah contact data (FACTS.md): legs FR, FL, RR, RL; per leg abduction, hip, knee.
+/// Mini-Cheetah contact data (the real-robot contact-detection set of the paper's experiments): legs FR, FL, RR, RL; per leg abduction, hip, knee.
 pub const UMICH_CONTACT: MatLayout = MatLayout {
     format: Format::UmichContact,
     default_robot: "mini_cheetah",
@@ -215,7 +233,7 @@ pub const UMICH_CONTACT: MatLayout = MatLayout {
     ],
 };
 
-/// A1 ground reaction force data (FACTS.md): legs FL, RL, FR, RR; per leg abduction, hip, knee;
+/// A1 ground reaction force data (the Quad-SDK/Gazebo set of the paper's experiments): legs FL, RL, FR, RR; per leg abduction, hip, knee;
 /// `F` foot-major in the world frame; `r_o` the base orientation (x, y, z, w).
 pub const QUADSDK_GRF: MatLayout = MatLayout {
     format: Format::QuadsdkGrf,

@@ -1,9 +1,10 @@
 //! What the simulator records per sample, and writing it as a `.mat` file holding the union of the
 //! umich-contact and quadsdk-grf layouts, in the leg order of the robot's real data set.
 
-use crate::data::formats::{MatLayout, QUADSDK_GRF, UMICH_CONTACT};
-use crate::data::mat_writer::{mat_bytes, MatArray};
-use anyhow::Result;
+use crate::error::SimError;
+use mshgnn_data::formats::{MatLayout, QUADSDK_GRF, UMICH_CONTACT};
+use mshgnn_data::mat_writer::{mat_bytes, MatArray};
+use mshgnn_data::write_atomic;
 use mshgnn_morphology::Robot;
 use std::path::Path;
 
@@ -113,7 +114,7 @@ impl Recording {
                 out.scheduled_duty[f] += self.stance[r * nf + f] / m;
             }
         }
-        let g = super::world::GRAVITY;
+        let g = crate::world::GRAVITY;
         out.weight_ratio = fz / m / (self.mass * g);
         // Distance along the heading and yaw change, from the base pose.
         let yaw = |r: usize| {
@@ -162,7 +163,14 @@ pub fn layout_for(robot: &Robot) -> &'static MatLayout {
 
 /// The `.mat` bytes of a recording: `imu_acc, imu_omega, q, qd, tau, tau_est, p, v, contacts, F,
 /// r_p, r_o, timestamps`, joint and foot columns in `layout`'s leg order.
-pub fn recording_mat_bytes(rec: &Recording, robot: &Robot, layout: &MatLayout) -> Result<Vec<u8>> {
+///
+/// # Errors
+/// [`SimError::Data`] when the robot's joints and feet do not fit `layout`'s table.
+pub fn recording_mat_bytes(
+    rec: &Recording,
+    robot: &Robot,
+    layout: &MatLayout,
+) -> Result<Vec<u8>, SimError> {
     let map = layout.column_map(robot)?;
     let n = rec.len();
     let nj = rec.n_joints;
@@ -223,8 +231,12 @@ pub fn recording_mat_bytes(rec: &Recording, robot: &Robot, layout: &MatLayout) -
     Ok(mat_bytes(&arrays)?)
 }
 
-/// Writes a recording as a `.mat` file, atomically, in the leg order of the robot's data set.
-pub fn write_recording(path: &Path, rec: &Recording, robot: &Robot) -> Result<()> {
+/// Writes a recording as a `.mat` file, atomically (a temporary name in the same folder, then a
+/// rename), in the leg order of the robot's data set.
+///
+/// # Errors
+/// [`SimError::Data`]: the layout does not fit the robot, or the file could not be written.
+pub fn write_recording(path: &Path, rec: &Recording, robot: &Robot) -> Result<(), SimError> {
     let bytes = recording_mat_bytes(rec, robot, layout_for(robot))?;
-    crate::output::write_atomic(path, &bytes)
+    Ok(write_atomic(path, &bytes)?)
 }

@@ -1,0 +1,32 @@
+//! The data of the MS-HGNN experiments (Xie et al., L4DC 2025): the raw readers of the Mini-Cheetah
+//! contact and A1 ground-reaction-force sets (MATLAB `.mat` sequences), the Solo centroidal momentum
+//! set generated from the robot description, and the preprocessed store the trainer reads.
+//!
+//! It is a library of its own so that everything that reads or writes these files (the trainer, the
+//! simulator, a user's own script) shares one table per format and one store layout, without the
+//! network, the training loop or the command line: it speaks of files, arrays, channels and
+//! sequences, and every error is a [`DataError`] naming the file and array it is about.
+//!
+//! - [`formats`]: the one table per raw format (arrays -> channels, data legs -> robot names);
+//! - [`mat`] / [`mat_writer`]: reading (via the `matfile` crate) and writing Level 5 `.mat` files;
+//! - [`convert`]: table-driven conversion of a `.mat` file into a store sequence;
+//! - [`solo`]: the Solo centroidal momentum set, generated from the robot description;
+//! - [`store`]: `manifest.json` + one `.npz` per sequence, written atomically, loaded with checks;
+//! - [`fsutil`]: atomic file writes (a temporary name in the same folder, then a rename).
+
+pub mod convert;
+pub mod error;
+pub mod formats;
+pub mod fsutil;
+pub mod mat;
+pub mod mat_writer;
+pub mod solo;
+pub mod store;
+
+pub use convert::{expand_inputs, MatConverter, ReadOptions};
+pub use error::DataError;
+pub use formats::{Format, TargetKind};
+pub use fsutil::write_atomic;
+pub use mat_writer::{mat_bytes, write_mat, MatArray, MatData};
+pub use solo::{check_solo_store, generate_solo, write_solo_store, Progress, SoloSamples};
+pub use store::{load_store, write_store, Manifest, Sequence, StoreHeader};
