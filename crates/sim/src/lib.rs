@@ -17,7 +17,7 @@
 //! - [`terrain`]: flat ground or a seeded rough heightfield;
 //! - [`noise`]: the optional sensor noise and its levels;
 //! - [`record`]: the recording and its `.mat` layout;
-//! - [`error`]: [`SimError`].
+//! - [`error`]: the one error type, [`SimError`].
 
 pub mod controller;
 pub mod error;
