@@ -123,6 +123,9 @@ fn run_solo(args: &PreprocessArgs) -> Result<Manifest> {
         None => from_input,
     };
     let samples = args.samples.unwrap_or(DEFAULT_SOLO_SAMPLES);
+    if samples == 0 {
+        bail!("--samples 0: must be at least 1");
+    }
     let seed = args.seed.unwrap_or(0);
     let robot = load_robot(&label, None)?;
     let started = std::time::Instant::now();
