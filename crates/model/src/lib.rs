@@ -9,12 +9,15 @@
 //!   CPU training with Burn's optimiser;
 //! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
 //!   fast CPU inference (a control loop's path);
+//! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
+//!   read back without the trainer;
 //! - `reference`: a plain `f64` per-edge implementation to test against (not API).
 
 pub mod backend;
 pub mod backprop;
 pub mod batch;
 pub mod channels;
+pub mod checkpoint;
 pub mod conv;
 pub mod core;
 pub mod decoder;
@@ -33,6 +36,7 @@ pub mod normalize;
 pub mod reference;
 mod sparse;
 pub mod spec;
+pub mod standardize;
 pub mod topology;
 
 pub use crate::conv::{RelationConv, RelationConvConfig};

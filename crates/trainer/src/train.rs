@@ -8,12 +8,12 @@ use crate::experiment::Experiment;
 use crate::output::write_atomic;
 use crate::robots::load_robot;
 use crate::run_info::{git_commit, now_utc, RunInfo};
-use crate::standardize::Standardizer;
 use anyhow::{bail, Context, Result};
 use burn::module::Module;
 use burn::optim::AdamConfig;
 use burn::store::ModuleRecord;
 use indicatif::{ProgressBar, ProgressStyle};
+use mshgnn_model::standardize::SavedStandardization;
 use mshgnn_model::{MsHgnn, Network};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -60,33 +60,19 @@ pub struct Progress {
     pub rows: Vec<String>,
 }
 
-/// Standardisation saved with a run, so evaluation applies the training statistics.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct SavedStandardization {
-    /// Input standardisation (history-1 tasks).
-    pub inputs: Option<Standardizer>,
-    /// Target standardisation (momentum).
-    pub targets: Option<Standardizer>,
-}
-
 /// File names inside a run folder.
 pub mod files {
-    /// The resolved experiment.
-    pub const CONFIG: &str = "config.toml";
+    pub use mshgnn_model::checkpoint::files::{BEST, CONFIG, ROBOT_DIR, STANDARDIZATION};
     /// Traceability record.
     pub const RUN: &str = "run.json";
     /// Per-epoch metrics.
     pub const METRICS: &str = "metrics.csv";
-    /// Best weights by validation loss.
-    pub const BEST: &str = "best.bpk";
     /// Last weights.
     pub const LAST: &str = "last.bpk";
     /// Optimiser state of the last epoch.
     pub const LAST_OPTIM: &str = "last-optim.bpk";
     /// Progress of the last epoch.
     pub const PROGRESS: &str = "last.json";
-    /// Data standardisation.
-    pub const STANDARDIZATION: &str = "standardization.json";
 }
 
 /// Prepares the data store an experiment names (generating the Solo set on first use).
@@ -163,6 +149,10 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         &run_dir.join(files::CONFIG),
         toml::to_string(&experiment)?.as_bytes(),
     )?;
+    // A resumed run keeps the robot copy it was started with.
+    if !(opts.resume && mshgnn_model::checkpoint::robot_copy(&run_dir).is_file()) {
+        mshgnn_model::checkpoint::save_robot(&robot, &run_dir)?;
+    }
     let standardization = SavedStandardization {
         inputs: data.input_std.clone(),
         targets: data.target_std.clone(),

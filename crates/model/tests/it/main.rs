@@ -3,6 +3,7 @@
 
 mod backends;
 mod backprop;
+mod checkpoint;
 mod common;
 mod equivariance;
 mod frozen;

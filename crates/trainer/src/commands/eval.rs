@@ -4,6 +4,7 @@ use crate::checkpoint::load_checkpoint;
 use crate::data::store::load_store;
 use crate::dataset::Dataset;
 use crate::evaluate::{metrics_json, predict};
+use crate::experiment::Experiment;
 use crate::output::print_json;
 use crate::run_info::RunInfo;
 use crate::train::{ensure_data, files};
@@ -32,7 +33,7 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs) -> Result<()> {
     let device = mshgnn_model::backend::device(&args.backend)?;
     let c = load_checkpoint(&args.checkpoint, &device)?;
-    let mut experiment = c.experiment.clone();
+    let mut experiment = Experiment::from_file(&c.run_dir.join(files::CONFIG))?;
     let data = if args.data.is_empty() {
         let dir = ensure_data(&experiment)?;
         Dataset::load(&dir, &experiment, &c.net)?
@@ -74,8 +75,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         bail!("the data set has no test windows");
     }
     let p = predict(&c.net, &c.model, &data, &data.test, 256, &device);
-    let robot = crate::robots::load_robot(&experiment.model.robot, None)?;
-    let mut metrics = metrics_json(&c.net, &data, &data.test, &p, &robot.tree.foot_names());
+    let mut metrics = metrics_json(&c.net, &data, &data.test, &p, &c.robot.tree.foot_names());
     let run: Option<RunInfo> = std::fs::read_to_string(c.run_dir.join(files::RUN))
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());
