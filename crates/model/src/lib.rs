@@ -44,7 +44,7 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
-pub use crate::backprop::Backprop;
+pub use crate::backprop::{AdamSettings, Backprop};
 pub use crate::batch::{encode_batch, encode_host, HostBatch};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;

@@ -3,6 +3,7 @@
 //! they carried a copy of it.
 
 use crate::robots::load_robot;
+use crate::run_dir::RunDir;
 use anyhow::Result;
 use burn::tensor::Device;
 use mshgnn_model::checkpoint::{self, RobotSource};
@@ -12,11 +13,11 @@ pub use mshgnn_model::checkpoint::Checkpoint;
 
 /// Loads `path` (run folder or `.bpk` inside one) onto `device`.
 pub fn load_checkpoint(path: &Path, device: &Device) -> Result<Checkpoint> {
-    let (run_dir, _) = checkpoint::locate(path)?;
-    let fallback = if checkpoint::robot_copy(&run_dir).is_file() {
+    let (run, _) = RunDir::of_checkpoint(path)?;
+    let fallback = if run.robot_copy().is_file() {
         None
     } else {
-        Some(load_robot(&checkpoint::read_spec(&run_dir)?.robot, None)?)
+        Some(load_robot(&checkpoint::read_spec(run.path())?.robot, None)?)
     };
     let robot = fallback
         .as_ref()

@@ -7,9 +7,10 @@
 
 use crate::evaluate::HostData;
 use anyhow::{bail, Result};
+use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
-use mshgnn_model::{task_loss, Backprop, MsHgnn, Task};
+use mshgnn_model::{task_loss, AdamSettings, Backprop, MsHgnn, Task};
 
 /// How gradients are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -31,6 +32,19 @@ impl Engine {
     }
 }
 
+/// Burn's Adam with `settings` (the autodiff engine's optimiser, and the record format of both).
+pub fn adam_config(settings: AdamSettings) -> AdamConfig {
+    let config = AdamConfig::new()
+        .with_beta_1(settings.beta1)
+        .with_beta_2(settings.beta2)
+        .with_epsilon(settings.epsilon);
+    if settings.weight_decay == 0.0 {
+        config
+    } else {
+        config.with_weight_decay(Some(WeightDecayConfig::new(settings.weight_decay)))
+    }
+}
+
 /// `threads`, or one per core for 0.
 pub fn resolve_threads(threads: usize) -> usize {
     match threads {
@@ -46,11 +60,13 @@ pub struct Stepper {
     device: Device,
     ad: Device,
     pass: Option<Backprop>,
+    /// Adam's hyperparameters (to rebuild Burn's optimiser from the fused pass's state).
+    settings: AdamSettings,
 }
 
 impl Stepper {
     /// A stepper for `model` (on `device` with autodiff) whose Adam continues from `optim`'s
-    /// state (Burn's `AdamConfig` defaults). The fused pass runs on `threads` threads, each on a
+    /// state; `optim` must be [`adam_config`]`(settings)`'s, which the fused pass steps with. The fused pass runs on `threads` threads, each on a
     /// share of every batch (0: one per core).
     ///
     /// # Errors
@@ -63,10 +79,11 @@ impl Stepper {
         device: &Device,
         threads: usize,
         optim: &ModuleOptimizer,
+        settings: AdamSettings,
     ) -> Result<Self> {
         let pass = match engine {
             Engine::Fused => {
-                let mut pass = Backprop::new(model, resolve_threads(threads))?;
+                let mut pass = Backprop::new(model, resolve_threads(threads))?.with_adam(settings);
                 pass.import_adam(model, optim.to_record(), device)?;
                 Some(pass)
             }
@@ -77,6 +94,7 @@ impl Stepper {
             device: device.clone(),
             ad: device.clone().autodiff(),
             pass,
+            settings,
         })
     }
 
@@ -125,7 +143,7 @@ impl Stepper {
         match &self.pass {
             Some(pass) => {
                 let (model, record) = pass.export(model, &self.device);
-                *optim = AdamConfig::new().init().load_record(record);
+                *optim = adam_config(self.settings).init().load_record(record);
                 model
             }
             None => model,

@@ -1,10 +1,12 @@
 //! Running a model over windows and turning predictions into the paper's metrics.
 
 use crate::dataset::{Dataset, WindowRef};
-use crate::metrics::{contact_metrics, mean_cosine, mse, rmse};
+use crate::metrics::{
+    contact_metrics, mean_cosine, mse, rmse, ByName, ComMetrics, ContactMetrics, GrfMetrics,
+    Metrics,
+};
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_model::{encode_host, task_loss, HostBatch, MsHgnn, Network, Task};
-use serde_json::{json, Value};
 
 /// Predictions and targets of a set of windows, with the mean loss.
 #[derive(Debug, Clone)]
@@ -105,22 +107,28 @@ pub fn predict(
     }
 }
 
-/// The paper's metrics of a task, as one JSON object (names as `mshgnn eval --json` gives them).
-pub fn metrics_json(
+/// The paper's metrics of a task on `windows` with predictions `p`.
+pub fn metrics(
     net: &Network,
     data: &Dataset,
     windows: &[WindowRef],
     p: &Predictions,
     foot_names: &[&str],
-) -> Value {
+) -> Metrics {
     match net.spec.task {
         Task::Contact => {
             let m = contact_metrics(&p.pred, &p.truth, foot_names.len());
-            json!({
-                "f1_per_leg": foot_names.iter().zip(&m.f1_per_leg).map(|(n, f)| ((*n).to_string(), json!(f))).collect::<serde_json::Map<_, _>>(),
-                "f1_avg": m.f1_avg,
-                "state_acc": m.state_acc,
-                "loss": p.loss,
+            Metrics::Contact(ContactMetrics {
+                f1_per_leg: ByName(
+                    foot_names
+                        .iter()
+                        .zip(&m.f1_per_leg)
+                        .map(|(n, f)| ((*n).to_string(), *f))
+                        .collect(),
+                ),
+                f1_avg: m.f1_avg,
+                state_acc: m.state_acc,
+                loss: p.loss,
             })
         }
         Task::Grf => {
@@ -138,10 +146,15 @@ pub fn metrics_json(
                         .extend_from_slice(&p.truth[i * width..(i + 1) * width]);
                 }
             }
-            json!({
-                "rmse": rmse(&p.pred, &p.truth),
-                "rmse_per_sequence": per_seq.iter().map(|(n, a, b)| (n.clone(), json!(rmse(a, b)))).collect::<serde_json::Map<_, _>>(),
-                "loss": p.loss,
+            Metrics::Grf(GrfMetrics {
+                rmse: rmse(&p.pred, &p.truth),
+                rmse_per_sequence: ByName(
+                    per_seq
+                        .iter()
+                        .map(|(n, a, b)| (n.clone(), rmse(a, b)))
+                        .collect(),
+                ),
+                loss: p.loss,
             })
         }
         Task::Com => {
@@ -150,11 +163,11 @@ pub fn metrics_json(
                 s.invert(&mut pr);
                 s.invert(&mut tr);
             }
-            json!({
-                "lin_cos": mean_cosine(&pr, &tr, 6, 0),
-                "ang_cos": mean_cosine(&pr, &tr, 6, 3),
-                "mse": mse(&p.pred, &p.truth),
-                "loss": p.loss,
+            Metrics::Com(ComMetrics {
+                lin_cos: mean_cosine(&pr, &tr, 6, 0),
+                ang_cos: mean_cosine(&pr, &tr, 6, 3),
+                mse: mse(&p.pred, &p.truth),
+                loss: p.loss,
             })
         }
     }

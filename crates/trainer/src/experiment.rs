@@ -16,10 +16,12 @@
 //! batch_size = 256
 //! lr = 1e-3
 //! epochs = 30
+//! [train.optimizer]          # Adam; each value optional (OptimizerConfig)
+//! weight_decay = 1e-4
 //! ```
 
 use anyhow::{Context, Result};
-use mshgnn_model::ModelSpec;
+use mshgnn_model::{AdamSettings, ModelSpec};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -96,6 +98,76 @@ pub struct TrainConfig {
     /// Keep this fraction of the training windows (sample-efficiency runs).
     #[serde(default = "default_fraction")]
     pub train_fraction: f64,
+    /// Adam's hyperparameters (`[train.optimizer]`).
+    #[serde(default, skip_serializing_if = "OptimizerConfig::is_default")]
+    pub optimizer: OptimizerConfig,
+}
+
+/// Adam's hyperparameters (`[train.optimizer]`); a value left out is
+/// [`AdamSettings::default`]'s (Burn's `AdamConfig` defaults).
+///
+/// ```toml
+/// [train.optimizer]
+/// beta1 = 0.9
+/// beta2 = 0.999
+/// epsilon = 1e-5
+/// weight_decay = 0.0     # L2 penalty added to the gradient
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizerConfig {
+    /// Decay of the first moment, in `[0, 1)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta1: Option<f64>,
+    /// Decay of the second moment, in `[0, 1)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta2: Option<f64>,
+    /// Numerical-stability term, positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epsilon: Option<f64>,
+    /// L2 penalty on the weights, 0 or more.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weight_decay: Option<f64>,
+}
+
+impl OptimizerConfig {
+    /// Whether nothing is set (all defaults).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// The settings both engines step with.
+    pub fn settings(&self) -> AdamSettings {
+        let d = AdamSettings::default();
+        let or = |v: Option<f64>, default: f32| v.map_or(default, |v| v as f32);
+        AdamSettings {
+            beta1: or(self.beta1, d.beta1),
+            beta2: or(self.beta2, d.beta2),
+            epsilon: or(self.epsilon, d.epsilon),
+            weight_decay: or(self.weight_decay, d.weight_decay),
+        }
+    }
+
+    /// Checks the values (as the engines' `f32` take them), naming the field.
+    pub fn validate(&self) -> Result<()> {
+        let s = self.settings();
+        let field = |name: &str, v: f32, ok: bool, rule: &str| {
+            anyhow::ensure!(
+                v.is_finite() && ok,
+                "train.optimizer.{name} must be {rule} (got {v})"
+            );
+            Ok(())
+        };
+        field("beta1", s.beta1, (0.0..1.0).contains(&s.beta1), "in [0, 1)")?;
+        field("beta2", s.beta2, (0.0..1.0).contains(&s.beta2), "in [0, 1)")?;
+        field("epsilon", s.epsilon, s.epsilon > 0.0, "positive")?;
+        field(
+            "weight_decay",
+            s.weight_decay,
+            s.weight_decay >= 0.0,
+            "0 or more",
+        )
+    }
 }
 
 /// A whole experiment file.
@@ -123,6 +195,7 @@ impl Default for TrainConfig {
             patience: None,
             seed: 0,
             train_fraction: default_fraction(),
+            optimizer: OptimizerConfig::default(),
         }
     }
 }
@@ -151,6 +224,7 @@ impl Experiment {
             t.train_fraction > 0.0 && t.train_fraction <= 1.0,
             "train.train_fraction must be in (0, 1]"
         );
+        t.optimizer.validate()?;
         anyhow::ensure!(self.model.history > 0, "model.history must be positive");
         anyhow::ensure!(self.data.stride > 0, "data.stride must be positive");
         anyhow::ensure!(
@@ -163,5 +237,75 @@ impl Experiment {
     /// The name used for run folders.
     pub fn name(&self) -> &str {
         self.name.as_deref().unwrap_or("run")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn experiment(optimizer: &str) -> Result<Experiment> {
+        let text = format!(
+            r#"
+[model]
+task = "com"
+robot = "solo"
+kind = "ms-hgnn"
+group = "c2"
+inputs = ["q", "dq"]
+[data]
+store = "nowhere"
+[train]
+lr = 1e-3
+{optimizer}
+"#
+        );
+        let e: Experiment = toml::from_str(&text)?;
+        e.validate()?;
+        Ok(e)
+    }
+
+    #[test]
+    fn the_optimizer_table_is_read_and_defaults_to_burns_adam() {
+        let e = experiment("").unwrap();
+        assert_eq!(e.train.optimizer.settings(), AdamSettings::default());
+        let d = AdamSettings::default();
+        assert_eq!(
+            (d.beta1, d.beta2, d.epsilon, d.weight_decay),
+            (0.9, 0.999, 1e-5, 0.0)
+        );
+        // Nothing set, nothing written: the saved config stays as before.
+        assert!(!toml::to_string(&e).unwrap().contains("optimizer"));
+
+        let e = experiment("[train.optimizer]\nbeta1 = 0.8\nepsilon = 1e-7\nweight_decay = 0.01")
+            .unwrap();
+        let s = e.train.optimizer.settings();
+        assert_eq!(
+            (s.beta1, s.beta2, s.epsilon, s.weight_decay),
+            (0.8, 0.999, 1e-7, 0.01)
+        );
+        assert_eq!(e.train.lr, 1e-3);
+        // It survives the run folder's config.toml.
+        let again: Experiment = toml::from_str(&toml::to_string(&e).unwrap()).unwrap();
+        assert_eq!(again, e);
+    }
+
+    #[test]
+    fn bad_optimizer_values_are_refused_naming_the_field() {
+        for (table, field) in [
+            ("beta1 = 1.0", "train.optimizer.beta1"),
+            ("beta1 = -0.1", "train.optimizer.beta1"),
+            ("beta2 = 0.999999999", "train.optimizer.beta2"),
+            ("beta2 = nan", "train.optimizer.beta2"),
+            ("epsilon = 0.0", "train.optimizer.epsilon"),
+            ("epsilon = inf", "train.optimizer.epsilon"),
+            ("weight_decay = -1e-3", "train.optimizer.weight_decay"),
+            ("weight_decay = 1e300", "train.optimizer.weight_decay"),
+        ] {
+            let e = experiment(&format!("[train.optimizer]\n{table}")).unwrap_err();
+            assert!(e.to_string().contains(field), "{table}: {e}");
+        }
+        let e = experiment("[train.optimizer]\nbeta = 0.9").unwrap_err();
+        assert!(format!("{e:#}").contains("beta"), "{e:#}");
     }
 }

@@ -2,6 +2,7 @@
 //! training and evaluation. `main.rs` only parses arguments and reports errors.
 
 pub mod checkpoint;
+pub mod checkpointer;
 pub mod cli;
 pub mod commands;
 pub mod data;
@@ -12,6 +13,7 @@ pub mod experiment;
 pub mod metrics;
 pub mod output;
 pub mod robots;
+pub mod run_dir;
 pub mod run_info;
 pub mod sim;
 pub mod standardize;

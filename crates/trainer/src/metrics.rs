@@ -1,11 +1,111 @@
 //! The paper's metrics: contact F1 per leg, legs-average F1 and 16-state accuracy; GRF RMSE;
 //! momentum cosine similarities and MSE.
 
-use serde::Serialize;
+//!
+//! Each task's metrics are one type ([`Metrics`]); their `Serialize` gives the keys and values of
+//! `mshgnn eval --json` (the command line's contract), so code reads fields and only output
+//! speaks JSON.
 
-/// Contact-detection metrics.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+use serde::ser::{Serialize, SerializeMap, Serializer};
+
+/// Values by name (foot or sequence), in order; serialised as one JSON object.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ByName(pub Vec<(String, f64)>);
+
+impl ByName {
+    /// The value of `name` (the last one, as the JSON object keeps).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
+    }
+}
+
+impl Serialize for ByName {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
+/// Contact detection: F1 per leg, legs-average F1, all-feet state accuracy.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ContactMetrics {
+    /// F1 per foot, by foot name (positive = contact).
+    pub f1_per_leg: ByName,
+    /// Mean of the per-leg F1.
+    pub f1_avg: f64,
+    /// Fraction of samples with every foot right (16-state accuracy for 4 feet).
+    pub state_acc: f64,
+    /// Mean task loss.
+    pub loss: f64,
+}
+
+/// Ground reaction forces: RMSE over everything and per sequence.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GrfMetrics {
+    /// RMSE over all values.
+    pub rmse: f64,
+    /// RMSE of each sequence, by name.
+    pub rmse_per_sequence: ByName,
+    /// Mean task loss.
+    pub loss: f64,
+}
+
+/// Centroidal momentum: mean cosine similarity of the linear and angular parts (physical units),
+/// MSE (standardised units).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ComMetrics {
+    /// Mean cosine similarity of linear momentum.
+    pub lin_cos: f64,
+    /// Mean cosine similarity of angular momentum.
+    pub ang_cos: f64,
+    /// MSE of the standardised targets.
+    pub mse: f64,
+    /// Mean task loss.
+    pub loss: f64,
+}
+
+/// The paper's metrics of one task.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum Metrics {
+    /// Contact detection.
+    Contact(ContactMetrics),
+    /// Ground reaction forces.
+    Grf(GrfMetrics),
+    /// Centroidal momentum.
+    Com(ComMetrics),
+}
+
+impl Metrics {
+    /// The metric shown per epoch: legs-average F1, RMSE, or angular cosine.
+    pub fn primary(&self) -> f64 {
+        match self {
+            Self::Contact(m) => m.f1_avg,
+            Self::Grf(m) => m.rmse,
+            Self::Com(m) => m.ang_cos,
+        }
+    }
+
+    /// The mean task loss.
+    pub fn loss(&self) -> f64 {
+        match self {
+            Self::Contact(m) => m.loss,
+            Self::Grf(m) => m.loss,
+            Self::Com(m) => m.loss,
+        }
+    }
+}
+
+/// Contact counts turned into F1 per foot and state accuracy (no names, no loss).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactScores {
     /// F1 per foot (positive = contact).
     pub f1_per_leg: Vec<f64>,
     /// Mean of the per-leg F1.
@@ -14,8 +114,8 @@ pub struct ContactMetrics {
     pub state_acc: f64,
 }
 
-/// Computes contact metrics from logits `[n, feet * 2]` and labels `[n, feet]`.
-pub fn contact_metrics(logits: &[f32], labels: &[f32], feet: usize) -> ContactMetrics {
+/// Computes contact scores from logits `[n, feet * 2]` and labels `[n, feet]`.
+pub fn contact_metrics(logits: &[f32], labels: &[f32], feet: usize) -> ContactScores {
     let n = labels.len() / feet.max(1);
     let mut tp = vec![0usize; feet];
     let mut fp = vec![0usize; feet];
@@ -47,7 +147,7 @@ pub fn contact_metrics(logits: &[f32], labels: &[f32], feet: usize) -> ContactMe
         })
         .collect();
     let f1_avg = f1_per_leg.iter().sum::<f64>() / feet.max(1) as f64;
-    ContactMetrics {
+    ContactScores {
         f1_per_leg,
         f1_avg,
         state_acc: all_right as f64 / n.max(1) as f64,
@@ -107,6 +207,47 @@ mod tests {
         // Foot 1: predictions 0,1,0 vs truth 0,1,0 -> perfect.
         assert!((m.f1_per_leg[1] - 1.0).abs() < 1e-12);
         assert!((m.state_acc - 2.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn metrics_serialise_to_evals_json_keys() {
+        let contact = Metrics::Contact(ContactMetrics {
+            f1_per_leg: ByName(vec![("RF".into(), 0.5), ("LF".into(), f64::NAN)]),
+            f1_avg: 0.25,
+            state_acc: 0.75,
+            loss: 1.5,
+        });
+        assert_eq!(
+            serde_json::to_value(&contact).unwrap(),
+            serde_json::json!({
+                "f1_per_leg": {"RF": 0.5, "LF": null},
+                "f1_avg": 0.25,
+                "state_acc": 0.75,
+                "loss": 1.5,
+            })
+        );
+        assert_eq!((contact.primary(), contact.loss()), (0.25, 1.5));
+        let grf = Metrics::Grf(GrfMetrics {
+            rmse: 2.0,
+            rmse_per_sequence: ByName(vec![("a".into(), 1.0), ("b".into(), 3.0)]),
+            loss: 4.0,
+        });
+        assert_eq!(
+            serde_json::to_value(&grf).unwrap(),
+            serde_json::json!({"rmse": 2.0, "rmse_per_sequence": {"a": 1.0, "b": 3.0}, "loss": 4.0})
+        );
+        assert_eq!(grf.primary(), 2.0);
+        let com = Metrics::Com(ComMetrics {
+            lin_cos: 0.1,
+            ang_cos: 0.2,
+            mse: 0.3,
+            loss: 0.4,
+        });
+        assert_eq!(
+            serde_json::to_value(&com).unwrap(),
+            serde_json::json!({"lin_cos": 0.1, "ang_cos": 0.2, "mse": 0.3, "loss": 0.4})
+        );
+        assert_eq!(com.primary(), 0.2);
     }
 
     #[test]

@@ -1,24 +1,31 @@
 //! `mshgnn train`: Adam over shuffled batches, validation each epoch, early stopping, best and last
 //! checkpoints written atomically, `metrics.csv`, and `--resume` from the last checkpoint.
+//!
+//! [`train`] is a sequence of named steps: resolve the experiment, open or resume the run folder,
+//! load the robot and the data, write the run's files, build the model and its optimiser, then
+//! per epoch [`train_epoch`], [`validate`] and save through the [`Checkpointer`].
 
+use crate::checkpointer::{Checkpointer, EpochRecord, Progress};
 use crate::dataset::Dataset;
-use crate::engine::{Engine, Stepper};
-use crate::evaluate::{batch_host, metrics_json, predict};
+use crate::engine::{adam_config, Engine, Stepper};
+use crate::evaluate::{batch_host, metrics, predict};
 use crate::experiment::Experiment;
 use crate::output::write_atomic;
 use crate::robots::load_robot;
+use crate::run_dir::RunDir;
 use crate::run_info::{git_commit, now_utc, RunInfo};
 use anyhow::{bail, Context, Result};
 use burn::module::Module;
-use burn::optim::AdamConfig;
-use burn::store::ModuleRecord;
+use burn::optim::ModuleOptimizer;
+use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
+use mshgnn_model::checkpoint::save_robot;
 use mshgnn_model::standardize::SavedStandardization;
 use mshgnn_model::{MsHgnn, Network};
+use mshgnn_morphology::Robot;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Command-line overrides of the experiment file.
@@ -47,34 +54,6 @@ pub struct TrainOptions {
 /// Batches prepared ahead of the one training.
 const PREFETCH: usize = 2;
 
-/// Progress of a run, saved beside the last checkpoint.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Progress {
-    /// Epochs completed.
-    pub epoch: usize,
-    /// Best validation loss so far.
-    pub best_val_loss: Option<f64>,
-    /// Epoch of the best validation loss.
-    pub best_epoch: Option<usize>,
-    /// `metrics.csv` rows so far.
-    pub rows: Vec<String>,
-}
-
-/// File names inside a run folder.
-pub mod files {
-    pub use mshgnn_model::checkpoint::files::{BEST, CONFIG, ROBOT_DIR, STANDARDIZATION};
-    /// Traceability record.
-    pub const RUN: &str = "run.json";
-    /// Per-epoch metrics.
-    pub const METRICS: &str = "metrics.csv";
-    /// Last weights.
-    pub const LAST: &str = "last.bpk";
-    /// Optimiser state of the last epoch.
-    pub const LAST_OPTIM: &str = "last-optim.bpk";
-    /// Progress of the last epoch.
-    pub const PROGRESS: &str = "last.json";
-}
-
 /// Prepares the data store an experiment names (generating the Solo set on first use).
 pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
     let dir = experiment.data.store.clone();
@@ -92,6 +71,83 @@ pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
 
 /// Trains an experiment; returns the run folder.
 pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
+    let experiment = resolve_experiment(config, opts)?;
+    let run = RunDir::for_experiment(opts.out.as_deref(), experiment.name());
+    let checkpointer = Checkpointer::new(&run);
+    let mut progress = open_run(&run, &checkpointer, &experiment, config, opts.resume)?;
+    let robot = run_robot(&run, &experiment, opts.resume)?;
+    let net = Network::new(&experiment.model, &robot)?;
+    let (data_dir, data) = load_data(&experiment, &net)?;
+    let mut info = write_run_files(
+        &run,
+        config,
+        &experiment,
+        &robot,
+        &net,
+        &data,
+        &data_dir,
+        opts,
+    )?;
+    info.epochs_run = progress.epoch;
+    info.best_epoch = progress.best_epoch;
+    info.best_val_loss = progress.best_val_loss;
+    checkpointer.save_run_info(&info)?;
+
+    let device = mshgnn_model::backend::device(&opts.backend)?;
+    device.seed(experiment.train.seed);
+    let (mut model, mut optim) =
+        init_model(&net, &experiment, &device, &checkpointer, opts.resume)?;
+    eprintln!(
+        "training {} ({} parameters) on {} train / {} val windows, run folder {}",
+        experiment.name(),
+        info.params,
+        data.train.len(),
+        data.val.len(),
+        run.display()
+    );
+    let t = &experiment.train;
+    let mut stopped = "epochs";
+    for epoch in progress.epoch..t.epochs {
+        let started = std::time::Instant::now();
+        let (trained, train_loss, windows_per_second) = train_epoch(
+            &net,
+            &data,
+            model,
+            &mut optim,
+            &experiment,
+            epoch,
+            &device,
+            opts,
+        )?;
+        model = trained;
+        let inference = model.valid();
+        let (val_loss, val_metric) = validate(&net, &inference, &data, &robot, &device);
+        let record = EpochRecord {
+            epoch,
+            train_loss,
+            val_loss,
+            val_metric,
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        let improved = progress.record(&record);
+        checkpointer.save_epoch(&inference, &optim, &progress, improved)?;
+        report_epoch(&record, t.epochs, windows_per_second, improved);
+        if t.patience.is_some_and(|pat| progress.since_best() >= pat) {
+            stopped = "early-stopping";
+            break;
+        }
+    }
+    info.finished = Some(now_utc());
+    info.epochs_run = progress.epoch;
+    info.best_epoch = progress.best_epoch;
+    info.best_val_loss = progress.best_val_loss;
+    info.stopped = Some(stopped.into());
+    checkpointer.save_run_info(&info)?;
+    Ok(run.path().to_path_buf())
+}
+
+/// The experiment file with the command line's overrides, validated.
+fn resolve_experiment(config: &Path, opts: &TrainOptions) -> Result<Experiment> {
     let mut experiment = Experiment::from_file(config)?;
     if let Some(e) = opts.epochs {
         experiment.train.epochs = e;
@@ -103,65 +159,91 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         experiment.train.seed = s;
     }
     experiment.validate()?;
-    let run_dir = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(experiment.name()));
-    let mut progress = Progress::default();
-    if opts.resume {
-        let text = std::fs::read_to_string(run_dir.join(files::PROGRESS)).with_context(|| {
-            format!(
-                "{}: nothing to resume (no {})",
-                run_dir.display(),
-                files::PROGRESS
-            )
-        })?;
-        progress = serde_json::from_str(&text)
-            .with_context(|| format!("{}: corrupt {}", run_dir.display(), files::PROGRESS))?;
-        let saved = Experiment::from_file(&run_dir.join(files::CONFIG))?;
-        if saved.model != experiment.model {
+    Ok(experiment)
+}
+
+/// The progress to start from: none for a new run (refused where a run already lives), the last
+/// epoch's when resuming a run of the same model.
+fn open_run(
+    run: &RunDir,
+    checkpointer: &Checkpointer,
+    experiment: &Experiment,
+    config: &Path,
+    resume: bool,
+) -> Result<Progress> {
+    if !resume {
+        if run.has_run() {
             bail!(
-                "{}: the run was made with another model; cannot resume it with {}",
-                run_dir.display(),
-                config.display()
+                "{}: a run already lives here; pass --resume to continue it or --out for a new folder",
+                run.display()
             );
         }
-    } else if run_dir.join(files::LAST).exists() {
+        return Ok(Progress::default());
+    }
+    let progress = checkpointer.load_progress()?;
+    let saved = Experiment::from_file(&run.config())?;
+    if saved.model != experiment.model {
         bail!(
-            "{}: a run already lives here; pass --resume to continue it or --out for a new folder",
-            run_dir.display()
+            "{}: the run was made with another model; cannot resume it with {}",
+            run.display(),
+            config.display()
         );
     }
+    Ok(progress)
+}
 
-    let robot = load_robot(&experiment.model.robot, None)?;
-    let net = Network::new(&experiment.model, &robot)?;
-    let data_dir = ensure_data(&experiment)?;
-    let data = Dataset::load(&data_dir, &experiment, &net)?;
+/// The robot to train on: a resumed run's own copy when it has one, else the experiment's robot.
+fn run_robot(run: &RunDir, experiment: &Experiment, resume: bool) -> Result<Robot> {
+    let copy = run.robot_copy();
+    if resume && copy.is_file() {
+        Robot::from_symmetry_file(&copy, None)
+            .with_context(|| format!("{}: cannot load the run's robot", copy.display()))
+    } else {
+        load_robot(&experiment.model.robot, None)
+    }
+}
+
+/// The experiment's data set, with at least one training window.
+fn load_data(experiment: &Experiment, net: &Network) -> Result<(PathBuf, Dataset)> {
+    let data_dir = ensure_data(experiment)?;
+    let data = Dataset::load(&data_dir, experiment, net)?;
     if data.train.is_empty() {
         bail!(
             "{}: the data set gives no training windows",
             data_dir.display()
         );
     }
-    std::fs::create_dir_all(&run_dir)
-        .with_context(|| format!("{}: cannot create the run folder", run_dir.display()))?;
-    write_atomic(
-        &run_dir.join(files::CONFIG),
-        toml::to_string(&experiment)?.as_bytes(),
-    )?;
-    // A resumed run keeps the robot copy it was started with.
-    if !(opts.resume && mshgnn_model::checkpoint::robot_copy(&run_dir).is_file()) {
-        mshgnn_model::checkpoint::save_robot(&robot, &run_dir)?;
+    Ok((data_dir, data))
+}
+
+/// Creates the run folder and writes what is fixed for the run: the resolved experiment, the
+/// robot's copy (kept when resuming), the standardisation; returns the run record to save.
+#[allow(clippy::too_many_arguments)]
+fn write_run_files(
+    run: &RunDir,
+    config: &Path,
+    experiment: &Experiment,
+    robot: &Robot,
+    net: &Network,
+    data: &Dataset,
+    data_dir: &Path,
+    opts: &TrainOptions,
+) -> Result<RunInfo> {
+    std::fs::create_dir_all(run.path())
+        .with_context(|| format!("{}: cannot create the run folder", run.display()))?;
+    write_atomic(&run.config(), toml::to_string(experiment)?.as_bytes())?;
+    if !(opts.resume && run.robot_copy().is_file()) {
+        save_robot(robot, run.path())?;
     }
     let standardization = SavedStandardization {
         inputs: data.input_std.clone(),
         targets: data.target_std.clone(),
     };
     write_atomic(
-        &run_dir.join(files::STANDARDIZATION),
+        &run.standardization(),
         serde_json::to_string_pretty(&standardization)?.as_bytes(),
     )?;
-    let mut info = RunInfo {
+    Ok(RunInfo {
         experiment: experiment.name().to_string(),
         config_file: config.display().to_string(),
         seed: experiment.train.seed,
@@ -174,203 +256,149 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         params: net.num_params()?,
         started: now_utc(),
         finished: None,
-        epochs_run: progress.epoch,
-        best_epoch: progress.best_epoch,
-        best_val_loss: progress.best_val_loss,
+        epochs_run: 0,
+        best_epoch: None,
+        best_val_loss: None,
         stopped: None,
         windows: [data.train.len(), data.val.len(), data.test.len()],
-    };
-    write_atomic(
-        &run_dir.join(files::RUN),
-        serde_json::to_string_pretty(&info)?.as_bytes(),
-    )?;
+    })
+}
 
-    let device = mshgnn_model::backend::device(&opts.backend)?;
-    device.seed(experiment.train.seed);
-    let ad = device.clone().autodiff();
-    let mut model: MsHgnn = net.init(&ad)?;
-    let mut optim = AdamConfig::new().init();
-    if opts.resume {
-        // Read into memory: a lazily file-backed record is not accepted by every backend.
-        let bytes = std::fs::read(run_dir.join(files::LAST))
-            .with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
-        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-            .with_context(|| format!("{}: cannot read {}", run_dir.display(), files::LAST))?;
-        model = model.try_load_record(record).map_err(|e| {
-            anyhow::anyhow!(
-                "{}: {} does not fit the model: {e:?}",
-                run_dir.display(),
-                files::LAST
-            )
-        })?;
-        let optim_record = std::fs::read(run_dir.join(files::LAST_OPTIM))
-            .ok()
-            .and_then(|b| {
-                burn::optim::OptimizerRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(b))
-                    .ok()
-            });
-        if let Some(record) = optim_record {
-            optim = optim.load_record(record);
-        }
+/// The model (on `device` with autodiff) and its Adam, fresh or from the last checkpoint.
+fn init_model(
+    net: &Network,
+    experiment: &Experiment,
+    device: &Device,
+    checkpointer: &Checkpointer,
+    resume: bool,
+) -> Result<(MsHgnn, ModuleOptimizer)> {
+    let model: MsHgnn = net.init(&device.clone().autodiff())?;
+    let mut optim = adam_config(experiment.train.optimizer.settings()).init();
+    if !resume {
+        return Ok((model, optim));
     }
-    eprintln!(
-        "training {} ({} parameters) on {} train / {} val windows, run folder {}",
-        experiment.name(),
-        info.params,
-        data.train.len(),
-        data.val.len(),
-        run_dir.display()
-    );
-    let header = "epoch,train_loss,val_loss,val_metric,seconds";
+    let (model, record) = checkpointer.load_last(model)?;
+    if let Some(record) = record {
+        optim = optim.load_record(record);
+    }
+    Ok((model, optim))
+}
+
+/// One epoch over the shuffled training windows: returns the model, the mean training loss and
+/// the windows trained per second.
+#[allow(clippy::too_many_arguments)]
+fn train_epoch(
+    net: &Network,
+    data: &Dataset,
+    model: MsHgnn,
+    optim: &mut ModuleOptimizer,
+    experiment: &Experiment,
+    epoch: usize,
+    device: &Device,
+    opts: &TrainOptions,
+) -> Result<(MsHgnn, f64, f64)> {
     let t = &experiment.train;
-    let mut since_best = progress.best_epoch.map(|b| progress.epoch - b).unwrap_or(0);
-    let mut stopped = "epochs";
-    for epoch in progress.epoch..t.epochs {
-        let started = std::time::Instant::now();
-        let mut order = data.train.clone();
-        order.shuffle(&mut ChaCha8Rng::seed_from_u64(
-            t.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64),
-        ));
-        let batches = order.len().div_ceil(t.batch_size);
-        let bar = if opts.quiet {
-            ProgressBar::hidden()
-        } else {
-            ProgressBar::new(batches as u64)
-        };
-        bar.set_style(
-            ProgressStyle::with_template(
-                "epoch {prefix} [{bar:30}] {pos}/{len} batches {per_sec} eta {eta} loss {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar.set_prefix(format!("{}/{}", epoch + 1, t.epochs));
-        let mut total = 0.0;
-        let train_started = std::time::Instant::now();
-        // A second thread assembles, normalises and encodes the next batches while this one
-        // trains (DESIGN.md: data loading must not be the bottleneck).
-        model = std::thread::scope(|scope| -> Result<MsHgnn> {
-            let mut model = model;
-            let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH);
-            let (net, data, order) = (&net, &data, &order);
-            scope.spawn(move || {
-                let mut buf = Vec::new();
-                for chunk in order.chunks(t.batch_size) {
-                    if tx.send(batch_host(net, data, chunk, &mut buf)).is_err() {
-                        break;
-                    }
-                }
-            });
-            let mut stepper = Stepper::new(
-                opts.engine,
-                net.spec.task,
-                &model,
-                &device,
-                opts.threads,
-                &optim,
-            )?;
-            for (b, host) in rx.iter().enumerate() {
-                let rows = host.targets.len() / host.target_width.max(1);
-                let (value, stepped) = stepper
-                    .step(model, &mut optim, t.lr, host)
-                    .with_context(|| format!("epoch {} batch {b}", epoch + 1))?;
-                model = stepped;
-                total += value * rows as f64;
-                bar.inc(1);
-                if b % 10 == 0 {
-                    bar.set_message(format!("{:.4}", total / ((b * t.batch_size + rows) as f64)));
+    let mut order = data.train.clone();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(
+        t.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64),
+    ));
+    let bar = progress_bar(
+        order.len().div_ceil(t.batch_size),
+        epoch,
+        t.epochs,
+        opts.quiet,
+    );
+    let mut total = 0.0;
+    let started = std::time::Instant::now();
+    // A second thread assembles, normalises and encodes the next batches while this one
+    // trains (DESIGN.md: data loading must not be the bottleneck).
+    let model = std::thread::scope(|scope| -> Result<MsHgnn> {
+        let mut model = model;
+        let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH);
+        let order = &order;
+        scope.spawn(move || {
+            let mut buf = Vec::new();
+            for chunk in order.chunks(t.batch_size) {
+                if tx.send(batch_host(net, data, chunk, &mut buf)).is_err() {
+                    break;
                 }
             }
-            Ok(stepper.finish(model, &mut optim))
-        })?;
-        let train_seconds = train_started.elapsed().as_secs_f64();
-        bar.finish_and_clear();
-        let train_loss = total / order.len().max(1) as f64;
-        let inference = model.valid();
-        // Without validation windows (tiny data sets) the training windows stand in.
-        let val = if data.val.is_empty() {
-            &data.train
-        } else {
-            &data.val
-        };
-        let p = predict(&net, &inference, &data, val, 256, &device);
-        let metric = primary_metric(&metrics_json(
-            &net,
-            &data,
-            val,
-            &p,
-            &robot.tree.foot_names(),
-        ));
-        let seconds = started.elapsed().as_secs_f64();
-        progress.rows.push(format!(
-            "{},{train_loss:.6},{:.6},{metric:.6},{seconds:.1}",
-            epoch + 1,
-            p.loss
-        ));
-        progress.epoch = epoch + 1;
-        let improved = progress.best_val_loss.is_none_or(|b| p.loss < b);
-        if improved {
-            progress.best_val_loss = Some(p.loss);
-            progress.best_epoch = Some(epoch + 1);
-            since_best = 0;
-            save_model(&inference, &run_dir.join(files::BEST))?;
-        } else {
-            since_best += 1;
-        }
-        save_model(&inference, &run_dir.join(files::LAST))?;
-        let optim_bytes = optim
-            .to_record()
-            .into_bytes()
-            .map_err(|e| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}"))?;
-        write_atomic(&run_dir.join(files::LAST_OPTIM), &optim_bytes)?;
-        write_atomic(
-            &run_dir.join(files::PROGRESS),
-            serde_json::to_string_pretty(&progress)?.as_bytes(),
+        });
+        let mut stepper = Stepper::new(
+            opts.engine,
+            net.spec.task,
+            &model,
+            device,
+            opts.threads,
+            optim,
+            t.optimizer.settings(),
         )?;
-        let csv = std::iter::once(header.to_string())
-            .chain(progress.rows.iter().cloned())
-            .collect::<Vec<_>>()
-            .join("\n")
-            + "\n";
-        write_atomic(&run_dir.join(files::METRICS), csv.as_bytes())?;
-        eprintln!(
-            "epoch {}/{}: train loss {train_loss:.5}, val loss {:.5}, val metric {metric:.4} ({seconds:.1} s; training {:.0} windows/s){}",
-            epoch + 1,
-            t.epochs,
-            p.loss,
-            order.len() as f64 / train_seconds.max(1e-9),
-            if improved { ", best" } else { "" }
-        );
-        if t.patience.is_some_and(|pat| since_best >= pat) {
-            stopped = "early-stopping";
-            break;
+        for (b, host) in rx.iter().enumerate() {
+            let rows = host.targets.len() / host.target_width.max(1);
+            let (value, stepped) = stepper
+                .step(model, optim, t.lr, host)
+                .with_context(|| format!("epoch {} batch {b}", epoch + 1))?;
+            model = stepped;
+            total += value * rows as f64;
+            bar.inc(1);
+            if b % 10 == 0 {
+                bar.set_message(format!("{:.4}", total / ((b * t.batch_size + rows) as f64)));
+            }
         }
-    }
-    info.finished = Some(now_utc());
-    info.epochs_run = progress.epoch;
-    info.best_epoch = progress.best_epoch;
-    info.best_val_loss = progress.best_val_loss;
-    info.stopped = Some(stopped.into());
-    write_atomic(
-        &run_dir.join(files::RUN),
-        serde_json::to_string_pretty(&info)?.as_bytes(),
-    )?;
-    Ok(run_dir)
+        Ok(stepper.finish(model, optim))
+    })?;
+    let seconds = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let loss = total / order.len().max(1) as f64;
+    Ok((model, loss, order.len() as f64 / seconds.max(1e-9)))
 }
 
-/// The metric shown per epoch: legs-average F1, RMSE, or angular cosine.
-fn primary_metric(m: &serde_json::Value) -> f64 {
-    ["f1_avg", "rmse", "ang_cos"]
-        .iter()
-        .find_map(|k| m[*k].as_f64())
-        .unwrap_or(f64::NAN)
+/// The progress bar of an epoch of `batches` batches (hidden when `quiet`).
+fn progress_bar(batches: usize, epoch: usize, epochs: usize, quiet: bool) -> ProgressBar {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(batches as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "epoch {prefix} [{bar:30}] {pos}/{len} batches {per_sec} eta {eta} loss {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(format!("{}/{epochs}", epoch + 1));
+    bar
 }
 
-fn save_model(model: &MsHgnn, path: &Path) -> Result<()> {
-    let bytes = model
-        .clone()
-        .into_record()
-        .into_bytes()
-        .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e:?}"))?;
-    write_atomic(path, &bytes)
+/// The validation loss and primary metric (the training windows stand in when there are no
+/// validation windows, as in tiny data sets).
+fn validate(
+    net: &Network,
+    inference: &MsHgnn,
+    data: &Dataset,
+    robot: &Robot,
+    device: &Device,
+) -> (f64, f64) {
+    let val = if data.val.is_empty() {
+        &data.train
+    } else {
+        &data.val
+    };
+    let p = predict(net, inference, data, val, 256, device);
+    let m = metrics(net, data, val, &p, &robot.tree.foot_names());
+    (p.loss, m.primary())
+}
+
+/// The epoch's line on stderr.
+fn report_epoch(e: &EpochRecord, epochs: usize, windows_per_second: f64, improved: bool) {
+    eprintln!(
+        "epoch {}/{epochs}: train loss {:.5}, val loss {:.5}, val metric {:.4} ({:.1} s; training {windows_per_second:.0} windows/s){}",
+        e.epoch + 1,
+        e.train_loss,
+        e.val_loss,
+        e.val_metric,
+        e.seconds,
+        if improved { ", best" } else { "" }
+    );
 }

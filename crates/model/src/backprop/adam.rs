@@ -11,8 +11,8 @@
 //!
 //! # Same function
 //!
-//! The arithmetic is `burn::optim::Adam`'s with [`AdamConfig`](burn::optim::AdamConfig)'s
-//! defaults (the trainer's optimiser): the same `f32` operations in the same order, so the
+//! The arithmetic is `burn::optim::Adam`'s with an [`AdamConfig`](burn::optim::AdamConfig) of the
+//! same [`AdamSettings`] (the trainer's optimiser): the same `f32` operations in the same order, so the
 //! weights agree with Burn's bit for bit in practice (tests check 1e-6). A parameter the loss
 //! does not reach gets no step, and its moments and step count stay as they are, as in Burn.
 //!
@@ -35,10 +35,32 @@ use burn::optim::{
 use burn::tensor::{Device, Tensor, TensorData};
 use std::collections::HashMap;
 
-/// `AdamConfig`'s defaults.
-const BETA_1: f32 = 0.9;
-const BETA_2: f32 = 0.999;
-const EPSILON: f32 = 1e-5;
+/// Adam's hyperparameters, as Burn's [`AdamConfig`](burn::optim::AdamConfig) takes them. The
+/// default is `AdamConfig`'s: the one place the project writes Adam's constants (the trainer's
+/// `[train.optimizer]` defaults and its Burn optimiser come from here).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdamSettings {
+    /// Decay of the first moment.
+    pub beta1: f32,
+    /// Decay of the second moment.
+    pub beta2: f32,
+    /// Added to the second moment's square root, for numerical stability.
+    pub epsilon: f32,
+    /// L2 penalty added to the gradient, `g + weight_decay * param`, as Burn's `WeightDecay`
+    /// does before the moments (0: none).
+    pub weight_decay: f32,
+}
+
+impl Default for AdamSettings {
+    fn default() -> Self {
+        Self {
+            beta1: 0.9,
+            beta2: 0.999,
+            epsilon: 1e-5,
+            weight_decay: 0.0,
+        }
+    }
+}
 
 /// One parameter tensor's Adam state.
 #[derive(Debug, Clone, Default)]
@@ -56,6 +78,7 @@ impl Moments {
     /// summed inside the step's loop, more into `summed` first.
     pub(crate) fn step(
         state: &mut Option<Moments>,
+        settings: &AdamSettings,
         lr: f64,
         param: &mut [f32],
         parts: &[(f32, &[f32])],
@@ -63,16 +86,19 @@ impl Moments {
     ) {
         match parts {
             [] => {}
-            [(w0, g0)] if *w0 == 1.0 => Self::step_along(state, lr, param, g0.iter().copied()),
+            [(w0, g0)] if *w0 == 1.0 => {
+                Self::step_along(state, settings, lr, param, g0.iter().copied())
+            }
             [(w0, g0), (w1, g1)] => Self::step_along(
                 state,
+                settings,
                 lr,
                 param,
                 g0.iter().zip(*g1).map(|(a, b)| w0 * a + w1 * b),
             ),
             _ => {
                 combine_into(parts, summed);
-                Self::step_along(state, lr, param, summed.iter().copied());
+                Self::step_along(state, settings, lr, param, summed.iter().copied());
             }
         }
     }
@@ -80,11 +106,18 @@ impl Moments {
     /// One step along the gradient values `grad` (one per value of `param`).
     fn step_along(
         state: &mut Option<Moments>,
+        settings: &AdamSettings,
         lr: f64,
         param: &mut [f32],
         grad: impl Iterator<Item = f32>,
     ) {
-        let (f1, f2) = (1.0 - BETA_1, 1.0 - BETA_2);
+        let AdamSettings {
+            beta1: beta_1,
+            beta2: beta_2,
+            epsilon,
+            weight_decay,
+        } = *settings;
+        let (f1, f2) = (1.0 - beta_1, 1.0 - beta_2);
         let first = state.is_none();
         let s = state.get_or_insert_with(|| Moments {
             time: 0,
@@ -93,25 +126,35 @@ impl Moments {
         });
         s.time += 1;
         let time = i32::try_from(s.time).unwrap_or(i32::MAX);
-        let bias_correction2_sqrt = (1.0 - BETA_2.powi(time)).sqrt();
-        let combined = bias_correction2_sqrt / (1.0 - BETA_1.powi(time));
-        let eps = EPSILON * bias_correction2_sqrt;
+        let bias_correction2_sqrt = (1.0 - beta_2.powi(time)).sqrt();
+        let combined = bias_correction2_sqrt / (1.0 - beta_1.powi(time));
+        let eps = epsilon * bias_correction2_sqrt;
         let lr = lr as f32;
         // One pass over the four arrays: the step is bound by memory traffic, not arithmetic.
         let values = param
             .iter_mut()
             .zip(s.m.iter_mut().zip(s.v.iter_mut()))
             .zip(grad);
+        // Burn's `WeightDecay::transform`: `param * penalty + grad`, on the value before the step.
+        let decayed = |p: f32, g: f32| {
+            if weight_decay == 0.0 {
+                g
+            } else {
+                p * weight_decay + g
+            }
+        };
         if first {
             for ((p, (m, v)), g) in values {
+                let g = decayed(*p, g);
                 *m = g * f1;
                 *v = (g * g) * f2;
                 *p -= (*m * combined) / (v.sqrt() + eps) * lr;
             }
         } else {
             for ((p, (m, v)), g) in values {
-                *m = *m * BETA_1 + g * f1;
-                *v = *v * BETA_2 + (g * g) * f2;
+                let g = decayed(*p, g);
+                *m = *m * beta_1 + g * f1;
+                *v = *v * beta_2 + (g * g) * f2;
                 *p -= (*m * combined) / (v.sqrt() + eps) * lr;
             }
         }

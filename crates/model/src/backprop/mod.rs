@@ -46,6 +46,7 @@ mod linear;
 mod loss;
 mod net;
 
+pub use self::adam::AdamSettings;
 use self::adam::{AdamStates, Moments};
 use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};
@@ -106,6 +107,8 @@ pub struct Backprop {
     pred: Vec<f32>,
     /// Adam's state per `Linear` slot (weight, bias), for [`Backprop::adam_step`].
     adam: AdamStates,
+    /// Adam's hyperparameters.
+    adam_settings: AdamSettings,
     /// The last batch's shares' weights (share size over batch size), one per worker that ran.
     share_weights: Vec<f32>,
 }
@@ -131,8 +134,16 @@ impl Backprop {
             workers,
             pred: Vec::new(),
             adam,
+            adam_settings: AdamSettings::default(),
             share_weights: Vec::new(),
         })
+    }
+
+    /// This pass with Adam's hyperparameters `settings` for [`adam_step`](Self::adam_step)
+    /// (default: [`AdamSettings::default`], `AdamConfig`'s).
+    pub fn with_adam(mut self, settings: AdamSettings) -> Self {
+        self.adam_settings = settings;
+        self
     }
 
     /// Reads `model`'s current weights (after an optimiser step).
@@ -251,13 +262,14 @@ impl Backprop {
         grads
     }
 
-    /// One step of Burn's Adam (`AdamConfig`'s defaults) with learning rate `lr`, on the host
+    /// One step of Burn's Adam (with this pass's [`AdamSettings`]) with learning rate `lr`, on the host
     /// weights, from the gradients of the last [`loss_and_grads`](Self::loss_and_grads). The
     /// model this pass was built from keeps its old values until [`export`](Self::export).
     ///
     /// The parameters are dealt out to this pass's threads in runs of about equal size.
     pub fn adam_step(&mut self, lr: f64) {
         let (workers, weights) = (&self.workers, &self.share_weights);
+        let settings = self.adam_settings;
         let mut jobs = Vec::new();
         for (lin, state) in self.net.linears_mut().zip(&mut self.adam) {
             // The shares that reached this layer, with their weights.
@@ -287,7 +299,7 @@ impl Backprop {
         let step = |run: Vec<AdamJob>| {
             let mut summed = Vec::new();
             for (state, param, parts) in run {
-                Moments::step(state, lr, param, &parts, &mut summed);
+                Moments::step(state, &settings, lr, param, &parts, &mut summed);
             }
         };
         let mut runs = runs.into_iter();

@@ -6,12 +6,13 @@
 use crate::common;
 
 use burn::module::{Module, ModuleVisitor, Param, ParamId};
+use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Tensor, TensorData};
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::{
-    encode_host, task_loss, Backprop, HostBatch, ModelError, ModelKind, ModelSpec, MsHgnn, Network,
-    Task,
+    encode_host, task_loss, AdamSettings, Backprop, HostBatch, ModelError, ModelKind, ModelSpec,
+    MsHgnn, Network, Task,
 };
 
 use crate::common::HEADS;
@@ -303,12 +304,36 @@ const LR: f64 = 1e-3;
 /// Burn's Adam on the pass's gradients, and the pass's own Adam; the largest weight difference
 /// and the largest distance moved.
 fn host_adam_vs_burns_on(device: burn::tensor::Device, threads: usize) -> (f64, f64) {
+    host_adam_vs_burns_with(device, threads, AdamSettings::default())
+}
+
+/// Burn's `AdamConfig` of `settings`, built by hand from Burn's own setters.
+fn burn_adam(settings: AdamSettings) -> AdamConfig {
+    let config = AdamConfig::new()
+        .with_beta_1(settings.beta1)
+        .with_beta_2(settings.beta2)
+        .with_epsilon(settings.epsilon);
+    if settings.weight_decay == 0.0 {
+        config
+    } else {
+        config.with_weight_decay(Some(WeightDecayConfig::new(settings.weight_decay)))
+    }
+}
+
+/// [`host_adam_vs_burns_on`] with Adam's hyperparameters `settings` on both sides.
+fn host_adam_vs_burns_with(
+    device: burn::tensor::Device,
+    threads: usize,
+    settings: AdamSettings,
+) -> (f64, f64) {
     let s = common::small_spec("mini_cheetah", "k4", (Task::Contact, 3), 16, 4);
     let c = case(&s, 4, 3, &device);
     let mut burn_model = c.model.clone();
-    let mut optim = AdamConfig::new().init();
+    let mut optim = burn_adam(settings).init();
     let mut a = Backprop::new(&c.model, threads).unwrap();
-    let mut b = Backprop::new(&c.model, threads).unwrap();
+    let mut b = Backprop::new(&c.model, threads)
+        .unwrap()
+        .with_adam(settings);
     for _ in 0..3 {
         a.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
         burn_model = optim.step(LR, burn_model, a.gradients(&device));
@@ -348,6 +373,47 @@ fn its_own_adam_steps_like_burns_adam_on_ndarray_and_flex() {
             "{name}: weights differ by {diff:e} after three steps"
         );
     }
+}
+
+#[test]
+fn its_own_adam_steps_like_burns_adam_with_other_settings_and_weight_decay() {
+    // A larger epsilon and other betas change every step; the weight decay is large enough to
+    // move the weights on its own.
+    let settings = AdamSettings {
+        beta1: 0.8,
+        beta2: 0.99,
+        epsilon: 1e-3,
+        weight_decay: 0.5,
+    };
+    for (name, device, threads) in [
+        ("ndarray", mshgnn_model::backend::ndarray(), 1),
+        ("ndarray", mshgnn_model::backend::ndarray(), 2),
+        ("flex", mshgnn_model::backend::flex(), 3),
+    ] {
+        let (diff, moved) = host_adam_vs_burns_with(device, threads, settings);
+        assert!(
+            moved > 1e-3,
+            "{name}: three steps moved no weight ({moved})"
+        );
+        assert!(
+            diff < 1e-6,
+            "{name} {threads}: weights differ by {diff:e} after three steps"
+        );
+    }
+    // The settings matter: the same three steps with the defaults end elsewhere.
+    let device = mshgnn_model::backend::ndarray();
+    let s = common::small_spec("mini_cheetah", "k4", (Task::Contact, 3), 16, 4);
+    let c = case(&s, 4, 3, &device);
+    let stepped = |settings: AdamSettings| {
+        let mut pass = Backprop::new(&c.model, 1).unwrap().with_adam(settings);
+        for _ in 0..3 {
+            pass.loss_and_grads(s.task, &c.host, &c.targets).unwrap();
+            pass.adam_step(LR);
+        }
+        pass.export(c.model.clone(), &device).0
+    };
+    let e = max_diff(&stepped(settings), &stepped(AdamSettings::default()));
+    assert!(e > 1e-5, "other settings, same weights ({e:e})");
 }
 
 fn max_diff(a: &MsHgnn, b: &MsHgnn) -> f64 {

@@ -1,13 +1,12 @@
 //! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
 //! shapes (the measurements the speed targets are set on).
 
-use crate::engine::{resolve_threads, Engine, Stepper};
+use crate::engine::{adam_config, resolve_threads, Engine, Stepper};
 use crate::evaluate::HostData;
 use crate::experiment::Experiment;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
-use burn::optim::AdamConfig;
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::{encode_batch, encode_host, FrozenNet, Network, Task, Workspace};
 use serde_json::json;
@@ -121,7 +120,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     // them (host batch in, stepped weights out).
     let ad = device.clone().autodiff();
     let mut model = net.init(&ad)?;
-    let mut optim = AdamConfig::new().init();
+    let mut optim = adam_config(e.train.optimizer.settings()).init();
     let (targets, target_width) = targets(&net, batch);
     let host = HostData {
         inputs: encode_host(&net.encoder, &refs),
@@ -137,6 +136,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         &device,
         train_threads.unwrap_or(1),
         &optim,
+        e.train.optimizer.settings(),
     )?;
     for _ in 0..2 {
         model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;

@@ -3,13 +3,15 @@
 use crate::checkpoint::load_checkpoint;
 use crate::data::store::load_store;
 use crate::dataset::Dataset;
-use crate::evaluate::{metrics_json, predict};
+use crate::evaluate::{metrics, predict};
 use crate::experiment::Experiment;
+use crate::metrics::Metrics;
 use crate::output::print_json;
+use crate::run_dir::RunDir;
 use crate::run_info::RunInfo;
-use crate::train::{ensure_data, files};
+use crate::train::ensure_data;
 use anyhow::{bail, Context, Result};
-use serde_json::json;
+use serde::Serialize;
 use std::path::PathBuf;
 
 /// Arguments of `mshgnn eval`.
@@ -29,11 +31,23 @@ pub struct EvalArgs {
     pub json: bool,
 }
 
+/// What `mshgnn eval --json` prints: the task's metrics and where they come from.
+#[derive(Serialize)]
+struct EvalReport<'a> {
+    #[serde(flatten)]
+    metrics: &'a Metrics,
+    test_windows: usize,
+    checkpoint: String,
+    data_checksum: &'a str,
+    run: Option<&'a RunInfo>,
+}
+
 /// Runs `mshgnn eval`.
 pub fn run(args: &EvalArgs) -> Result<()> {
     let device = mshgnn_model::backend::device(&args.backend)?;
     let c = load_checkpoint(&args.checkpoint, &device)?;
-    let mut experiment = Experiment::from_file(&c.run_dir.join(files::CONFIG))?;
+    let run_dir = RunDir::new(&c.run_dir);
+    let mut experiment = Experiment::from_file(&run_dir.config())?;
     let data = if args.data.is_empty() {
         let dir = ensure_data(&experiment)?;
         Dataset::load(&dir, &experiment, &c.net)?
@@ -75,16 +89,17 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         bail!("the data set has no test windows");
     }
     let p = predict(&c.net, &c.model, &data, &data.test, 256, &device);
-    let mut metrics = metrics_json(&c.net, &data, &data.test, &p, &c.robot.tree.foot_names());
-    let run: Option<RunInfo> = std::fs::read_to_string(c.run_dir.join(files::RUN))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    metrics["test_windows"] = json!(data.test.len());
-    metrics["checkpoint"] = json!(c.weights.display().to_string());
-    metrics["data_checksum"] = json!(data.manifest.checksum);
-    metrics["run"] = serde_json::to_value(&run)?;
+    let metrics = metrics(&c.net, &data, &data.test, &p, &c.robot.tree.foot_names());
+    let run = run_dir.read_run_info();
+    let report = EvalReport {
+        metrics: &metrics,
+        test_windows: data.test.len(),
+        checkpoint: c.weights.display().to_string(),
+        data_checksum: &data.manifest.checksum,
+        run: run.as_ref(),
+    };
     if args.json {
-        print_json(&metrics)
+        print_json(&serde_json::to_value(&report)?)
     } else {
         if let Some(r) = &run {
             println!(
@@ -112,14 +127,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             data.test.len(),
             &data.manifest.checksum[..data.manifest.checksum.len().min(16)]
         );
-        if let Some(obj) = metrics.as_object() {
+        // The task's metrics, as `--json` names them.
+        if let serde_json::Value::Object(obj) = serde_json::to_value(&metrics)? {
             for (k, v) in obj {
-                if matches!(
-                    k.as_str(),
-                    "run" | "checkpoint" | "data_checksum" | "test_windows"
-                ) {
-                    continue;
-                }
                 println!("{k}: {v}");
             }
         }

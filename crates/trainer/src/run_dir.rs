@@ -1,0 +1,157 @@
+//! A run folder: the name of every file in it and where it lies. Training writes these files
+//! ([`crate::checkpointer`] the per-epoch ones), `eval`, `check-equivariance` and `--resume` read
+//! them. The files the model crate's loader reads are named there
+//! ([`mshgnn_model::checkpoint::files`]) and only re-exported here.
+
+use crate::run_info::RunInfo;
+use anyhow::Result;
+use mshgnn_model::checkpoint;
+use std::path::{Path, PathBuf};
+
+/// File names inside a run folder.
+pub mod files {
+    pub use mshgnn_model::checkpoint::files::{
+        BEST, CONFIG, ROBOT_DIR, ROBOT_SYMMETRY, ROBOT_URDF, STANDARDIZATION,
+    };
+    /// Traceability record ([`RunInfo`](crate::run_info::RunInfo)).
+    pub const RUN: &str = "run.json";
+    /// Per-epoch metrics.
+    pub const METRICS: &str = "metrics.csv";
+    /// Last weights.
+    pub const LAST: &str = "last.bpk";
+    /// Optimiser state of the last epoch.
+    pub const LAST_OPTIM: &str = "last-optim.bpk";
+    /// Progress of the last epoch ([`Progress`](crate::checkpointer::Progress)).
+    pub const PROGRESS: &str = "last.json";
+}
+
+/// A run folder.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunDir {
+    root: PathBuf,
+}
+
+impl RunDir {
+    /// The run folder at `root`.
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Self { root: root.into() }
+    }
+
+    /// The run folder `out`, or `runs/NAME` by default.
+    pub fn for_experiment(out: Option<&Path>, name: &str) -> Self {
+        Self::new(out.map_or_else(|| PathBuf::from("runs").join(name), Path::to_path_buf))
+    }
+
+    /// The run folder of a checkpoint path (a run folder, or a weights file inside one), with the
+    /// weights file it means.
+    pub fn of_checkpoint(path: &Path) -> Result<(Self, PathBuf)> {
+        let (root, weights) = checkpoint::locate(path)?;
+        Ok((Self::new(root), weights))
+    }
+
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        &self.root
+    }
+
+    /// The folder, for messages.
+    pub fn display(&self) -> std::path::Display<'_> {
+        self.root.display()
+    }
+
+    /// `config.toml`: the resolved experiment.
+    pub fn config(&self) -> PathBuf {
+        self.root.join(files::CONFIG)
+    }
+
+    /// `run.json`: the traceability record.
+    pub fn run_info(&self) -> PathBuf {
+        self.root.join(files::RUN)
+    }
+
+    /// `metrics.csv`: one row per epoch.
+    pub fn metrics(&self) -> PathBuf {
+        self.root.join(files::METRICS)
+    }
+
+    /// `best.bpk`: the weights of the best validation loss.
+    pub fn best(&self) -> PathBuf {
+        self.root.join(files::BEST)
+    }
+
+    /// `last.bpk`: the last epoch's weights.
+    pub fn last(&self) -> PathBuf {
+        self.root.join(files::LAST)
+    }
+
+    /// `last-optim.bpk`: the last epoch's optimiser state.
+    pub fn last_optim(&self) -> PathBuf {
+        self.root.join(files::LAST_OPTIM)
+    }
+
+    /// `last.json`: the last epoch's progress.
+    pub fn progress(&self) -> PathBuf {
+        self.root.join(files::PROGRESS)
+    }
+
+    /// `standardization.json`: the training set's standardisation.
+    pub fn standardization(&self) -> PathBuf {
+        self.root.join(files::STANDARDIZATION)
+    }
+
+    /// `robot/symmetry.toml`: the copy of the run's robot (absent in older runs).
+    pub fn robot_copy(&self) -> PathBuf {
+        checkpoint::robot_copy(&self.root)
+    }
+
+    /// Whether a run already lives here (it has last weights).
+    pub fn has_run(&self) -> bool {
+        self.last().exists()
+    }
+
+    /// The traceability record, when there is a readable one.
+    pub fn read_run_info(&self) -> Option<RunInfo> {
+        std::fs::read_to_string(self.run_info())
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_file_has_its_name_in_the_folder() {
+        let run = RunDir::new("r");
+        let names: Vec<PathBuf> = vec![
+            run.config(),
+            run.run_info(),
+            run.metrics(),
+            run.best(),
+            run.last(),
+            run.last_optim(),
+            run.progress(),
+            run.standardization(),
+            run.robot_copy(),
+        ];
+        let expected = [
+            "r/config.toml",
+            "r/run.json",
+            "r/metrics.csv",
+            "r/best.bpk",
+            "r/last.bpk",
+            "r/last-optim.bpk",
+            "r/last.json",
+            "r/standardization.json",
+            "r/robot/symmetry.toml",
+        ];
+        for (p, e) in names.iter().zip(expected) {
+            assert_eq!(p, Path::new(e));
+        }
+        assert_eq!(
+            RunDir::for_experiment(None, "x").path(),
+            Path::new("runs/x")
+        );
+    }
+}
