@@ -23,8 +23,9 @@
 //! if let Some(s) = &c.standardization.inputs {
 //!     s.apply(&mut window);
 //! }
-//! let prediction = frozen.predict(&[&window], &mut Workspace::default())?;
-//! # let _ = prediction;
+//! let mut ws = Workspace::default();
+//! let prediction = frozen.predict(&[&window], &mut ws)?;
+//! assert_eq!(prediction.len(), frozen.n_out());
 //! # Ok(())
 //! # }
 //! ```
