@@ -11,11 +11,14 @@
 //!   CPU training with Burn's optimiser;
 //! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
 //!   fast CPU inference (a control loop's path);
+//! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
+//!   read back without the trainer.
 
 pub mod backend;
 pub mod backprop;
 pub mod batch;
 pub mod channels;
+pub mod checkpoint;
 pub mod conv;
 pub mod core;
 pub mod decoder;
@@ -34,6 +37,7 @@ pub mod normalize;
 pub mod plan;
 mod sparse;
 pub mod spec;
+pub mod standardize;
 pub mod topology;
 
 pub use crate::conv::{RelationConv, RelationConvConfig};
@@ -42,7 +46,7 @@ pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
 pub use crate::backend::Backend;
-pub use crate::backprop::Backprop;
+pub use crate::backprop::{AdamSettings, Backprop};
 pub use crate::batch::{encode_batch, encode_host, HostBatch};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;

@@ -5,6 +5,7 @@
 //! crate turns command-line flags into their options and adds the flag names to their errors.
 
 pub mod checkpoint;
+pub mod checkpointer;
 pub mod cli;
 pub mod commands;
 pub mod dataset;
@@ -14,6 +15,7 @@ pub mod experiment;
 pub mod metrics;
 pub mod output;
 pub mod robots;
+pub mod run_dir;
 pub mod run_info;
 pub mod solo;
 pub mod standardize;
