@@ -2,7 +2,7 @@
 //!
 //! Burn 0.22 picks the backend at run time from the [`Device`]. With both CPU backends compiled
 //! in, `Device::default()` would pick Flex (Burn's order of preference), so nothing here relies on
-//! it: NdArray is this project's default (DESIGN.md) and every caller names its backend.
+//! it: NdArray is this project's default (docs/architecture.md) and every caller names its backend.
 //!
 //! - `ndarray`: Burn's NdArray backend (matrixmultiply GEMMs, one thread);
 //! - `flex`: Burn's Flex backend (the `gemm` crate, rayon threads, SIMD element-wise ops).

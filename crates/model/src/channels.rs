@@ -30,7 +30,7 @@ pub enum Channel {
     FootVel,
 }
 
-/// How a channel transforms under the group (DESIGN.md's derived representations).
+/// How a channel transforms under the group (docs/architecture.md's derived representations).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChannelKind {
     /// A base-frame vector: `R_g`.

@@ -1,5 +1,5 @@
 //! Loading a trained run folder without the trainer: what a robot controller links to get a
-//! [`FrozenNet`](crate::FrozenNet) from a training run (DESIGN.md: a controller links `model`
+//! [`FrozenNet`](crate::FrozenNet) from a training run (docs/architecture.md: a controller links `model`
 //! alone).
 //!
 //! A run folder holds, among the trainer's other files, the ones this module reads:

@@ -3,7 +3,7 @@
 //! Output node `(p, q)` predicts in the frame of its class representative; the decoder applies
 //! `rho(g_p)` to carry it onto the physical branch `g_p . b_q` (foot vectors by `R_p`, momentum by
 //! `R_p (+) det(R_p) R_p`, labels unchanged). Instances of the same physical foot, and all base
-//! nodes for momentum, are averaged for the prediction (DESIGN.md).
+//! nodes for momentum, are averaged for the prediction (docs/architecture.md).
 
 use crate::error::ModelError;
 use crate::spec::{ModelSpec, Task};

@@ -1,4 +1,4 @@
-//! The morphological input encoder (paper, step 6; DESIGN.md's convention).
+//! The morphological input encoder (paper, step 6; docs/architecture.md's convention).
 //!
 //! Node `(p, q)` reads the physical data of branch `g_p . b_q` and brings it into the frame of the
 //! class representative `b_q` by `rho(g_p)^-1`: joint scalars by the sign of `rho_Q(g_p)^-1`, base

@@ -10,7 +10,7 @@ use burn::tensor::Tensor;
 /// - contact: cross-entropy of the 2 logits per foot against 0/1 labels `[batch, n_feet]`;
 /// - grf: mean squared error of the prediction `[batch, n_feet * dims]`;
 /// - com: the mean over base nodes of each node's decoded MSE against `[batch, 6]`, as the
-///   reference trains it (DESIGN.md).
+///   reference trains it (docs/architecture.md).
 pub fn task_loss(task: Task, output: &ModelOutput, targets: Tensor<2>) -> Tensor<1> {
     match task {
         Task::Contact => {

@@ -3,7 +3,7 @@
 //! The encoder side is applied to the data before the tensors are made
 //! ([`crate::batch`]); the decoder must be inside the autodiff graph, because losses are computed
 //! on decoded outputs (e.g. the momentum loss is the mean over base nodes of each node's decoded
-//! MSE, DESIGN.md).
+//! MSE, docs/architecture.md).
 
 use crate::core::HgnnCore;
 use crate::decoder::OutputDecoder;

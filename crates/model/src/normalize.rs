@@ -1,4 +1,4 @@
-//! Per-window normalisation that commutes with the group (DESIGN.md).
+//! Per-window normalisation that commutes with the group (docs/architecture.md).
 //!
 //! Each channel loses its window mean (always commutes). Joint scalars are divided by their own
 //! Bessel-corrected std; each 3-vector by one factor shared by its three components, the

@@ -38,7 +38,7 @@ pub enum ModelKind {
     MiHgnn,
 }
 
-/// Per-window input normalisation (DESIGN.md: it must commute with the group).
+/// Per-window input normalisation (docs/architecture.md: it must commute with the group).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WindowNorm {

@@ -1,4 +1,4 @@
-//! Data-set standardisation that commutes with the group (DESIGN.md).
+//! Data-set standardisation that commutes with the group (docs/architecture.md).
 //!
 //! Statistics come from the training rows extended by their group orbit: the mean is then
 //! G-invariant and channels the group maps onto each other share one scale, so

@@ -1,4 +1,4 @@
-//! Representations of group elements on the spaces the data live in (DESIGN.md, "The construction").
+//! Representations of group elements on the spaces the data live in (docs/architecture.md, "The construction").
 //!
 //! - joints: `rho_Q(g) = P_g diag(s_g)` on positions, velocities and torques;
 //! - base vectors (e.g. IMU acceleration): `R_g`; base pseudo-vectors (angular velocity): `det(R_g) R_g`;

@@ -1,4 +1,4 @@
-//! The command line (DESIGN.md's stable contract).
+//! The command line (the stable contract of the README's "Command line" section).
 
 use crate::commands;
 use clap::{Parser, Subcommand};
@@ -51,4 +51,11 @@ impl Cli {
             Command::Simulate(a) => commands::simulate::run(a),
         }
     }
+}
+
+/// `--backend NAME`: a backend of [`mshgnn_model::Backend`], or the model crate's message naming
+/// the ones there are.
+pub fn parse_backend(name: &str) -> Result<mshgnn_model::Backend, String> {
+    name.parse()
+        .map_err(|e: mshgnn_model::ModelError| e.to_string())
 }

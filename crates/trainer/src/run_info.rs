@@ -22,7 +22,7 @@ pub struct RunInfo {
     /// Git commit the binary was built from, when built from a checkout.
     pub git_commit: Option<String>,
     /// Backend used.
-    pub backend: String,
+    pub backend: mshgnn_model::Backend,
     /// Where the gradients came from (`fused` or `autodiff`; absent in older runs).
     #[serde(default)]
     pub engine: Option<String>,

@@ -43,8 +43,8 @@ pub struct TrainOptions {
     pub resume: bool,
     /// Hide the progress bar.
     pub quiet: bool,
-    /// Backend name (`ndarray` or `flex`, see [`mshgnn_model::backend`]).
-    pub backend: String,
+    /// The Burn backend the model and the record live on.
+    pub backend: mshgnn_model::Backend,
     /// Where gradients come from.
     pub engine: Engine,
     /// Threads of the fused pass (0: one per core).
@@ -93,7 +93,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     info.best_val_loss = progress.best_val_loss;
     checkpointer.save_run_info(&info)?;
 
-    let device = mshgnn_model::backend::device(&opts.backend)?;
+    let device = opts.backend.device();
     device.seed(experiment.train.seed);
     let (mut model, mut optim) =
         init_model(&net, &experiment, &device, &checkpointer, opts.resume)?;
@@ -251,7 +251,7 @@ fn write_run_files(
         data_checksum: data.manifest.checksum.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: git_commit(),
-        backend: opts.backend.clone(),
+        backend: opts.backend,
         engine: Some(opts.engine.name().into()),
         params: net.num_params()?,
         started: now_utc(),
@@ -311,7 +311,7 @@ fn train_epoch(
     let mut total = 0.0;
     let started = std::time::Instant::now();
     // A second thread assembles, normalises and encodes the next batches while this one
-    // trains (DESIGN.md: data loading must not be the bottleneck).
+    // trains (docs/architecture.md: data loading must not be the bottleneck).
     let model = std::thread::scope(|scope| -> Result<MsHgnn> {
         let mut model = model;
         let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH);

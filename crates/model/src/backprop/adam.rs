@@ -4,7 +4,7 @@
 //! # Why
 //!
 //! With the gradients computed on the host, Burn's Adam was a third of a training step at the
-//! paper's size (issue 7, measured: 10-12 ms of 37 ms at batch 64, plus 3 ms to hand the
+//! paper's size (measured, docs/performance.md: 10-12 ms of 37 ms at batch 64, plus 3 ms to hand the
 //! gradients over and read the weights back): every one of its element-wise operations over each
 //! parameter allocates a fresh array. Here the update of one parameter is one loop over its
 //! values, on the buffers the next forward pass reads.

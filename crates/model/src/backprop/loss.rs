@@ -81,7 +81,7 @@ pub(crate) fn loss_and_grad(
             total * scale
         }
         Task::Com => {
-            // Every instance against the sample's target, the momentum loss of DESIGN.md.
+            // Every instance against the sample's target, the momentum loss of docs/architecture.md.
             let scale = 1.0 / (batch * n) as f64;
             let mut total = 0.0f64;
             for ((f, d), y) in flat

@@ -90,9 +90,19 @@ fn one_thread(frozen: &FrozenNet, refs: &[&[f32]]) -> Vec<f32> {
 
 #[test]
 fn two_threads_give_bit_for_bit_the_prediction_of_one_on_host_weights() {
-    let wide = if cfg!(miri) { 16 } else { 128 };
-    for (s, name) in cases(wide) {
-        for batch in [1, 3] {
+    // Miri interprets every spin of the meetings: there, the C3 and the K4 momentum nets at
+    // batch 1 (both threads, every kind of step: messages on both sides, the base MLP).
+    let (wide, batches): (usize, &[usize]) = if cfg!(miri) {
+        (16, &[1])
+    } else {
+        (128, &[1, 3])
+    };
+    let all = cases(wide);
+    let picked = all
+        .iter()
+        .filter(|(_, name)| !cfg!(miri) || ["tripod", "solo"].contains(name));
+    for (s, name) in picked {
+        for &batch in batches {
             let (frozen, windows) = frozen(&s, name, batch, 5);
             assert!(frozen.0.split > 0, "{name}: nothing to split");
             let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();

@@ -150,7 +150,7 @@ fn normalised_joint_channel_has_zero_mean_and_unit_std() {
     assert_eq!(r.tree.joints.len(), 12);
 }
 
-/// The normalisation written out a group and a column at a time, in f64 (DESIGN.md's rule).
+/// The normalisation written out a group and a column at a time, in f64 (docs/architecture.md's rule).
 fn normalised_plainly(x: &[f32], h: usize, layout: &InputLayout, mode: WindowNorm) -> Vec<f64> {
     let w = layout.width;
     let mut out: Vec<f64> = x.iter().map(|&v| f64::from(v)).collect();

@@ -8,6 +8,7 @@ use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
 use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::Backend;
 use mshgnn_model::{encode_batch, encode_host, FrozenNet, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
@@ -29,8 +30,8 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1000)]
     pub calls: usize,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
-    pub backend: String,
+    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    pub backend: Backend,
     /// Threads of the fused training pass, each on a share of the batch (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -110,7 +111,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let e = Experiment::from_file(&args.config)?;
     let robot = load_robot(&e.model.robot, None)?;
     let net = Network::new(&e.model, &robot)?;
-    let device = mshgnn_model::backend::device(&args.backend)?;
+    let device = args.backend.device();
     device.seed(0);
     let batch = args.batch.max(1);
     let windows = random_windows(&net, batch, 1);

@@ -6,6 +6,7 @@ use crate::experiment::Experiment;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{bail, Result};
+use mshgnn_model::Backend;
 use mshgnn_model::{check_equivariance, Network};
 use serde_json::json;
 use std::path::PathBuf;
@@ -29,8 +30,8 @@ pub struct CheckArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
-    pub backend: String,
+    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    pub backend: Backend,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -38,7 +39,7 @@ pub struct CheckArgs {
 
 /// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
 pub fn run(args: &CheckArgs) -> Result<()> {
-    let device = mshgnn_model::backend::device(&args.backend)?;
+    let device = args.backend.device();
     device.seed(args.seed);
     let (net, model) = match (&args.checkpoint, &args.config) {
         (Some(dir), _) => {

@@ -11,6 +11,7 @@ use crate::run_info::RunInfo;
 use crate::train::ensure_data;
 use anyhow::{bail, Context, Result};
 use mshgnn_data::store::load_store;
+use mshgnn_model::Backend;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -24,8 +25,8 @@ pub struct EvalArgs {
     #[arg(long, num_args = 1..)]
     pub data: Vec<PathBuf>,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
-    pub backend: String,
+    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    pub backend: Backend,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -44,7 +45,7 @@ struct EvalReport<'a> {
 
 /// Runs `mshgnn eval`.
 pub fn run(args: &EvalArgs) -> Result<()> {
-    let device = mshgnn_model::backend::device(&args.backend)?;
+    let device = args.backend.device();
     let c = load_checkpoint(&args.checkpoint, &device)?;
     let run_dir = RunDir::new(&c.run_dir);
     let mut experiment = Experiment::from_file(&run_dir.config())?;

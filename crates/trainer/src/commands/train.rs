@@ -3,6 +3,7 @@
 use crate::engine::Engine;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;
+use mshgnn_model::Backend;
 use std::path::PathBuf;
 
 /// Arguments of `mshgnn train`.
@@ -27,8 +28,8 @@ pub struct TrainArgs {
     #[arg(long)]
     pub resume: bool,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray")]
-    pub backend: String,
+    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    pub backend: Backend,
     /// Gradients: fused (the hand-written pass) or autodiff (Burn's graph on the backend).
     #[arg(long, value_enum, default_value_t = Engine::default())]
     pub engine: Engine,
@@ -42,7 +43,6 @@ pub struct TrainArgs {
 
 /// Runs `mshgnn train`; prints the run folder on stdout.
 pub fn run(args: &TrainArgs) -> Result<()> {
-    mshgnn_model::backend::device(&args.backend)?;
     let dir = train(
         &args.config,
         &TrainOptions {
@@ -52,7 +52,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             seed: args.seed,
             resume: args.resume,
             quiet: args.quiet,
-            backend: args.backend.clone(),
+            backend: args.backend,
             engine: args.engine,
             threads: args.threads,
         },
