@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p mshgnn-trainer
-bin=target/release/mshgnn
+bin="${CARGO_TARGET_DIR:-target}/release/mshgnn"
 rm -rf runs/quickstart
 "$bin" train --config configs/experiments/quickstart.toml --out runs/quickstart
 "$bin" eval --checkpoint runs/quickstart
