@@ -13,8 +13,12 @@ use rand_chacha::ChaCha8Rng;
 pub struct EquivarianceReport {
     /// `(element name, max |f(g.x) - g.f(x)| / max |f(x)|)` over the samples.
     pub per_element: Vec<(String, f64)>,
-    /// The largest of them.
+    /// The largest of them (infinite when an output was not finite).
     pub max_rel_error: f64,
+    /// Whether every prediction, of the inputs and of their transformed copies, was there and
+    /// finite. A NaN compares as no error at all, so a broken network (NaN weights) would
+    /// otherwise pass the check.
+    pub finite: bool,
 }
 
 /// Random physical windows `[history, width]`: per-column offsets and scales so that normalisation
@@ -73,19 +77,22 @@ pub fn check_equivariance_with(
     mut predict: impl FnMut(&[Vec<f32>]) -> Vec<f32>,
 ) -> EquivarianceReport {
     let x = random_windows(net, samples.max(1), seed);
+    let n_out = net.decoder.n_out;
+    let whole = |p: &[f32]| p.len() == x.len() * n_out && p.iter().all(|v| v.is_finite());
     let fx = predict(&x);
+    let mut finite = whole(&fx);
     let scale = fx
         .iter()
         .fold(0.0f64, |m, v| m.max(f64::from(v.abs())))
         .max(1e-12);
     let w = net.encoder.layout.width;
-    let n_out = net.decoder.n_out;
     let mut per_element = Vec::new();
     for (name, rep) in &net.symmetries {
         let a = net.encoder.layout.action(rep);
         let b = net.decoder.action(rep);
         let gx: Vec<Vec<f32>> = x.iter().map(|win| apply(&a, w, win)).collect();
         let fgx = predict(&gx);
+        finite &= whole(&fgx);
         let gfx = apply(&b, n_out, &fx);
         let err = fgx
             .iter()
@@ -93,9 +100,14 @@ pub fn check_equivariance_with(
             .fold(0.0f64, |m, (p, q)| m.max(f64::from((p - q).abs())));
         per_element.push((name.clone(), err / scale));
     }
-    let max_rel_error = per_element.iter().fold(0.0f64, |m, (_, e)| m.max(*e));
+    let max_rel_error = if finite {
+        per_element.iter().fold(0.0f64, |m, (_, e)| m.max(*e))
+    } else {
+        f64::INFINITY
+    };
     EquivarianceReport {
         per_element,
         max_rel_error,
+        finite,
     }
 }

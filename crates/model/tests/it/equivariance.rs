@@ -141,3 +141,21 @@ fn vertical_force_head_is_refused_when_a_group_element_moves_z() {
     let _ = std::fs::remove_dir_all(&dir);
     assert!(e.contains("1-D") && e.contains("roll"), "{e}");
 }
+
+#[test]
+fn outputs_that_are_not_finite_or_missing_fail_the_check() {
+    // A NaN compares as no error at all: without the finiteness check, NaN weights passed.
+    let r = robot("solo");
+    let net = Network::new(&spec("solo", "k4", Task::Com, 3), &r).unwrap();
+    let n_out = net.decoder.n_out;
+    let nan =
+        mshgnn_model::check_equivariance_with(&net, 3, 0, |x| vec![f32::NAN; x.len() * n_out]);
+    assert!(!nan.finite);
+    assert!(nan.max_rel_error.is_infinite());
+    let short = mshgnn_model::check_equivariance_with(&net, 3, 0, |_| Vec::new());
+    assert!(!short.finite);
+    let device = mshgnn_model::backend::ndarray();
+    let model = net.init(&device).unwrap();
+    let fine = check_equivariance(&net, &model, 3, 0, &device);
+    assert!(fine.finite && fine.max_rel_error < 1e-4);
+}

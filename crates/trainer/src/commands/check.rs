@@ -39,6 +39,9 @@ pub struct CheckArgs {
 
 /// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
 pub fn run(args: &CheckArgs) -> Result<()> {
+    if args.samples == 0 {
+        bail!("--samples 0: the check needs at least one input window");
+    }
     let device = args.backend.device();
     device.seed(args.seed);
     let (net, model) = match (&args.checkpoint, &args.config) {
@@ -56,12 +59,13 @@ pub fn run(args: &CheckArgs) -> Result<()> {
         (None, None) => bail!("give --config FILE or --checkpoint DIR"),
     };
     let report = check_equivariance(&net, &model, args.samples, args.seed, &device);
-    let ok = report.max_rel_error <= TOLERANCE;
+    let ok = report.finite && report.max_rel_error <= TOLERANCE;
     if args.json {
         print_json(&json!({
             "max_rel_error": report.max_rel_error,
             "per_element": report.per_element.iter().map(|(n, e)| (n.clone(), json!(e))).collect::<serde_json::Map<_, _>>(),
             "ok": ok,
+            "finite": report.finite,
             "tolerance": TOLERANCE,
             "group": net.graph.group.name,
             "kind": net.graph.kind.name(),
@@ -75,6 +79,12 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             "{}: max relative error {:.3e} (tolerance {TOLERANCE:e})",
             if ok { "equivariant" } else { "NOT equivariant" },
             report.max_rel_error
+        );
+    }
+    if !report.finite {
+        bail!(
+            "equivariance check failed: the network's outputs are not finite (NaN or infinite \
+             weights, or a failed prediction)"
         );
     }
     if !ok {

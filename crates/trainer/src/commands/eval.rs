@@ -91,6 +91,12 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     }
     let p = predict(&c.net, &c.model, &data, &data.test, 256, &device);
     let metrics = metrics(&c.net, &data, &data.test, &p, &c.robot.tree.foot_names());
+    if !metrics.loss().is_finite() {
+        bail!(
+            "{}: the test loss is not finite (NaN or infinite weights in the checkpoint?)",
+            c.weights.display()
+        );
+    }
     let run = run_dir.read_run_info();
     let report = EvalReport {
         metrics: &metrics,

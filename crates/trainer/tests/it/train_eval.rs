@@ -285,3 +285,20 @@ fn the_fused_and_autodiff_engines_train_alike_and_share_checkpoints() {
     assert_eq!(losses(&fused).len(), 3);
     assert!(eval(&fused)["lin_cos"].as_f64().unwrap().is_finite());
 }
+
+#[test]
+fn check_equivariance_refuses_zero_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 1);
+    let o = mshgnn()
+        .args(["check-equivariance", "--samples", "0", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--samples 0") && !err.contains("panicked"),
+        "{err}"
+    );
+}
