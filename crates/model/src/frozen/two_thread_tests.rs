@@ -103,7 +103,7 @@ fn two_threads_give_bit_for_bit_the_prediction_of_one_on_host_weights() {
         .filter(|(_, name)| !cfg!(miri) || ["tripod", "solo"].contains(name));
     for (s, name) in picked {
         for &batch in batches {
-            let (frozen, windows) = frozen(&s, name, batch, 5);
+            let (frozen, windows) = frozen(s, name, batch, 5);
             assert!(frozen.0.split > 0, "{name}: nothing to split");
             let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
             let want = one_thread(&frozen, &refs);

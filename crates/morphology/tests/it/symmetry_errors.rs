@@ -16,7 +16,14 @@ fn group_error(generators: &str) -> String {
     let text = format!(
         "urdf = {urdf:?}\nbase = \"base\"\nbranches = [{{ name = \"L\", foot = \"L_foot\" }}, {{ name = \"R\", foot = \"R_foot\" }}]\n{generators}\n[groups]\ng = [\"a\"]\n"
     );
-    let path = dir.join(format!("{:x}.toml", text.len() * 7919 + generators.len()));
+    // One file per text: tests run in parallel, and two texts of one length must not share a file.
+    let key = {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        text.hash(&mut h);
+        h.finish()
+    };
+    let path = dir.join(format!("{key:016x}.toml"));
     std::fs::write(&path, text).unwrap();
     let robot = Robot::from_symmetry_file(&path, None).unwrap_or_else(|e| panic!("{e}"));
     let message = match robot.group("g") {
