@@ -7,8 +7,7 @@
 
 use crate::evaluate::HostData;
 use anyhow::{bail, Result};
-use burn::optim::decay::WeightDecayConfig;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 use mshgnn_model::{task_loss, AdamSettings, Backprop, MsHgnn, Task};
 
@@ -29,19 +28,6 @@ impl Engine {
             Self::Fused => "fused",
             Self::Autodiff => "autodiff",
         }
-    }
-}
-
-/// Burn's Adam with `settings` (the autodiff engine's optimiser, and the record format of both).
-pub fn adam_config(settings: AdamSettings) -> AdamConfig {
-    let config = AdamConfig::new()
-        .with_beta_1(settings.beta1)
-        .with_beta_2(settings.beta2)
-        .with_epsilon(settings.epsilon);
-    if settings.weight_decay == 0.0 {
-        config
-    } else {
-        config.with_weight_decay(Some(WeightDecayConfig::new(settings.weight_decay)))
     }
 }
 
@@ -66,7 +52,7 @@ pub struct Stepper {
 
 impl Stepper {
     /// A stepper for `model` (on `device` with autodiff) whose Adam continues from `optim`'s
-    /// state; `optim` must be [`adam_config`]`(settings)`'s, which the fused pass steps with. The fused pass runs on `threads` threads, each on a
+    /// state; `optim` must be [`AdamSettings::burn_config`]'s, which the fused pass steps with. The fused pass runs on `threads` threads, each on a
     /// share of every batch (0: one per core).
     ///
     /// # Errors
@@ -143,7 +129,7 @@ impl Stepper {
         match &self.pass {
             Some(pass) => {
                 let (model, record) = pass.export(model, &self.device);
-                *optim = adam_config(self.settings).init().load_record(record);
+                *optim = self.settings.burn_config().init().load_record(record);
                 model
             }
             None => model,

@@ -7,7 +7,7 @@
 
 use crate::checkpointer::{Checkpointer, EpochRecord, Progress};
 use crate::dataset::Dataset;
-use crate::engine::{adam_config, Engine, Stepper};
+use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host, metrics, predict};
 use crate::experiment::Experiment;
 use crate::robots::load_robot;
@@ -273,7 +273,7 @@ fn init_model(
     resume: bool,
 ) -> Result<(MsHgnn, ModuleOptimizer)> {
     let model: MsHgnn = net.init(&device.clone().autodiff())?;
-    let mut optim = adam_config(experiment.train.optimizer.settings()).init();
+    let mut optim = experiment.train.optimizer.settings().burn_config().init();
     if !resume {
         return Ok((model, optim));
     }

@@ -62,6 +62,24 @@ impl Default for AdamSettings {
     }
 }
 
+impl AdamSettings {
+    /// Burn's Adam with these settings: the autodiff engine's optimiser, and the record format of
+    /// both engines.
+    pub fn burn_config(self) -> burn::optim::AdamConfig {
+        let config = burn::optim::AdamConfig::new()
+            .with_beta_1(self.beta1)
+            .with_beta_2(self.beta2)
+            .with_epsilon(self.epsilon);
+        if self.weight_decay == 0.0 {
+            config
+        } else {
+            config.with_weight_decay(Some(burn::optim::decay::WeightDecayConfig::new(
+                self.weight_decay,
+            )))
+        }
+    }
+}
+
 /// One parameter tensor's Adam state.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Moments {

@@ -6,7 +6,6 @@
 use crate::common;
 
 use burn::module::{Module, ModuleVisitor, Param, ParamId};
-use burn::optim::decay::WeightDecayConfig;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Tensor, TensorData};
 use mshgnn_model::equivariance::random_windows;
@@ -307,19 +306,6 @@ fn host_adam_vs_burns_on(device: burn::tensor::Device, threads: usize) -> (f64, 
     host_adam_vs_burns_with(device, threads, AdamSettings::default())
 }
 
-/// Burn's `AdamConfig` of `settings`, built by hand from Burn's own setters.
-fn burn_adam(settings: AdamSettings) -> AdamConfig {
-    let config = AdamConfig::new()
-        .with_beta_1(settings.beta1)
-        .with_beta_2(settings.beta2)
-        .with_epsilon(settings.epsilon);
-    if settings.weight_decay == 0.0 {
-        config
-    } else {
-        config.with_weight_decay(Some(WeightDecayConfig::new(settings.weight_decay)))
-    }
-}
-
 /// [`host_adam_vs_burns_on`] with Adam's hyperparameters `settings` on both sides.
 fn host_adam_vs_burns_with(
     device: burn::tensor::Device,
@@ -329,7 +315,7 @@ fn host_adam_vs_burns_with(
     let s = common::small_spec("mini_cheetah", "k4", (Task::Contact, 3), 16, 4);
     let c = case(&s, 4, 3, &device);
     let mut burn_model = c.model.clone();
-    let mut optim = burn_adam(settings).init();
+    let mut optim = settings.burn_config().init();
     let mut a = Backprop::new(&c.model, threads).unwrap();
     let mut b = Backprop::new(&c.model, threads)
         .unwrap()

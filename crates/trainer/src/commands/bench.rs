@@ -1,7 +1,7 @@
 //! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
 //! shapes (the measurements the speed targets are set on).
 
-use crate::engine::{adam_config, resolve_threads, Engine, Stepper};
+use crate::engine::{resolve_threads, Engine, Stepper};
 use crate::evaluate::HostData;
 use crate::experiment::Experiment;
 use crate::output::print_json;
@@ -121,7 +121,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     // them (host batch in, stepped weights out).
     let ad = device.clone().autodiff();
     let mut model = net.init(&ad)?;
-    let mut optim = adam_config(e.train.optimizer.settings()).init();
+    let mut optim = e.train.optimizer.settings().burn_config().init();
     let (targets, target_width) = targets(&net, batch);
     let host = HostData {
         inputs: encode_host(&net.encoder, &refs),
