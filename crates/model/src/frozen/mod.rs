@@ -20,7 +20,7 @@
 //! # Two threads
 //!
 //! `Workspace::with_threads(2)` is opt-in. It splits every product's output columns between the
-//! calling thread and a helper thread ([`helper`], [`forward`]); the price is a second core that
+//! calling thread and a helper thread (`helper.rs`, `forward.rs`); the price is a second core that
 //! spins for [`HELPER_SPIN`] after every call, so a loop calling at 1 kHz keeps it busy all the
 //! time. The tuning below ([`HELPER_PATIENCE`], the lateness debt, the one-thread spells) was
 //! measured with `mshgnn bench --infer-threads 2` on a 2-vCPU VM, alternating runs; the figures
