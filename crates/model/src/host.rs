@@ -68,7 +68,7 @@ impl HostLinear {
 /// the parameter) one element at a time, which cost a third of a training step at the paper's
 /// size; a product with 1 (exact, signs of zeros included) off the autodiff graph makes a fresh
 /// array that it hands over whole.
-fn read_param<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
+pub(crate) fn read_param<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, ModelError> {
     read_host(tensor.inner().mul_scalar(1.0))
 }
 

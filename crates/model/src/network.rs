@@ -8,7 +8,7 @@ use crate::error::ModelError;
 use crate::model::MsHgnn;
 use crate::spec::{ModelKind, ModelSpec};
 use crate::topology::{Relation, Topology};
-use burn::module::{Module, ModuleVisitor, Param};
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
 use burn::tensor::{Device, Tensor};
 use mshgnn_graph::HeteroGraph;
 use mshgnn_morphology::{Action, Group, Representation, Robot};
@@ -37,6 +37,7 @@ pub struct Network {
 impl Network {
     /// Assembles the network of `spec` on `robot`.
     pub fn new(spec: &ModelSpec, robot: &Robot) -> Result<Self, ModelError> {
+        spec.validate()?;
         let tree = &robot.tree;
         let named_group = match &spec.group {
             Some(key) => Some(robot.group(key)?),
@@ -122,7 +123,22 @@ impl Network {
             device,
         )?;
         model.visit(&mut DrawAll);
-        Ok(model)
+        Ok(model.map(&mut NumberParams::default()))
+    }
+}
+
+/// Gives every parameter its position in declaration order as its id. Burn draws ids at random and
+/// saves them in a record, so without this two runs of one seed would write different bytes.
+#[derive(Default)]
+struct NumberParams {
+    next: u64,
+}
+
+impl ModuleMapper for NumberParams {
+    fn map_float<const D: usize>(&mut self, mut param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        param.id = ParamId::from(self.next);
+        self.next += 1;
+        param
     }
 }
 

@@ -2,6 +2,7 @@
 //! experiment TOML; the trainer embeds it in its run config and saves it beside checkpoints.
 
 use crate::channels::Channel;
+use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// The learning task, which fixes the output head (paper, Experiments).
@@ -104,3 +105,52 @@ pub struct ModelSpec {
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub paper_literal_encoder: bool,
 }
+
+/// The largest sizes a model may have. Each is far above what the paper or a 1 kHz controller
+/// uses (hidden 128 or 256, 8 layers, 150 steps), and low enough that a mistyped value is refused
+/// before its weights are allocated instead of aborting the process.
+pub mod limits {
+    /// Hidden width.
+    pub const MAX_HIDDEN: usize = 4096;
+    /// Message-passing layers.
+    pub const MAX_LAYERS: usize = 64;
+    /// Time steps per window.
+    pub const MAX_HISTORY: usize = 10_000;
+}
+
+impl ModelSpec {
+    /// Checks the values a TOML type cannot: every size positive and within [`limits`], at least
+    /// one input, and a window normalisation only over more than one step (over one step every
+    /// centred input is zero). The GRF head's width is checked where the head is built.
+    ///
+    /// # Errors
+    /// [`ModelError::Spec`] naming the setting, its value and the rule.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let size = |name: &str, v: usize, max: usize| {
+            if v == 0 || v > max {
+                Err(ModelError::Spec(format!(
+                    "model.{name} = {v}: must be from 1 to {max}"
+                )))
+            } else {
+                Ok(())
+            }
+        };
+        size("hidden", self.hidden, limits::MAX_HIDDEN)?;
+        size("layers", self.layers, limits::MAX_LAYERS)?;
+        size("history", self.history, limits::MAX_HISTORY)?;
+        if self.inputs.is_empty() {
+            return Err(ModelError::Spec(
+                "model.inputs is empty: name at least one input channel".into(),
+            ));
+        }
+        if self.window_norm != WindowNorm::None && self.history == 1 {
+            return Err(ModelError::Spec(
+                "model.window_norm centres each window on its mean, which over history = 1 makes \
+                 every input zero; use window_norm = \"none\" for single-step windows"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+}
+

@@ -208,6 +208,16 @@ pub fn simulate(robot: &Robot, config: &SimOptions) -> Result<Recording, SimErro
     let rate = rate_for(robot);
     let every = ((1.0 / rate) / PHYSICS_DT).round().max(1.0) as usize;
     let steps = (config.seconds / PHYSICS_DT).round() as usize;
+    if steps < every {
+        return Err(SimError::InvalidOption {
+            field: "seconds",
+            value: config.seconds,
+            reason: "shorter than one sample period of the robot's data rate: nothing to record",
+        });
+    }
+    // A robot whose joints and feet do not fit the recording's table is refused before the run,
+    // not after it.
+    layout_for(robot).column_map(robot)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let params = control_params(config, tree.total_mass());
     let mut controller = Controller::new(tree, config.gait, config.gait.timing(), params)?;

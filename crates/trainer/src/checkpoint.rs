@@ -6,13 +6,14 @@ use crate::robots::load_robot;
 use crate::run_dir::RunDir;
 use anyhow::Result;
 use burn::tensor::Device;
-use mshgnn_model::checkpoint::{self, RobotSource};
+use mshgnn_model::checkpoint::{self, RobotSource, Verify};
 use std::path::Path;
 
 pub use mshgnn_model::checkpoint::Checkpoint;
 
-/// Loads `path` (run folder or `.bpk` inside one) onto `device`.
-pub fn load_checkpoint(path: &Path, device: &Device) -> Result<Checkpoint> {
+/// Loads `path` (run folder or `.bpk` inside one) onto `device`. Files changed since training
+/// are refused unless `force`, and then named on stderr.
+pub fn load_checkpoint(path: &Path, device: &Device, force: bool) -> Result<Checkpoint> {
     let (run, _) = RunDir::of_checkpoint(path)?;
     let fallback = if run.robot_copy().is_file() {
         None
@@ -22,5 +23,25 @@ pub fn load_checkpoint(path: &Path, device: &Device) -> Result<Checkpoint> {
     let robot = fallback
         .as_ref()
         .map_or(RobotSource::RunFolder, RobotSource::Given);
-    Ok(checkpoint::load_checkpoint(path, robot, device)?)
+    let verify = if force {
+        Verify::AllowChanged
+    } else {
+        Verify::Strict
+    };
+    let c = checkpoint::load_checkpoint_with(path, robot, device, verify).map_err(|e| {
+        let changed = matches!(e, checkpoint::CheckpointError::Changed { .. });
+        let e = anyhow::Error::from(e);
+        if changed {
+            e.context("the results would not be the run's; pass --force to use the files as they are now")
+        } else {
+            e
+        }
+    })?;
+    for name in &c.changed {
+        eprintln!(
+            "warning: {}: {name} changed since training",
+            c.run_dir.display()
+        );
+    }
+    Ok(c)
 }

@@ -1,14 +1,16 @@
 //! What training writes to its run folder each epoch, and reads back to resume: the last and best
-//! weights, the optimiser state, the progress and `metrics.csv`. Each file is written under a
-//! temporary name, then renamed ([`write_atomic`]), so a reader never sees half a file.
+//! weights, the optimiser state, the progress and `metrics.csv`, committed together with the
+//! run's manifest ([`mshgnn_model::checkpoint::manifest`]), so a crash at any point leaves one
+//! whole epoch to resume from.
 
 use crate::run_dir::{files, RunDir};
 use crate::run_info::RunInfo;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use burn::module::Module;
 use burn::optim::{ModuleOptimizer, OptimizerRecord};
 use burn::store::ModuleRecord;
 use mshgnn_data::write_atomic;
+use mshgnn_model::checkpoint::{manifest, RunManifest};
 use mshgnn_model::MsHgnn;
 use serde::{Deserialize, Serialize};
 
@@ -78,50 +80,109 @@ impl Progress {
     }
 }
 
-/// Writes and reads a run folder's per-epoch files.
-#[derive(Debug, Clone, Copy)]
+/// Writes and reads a run folder's files through its manifest: each epoch's set is committed
+/// whole ([`manifest::commit`]), and what is read back is the committed set, never a mix of two
+/// epochs.
+#[derive(Debug)]
 pub struct Checkpointer<'a> {
     run: &'a RunDir,
+    manifest: RunManifest,
 }
 
+/// The files fixed for a run (config, standardisation, robot copy), by name in the folder.
+pub type FixedFiles = Vec<(&'static str, Vec<u8>)>;
+
 impl<'a> Checkpointer<'a> {
-    /// The checkpointer of `run`.
-    pub fn new(run: &'a RunDir) -> Self {
-        Self { run }
+    /// Starts a run in `run`: commits its fixed files as epoch 0.
+    pub fn create(run: &'a RunDir, fixed: &FixedFiles, data_checksum: &str) -> Result<Self> {
+        let mut manifest = RunManifest {
+            data_checksum: Some(data_checksum.to_string()),
+            ..RunManifest::default()
+        };
+        let files: Vec<(&str, &[u8])> = fixed.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+        manifest::commit(run.path(), &mut manifest, 0, &files)?;
+        // Leftovers of an earlier start into this folder that was killed before its first commit.
+        manifest.recover(run.path())?;
+        Ok(Self { run, manifest })
     }
 
-    /// Saves an epoch: `best.bpk` when it `improved`, then `last.bpk`, `last-optim.bpk`,
-    /// `last.json` and `metrics.csv`.
+    /// Opens the run in `run` to resume it: reads its manifest and brings the folder back to the
+    /// committed epoch (finishing or dropping an interrupted commit, removing temporary files).
+    pub fn open(run: &'a RunDir) -> Result<Self> {
+        let Some(manifest) = RunManifest::read(run.path())? else {
+            bail!(
+                "{}: nothing to resume (no {}; a run folder of an older mshgnn, or one whose first epoch never started)",
+                run.display(),
+                files::MANIFEST
+            );
+        };
+        manifest.recover(run.path())?;
+        Ok(Self { run, manifest })
+    }
+
+    /// The committed manifest.
+    pub fn manifest(&self) -> &RunManifest {
+        &self.manifest
+    }
+
+    /// The committed content of a file of the run.
+    pub fn committed(&self, name: &str) -> Result<Vec<u8>> {
+        Ok(self.manifest.committed(self.run.path(), name)?)
+    }
+
+    /// Replaces the run's fixed files and data checksum (a resume told to go on with changes),
+    /// keeping the epoch.
+    pub fn replace_fixed(&mut self, fixed: &FixedFiles, data_checksum: &str) -> Result<()> {
+        self.manifest.data_checksum = Some(data_checksum.to_string());
+        let files: Vec<(&str, &[u8])> = fixed.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+        let epoch = self.manifest.epoch;
+        Ok(manifest::commit(
+            self.run.path(),
+            &mut self.manifest,
+            epoch,
+            &files,
+        )?)
+    }
+
+    /// Commits an epoch: `best.bpk` when it `improved`, `last.bpk`, `last-optim.bpk`,
+    /// `last.json` and `metrics.csv`, with the manifest naming their checksums.
     pub fn save_epoch(
-        &self,
+        &mut self,
         model: &MsHgnn,
         optim: &ModuleOptimizer,
         progress: &Progress,
         improved: bool,
     ) -> Result<()> {
-        let run = self.run;
         let weights = model
             .clone()
             .into_record()
             .into_bytes()
             .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e:?}"))?;
-        if improved {
-            write_atomic(&run.best(), &weights)?;
-        }
-        write_atomic(&run.last(), &weights)?;
         let optim_bytes = optim
             .to_record()
             .into_bytes()
             .map_err(|e| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}"))?;
-        write_atomic(&run.last_optim(), &optim_bytes)?;
-        write_atomic(
-            &run.progress(),
-            serde_json::to_string_pretty(progress)?.as_bytes(),
-        )?;
-        Ok(write_atomic(&run.metrics(), progress.csv().as_bytes())?)
+        let progress_bytes = serde_json::to_vec_pretty(progress)?;
+        let csv = progress.csv();
+        let mut set: Vec<(&str, &[u8])> = vec![
+            (files::LAST, &weights),
+            (files::LAST_OPTIM, &optim_bytes),
+            (files::PROGRESS, &progress_bytes),
+            (files::METRICS, csv.as_bytes()),
+        ];
+        if improved {
+            set.push((files::BEST, &weights));
+        }
+        Ok(manifest::commit(
+            self.run.path(),
+            &mut self.manifest,
+            progress.epoch,
+            &set,
+        )?)
     }
 
-    /// Saves the traceability record.
+    /// Saves the traceability record (not part of the committed set: it is rewritten when the
+    /// run finishes and read only for display).
     pub fn save_run_info(&self, info: &RunInfo) -> Result<()> {
         Ok(write_atomic(
             &self.run.run_info(),
@@ -129,27 +190,42 @@ impl<'a> Checkpointer<'a> {
         )?)
     }
 
-    /// The progress of the last epoch (to resume).
+    /// The progress of the committed epoch (to resume); none at epoch 0.
     pub fn load_progress(&self) -> Result<Progress> {
+        if self.manifest.epoch == 0 {
+            return Ok(Progress::default());
+        }
         let run = self.run;
-        let text = std::fs::read_to_string(run.progress()).with_context(|| {
-            format!(
-                "{}: nothing to resume (no {})",
+        let bytes = self.committed(files::PROGRESS)?;
+        let progress: Progress = serde_json::from_slice(&bytes)
+            .with_context(|| format!("{}: corrupt {}", run.display(), files::PROGRESS))?;
+        if progress.epoch != self.manifest.epoch || progress.rows.len() != progress.epoch {
+            bail!(
+                "{}: {} is of epoch {} ({} rows) but {} of epoch {}",
                 run.display(),
-                files::PROGRESS
-            )
-        })?;
-        serde_json::from_str(&text)
-            .with_context(|| format!("{}: corrupt {}", run.display(), files::PROGRESS))
+                files::PROGRESS,
+                progress.epoch,
+                progress.rows.len(),
+                files::MANIFEST,
+                self.manifest.epoch
+            );
+        }
+        Ok(progress)
     }
 
-    /// `model` with the last epoch's weights, and the last epoch's optimiser record when there is
-    /// a readable one (to resume).
-    pub fn load_last(&self, model: MsHgnn) -> Result<(MsHgnn, Option<OptimizerRecord>)> {
+    /// `model` with the committed epoch's weights and `optim` with its state (to resume);
+    /// unchanged at epoch 0.
+    pub fn load_last(
+        &self,
+        model: MsHgnn,
+        optim: ModuleOptimizer,
+    ) -> Result<(MsHgnn, ModuleOptimizer)> {
+        if self.manifest.epoch == 0 {
+            return Ok((model, optim));
+        }
         let run = self.run;
         // Read into memory: a lazily file-backed record is not accepted by every backend.
-        let bytes = std::fs::read(run.last())
-            .with_context(|| format!("{}: cannot read {}", run.display(), files::LAST))?;
+        let bytes = self.committed(files::LAST)?;
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
             .with_context(|| format!("{}: cannot read {}", run.display(), files::LAST))?;
         let model = model.try_load_record(record).map_err(|e| {
@@ -159,10 +235,16 @@ impl<'a> Checkpointer<'a> {
                 files::LAST
             )
         })?;
-        let optim = std::fs::read(run.last_optim())
-            .ok()
-            .and_then(|b| OptimizerRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(b)).ok());
-        Ok((model, optim))
+        let bytes = self.committed(files::LAST_OPTIM)?;
+        let record = OptimizerRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+            .map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: cannot read {}: {e:?}",
+                    run.display(),
+                    files::LAST_OPTIM
+                )
+            })?;
+        Ok((model, optim.load_record(record)))
     }
 }
 

@@ -170,6 +170,10 @@ impl OptimizerConfig {
     }
 }
 
+/// The largest batch: far above the paper's (30 to 64 windows), and small enough that a mistyped
+/// size is refused before its buffers are allocated.
+pub const MAX_BATCH: usize = 65_536;
+
 /// A whole experiment file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -218,14 +222,19 @@ impl Experiment {
     /// Checks values a TOML type cannot.
     pub fn validate(&self) -> Result<()> {
         let t = &self.train;
-        anyhow::ensure!(t.batch_size > 0, "train.batch_size must be positive");
+        anyhow::ensure!(
+            (1..=MAX_BATCH).contains(&t.batch_size),
+            "train.batch_size = {}: must be from 1 to {MAX_BATCH}",
+            t.batch_size
+        );
+        anyhow::ensure!(t.epochs > 0, "train.epochs must be at least 1");
         anyhow::ensure!(t.lr > 0.0 && t.lr.is_finite(), "train.lr must be positive");
         anyhow::ensure!(
             t.train_fraction > 0.0 && t.train_fraction <= 1.0,
             "train.train_fraction must be in (0, 1]"
         );
         t.optimizer.validate()?;
-        anyhow::ensure!(self.model.history > 0, "model.history must be positive");
+        self.model.validate()?;
         anyhow::ensure!(self.data.stride > 0, "data.stride must be positive");
         anyhow::ensure!(
             (0.0..1.0).contains(&self.data.val_fraction),

@@ -14,6 +14,7 @@ pub mod evaluate;
 pub mod experiment;
 pub mod metrics;
 pub mod output;
+pub mod resume;
 pub mod robots;
 pub mod run_dir;
 pub mod run_info;

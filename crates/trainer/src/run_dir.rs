@@ -4,14 +4,16 @@
 //! ([`mshgnn_model::checkpoint::files`]) and only re-exported here.
 
 use crate::run_info::RunInfo;
-use anyhow::Result;
+use anyhow::{bail, Context, Result};
 use mshgnn_model::checkpoint;
+use std::fs::{File, TryLockError};
 use std::path::{Path, PathBuf};
 
 /// File names inside a run folder.
 pub mod files {
     pub use mshgnn_model::checkpoint::files::{
-        BEST, CONFIG, ROBOT_DIR, ROBOT_SYMMETRY, ROBOT_URDF, STANDARDIZATION,
+        BEST, CONFIG, MANIFEST, ROBOT_DIR, ROBOT_SYMMETRY, ROBOT_SYMMETRY_PATH, ROBOT_URDF,
+        ROBOT_URDF_PATH, STANDARDIZATION,
     };
     /// Traceability record ([`RunInfo`](crate::run_info::RunInfo)).
     pub const RUN: &str = "run.json";
@@ -23,6 +25,8 @@ pub mod files {
     pub const LAST_OPTIM: &str = "last-optim.bpk";
     /// Progress of the last epoch ([`Progress`](crate::checkpointer::Progress)).
     pub const PROGRESS: &str = "last.json";
+    /// Held locked by the `train` writing the folder.
+    pub const LOCK: &str = ".lock";
 }
 
 /// A run folder.
@@ -104,9 +108,40 @@ impl RunDir {
         checkpoint::robot_copy(&self.root)
     }
 
-    /// Whether a run already lives here (it has last weights).
+    /// `manifest.json`: the committed epoch and the checksum of each of its files.
+    pub fn manifest(&self) -> PathBuf {
+        self.root.join(files::MANIFEST)
+    }
+
+    /// Whether a run already lives here (it has a manifest, or last weights from before runs
+    /// had one).
     pub fn has_run(&self) -> bool {
-        self.last().exists()
+        self.manifest().exists() || self.last().exists()
+    }
+
+    /// Creates the folder and locks it for writing, for as long as the lock lives: a second
+    /// `train` into it is refused instead of both writing one folder. The lock is the operating
+    /// system's (`flock`), so a killed process leaves none behind.
+    pub fn lock(&self) -> Result<RunLock> {
+        std::fs::create_dir_all(&self.root)
+            .with_context(|| format!("{}: cannot create the run folder", self.display()))?;
+        let path = self.root.join(files::LOCK);
+        let file = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .with_context(|| format!("{}: cannot open the lock file", path.display()))?;
+        match file.try_lock() {
+            Ok(()) => Ok(RunLock { _file: file }),
+            Err(TryLockError::WouldBlock) => bail!(
+                "{}: another mshgnn train is writing this run folder; wait for it or give --out another folder",
+                self.display()
+            ),
+            Err(TryLockError::Error(e)) => {
+                Err(e).with_context(|| format!("{}: cannot lock", path.display()))
+            }
+        }
     }
 
     /// The traceability record, when there is a readable one.
@@ -115,6 +150,12 @@ impl RunDir {
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
     }
+}
+
+/// The lock of a run folder being written ([`RunDir::lock`]); released when dropped.
+#[derive(Debug)]
+pub struct RunLock {
+    _file: File,
 }
 
 #[cfg(test)]
@@ -153,5 +194,16 @@ mod tests {
             RunDir::for_experiment(None, "x").path(),
             Path::new("runs/x")
         );
+    }
+
+    #[test]
+    fn a_locked_run_folder_refuses_a_second_writer_until_released() {
+        let dir = tempfile::tempdir().unwrap();
+        let run = RunDir::new(dir.path().join("run"));
+        let held = run.lock().unwrap();
+        let e = run.lock().unwrap_err().to_string();
+        assert!(e.contains("another mshgnn train"), "{e}");
+        drop(held);
+        assert!(run.lock().is_ok());
     }
 }

@@ -48,10 +48,25 @@ impl Progress for StderrProgress {
     }
 }
 
+/// The most samples the Solo generator makes: ten times the paper's set (which
+/// `preprocess` makes by default), a few hundred megabytes of store; more is refused before any
+/// is allocated.
+pub const MAX_SOLO_SAMPLES: usize = 1_000_000;
+
+/// Refuses a sample count the generator cannot or should not make.
+pub fn check_samples(samples: usize) -> Result<()> {
+    anyhow::ensure!(
+        (1..=MAX_SOLO_SAMPLES).contains(&samples),
+        "{samples} samples: the Solo generator makes from 1 to {MAX_SOLO_SAMPLES}"
+    );
+    Ok(())
+}
+
 /// Makes sure `dir` holds the Solo store for `robot` (name or symmetry-file path, compared as
 /// given), `samples` and `seed`: generates it when `dir/manifest.json` is missing, otherwise loads
 /// and checks it (format, robot, generator settings, shapes, values, checksum). Returns `dir`.
 pub fn ensure_solo_store(dir: &Path, robot: &str, samples: usize, seed: u64) -> Result<PathBuf> {
+    check_samples(samples)?;
     if !store_exists(dir) {
         let loaded = load_robot(robot, None)?;
         eprintln!(

@@ -5,21 +5,21 @@
 //! load the robot and the data, write the run's files, build the model and its optimiser, then
 //! per epoch [`train_epoch`], [`validate`] and save through the [`Checkpointer`].
 
-use crate::checkpointer::{Checkpointer, EpochRecord, Progress};
+use crate::checkpointer::{Checkpointer, EpochRecord, FixedFiles, Progress};
 use crate::dataset::Dataset;
 use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host, metrics, predict};
 use crate::experiment::Experiment;
 use crate::robots::load_robot;
-use crate::run_dir::RunDir;
+use crate::resume;
+use crate::run_dir::{files, RunDir};
 use crate::run_info::{git_commit, now_utc, RunInfo};
 use anyhow::{bail, Context, Result};
 use burn::module::Module;
 use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
-use mshgnn_data::write_atomic;
-use mshgnn_model::checkpoint::save_robot;
+use mshgnn_model::checkpoint::robot_copy_files;
 use mshgnn_model::standardize::SavedStandardization;
 use mshgnn_model::{MsHgnn, Network};
 use mshgnn_morphology::Robot;
@@ -41,6 +41,8 @@ pub struct TrainOptions {
     pub seed: Option<u64>,
     /// Continue from the run folder's last checkpoint.
     pub resume: bool,
+    /// With `resume`: go on although settings, data or robot changed (they are listed).
+    pub force: bool,
     /// Hide the progress bar.
     pub quiet: bool,
     /// The Burn backend the model and the record live on.
@@ -73,21 +75,27 @@ pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
 pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let experiment = resolve_experiment(config, opts)?;
     let run = RunDir::for_experiment(opts.out.as_deref(), experiment.name());
-    let checkpointer = Checkpointer::new(&run);
-    let mut progress = open_run(&run, &checkpointer, &experiment, config, opts.resume)?;
-    let robot = run_robot(&run, &experiment, opts.resume)?;
+    let _lock = run.lock()?;
+    if !opts.resume && run.has_run() {
+        bail!(
+            "{}: a run already lives here; pass --resume to continue it or --out for a new folder",
+            run.display()
+        );
+    }
+    let robot = load_robot(&experiment.model.robot, None)?;
     let net = Network::new(&experiment.model, &robot)?;
     let (data_dir, data) = load_data(&experiment, &net)?;
-    let mut info = write_run_files(
-        &run,
-        config,
-        &experiment,
-        &robot,
-        &net,
-        &data,
-        &data_dir,
-        opts,
-    )?;
+    let fixed = fixed_files(&experiment, &robot, &data)?;
+    let checksum = data.manifest.checksum.clone();
+    let (mut checkpointer, mut progress) = if opts.resume {
+        open_run(&run, &experiment, config, &fixed, &checksum, opts.force)?
+    } else {
+        (
+            Checkpointer::create(&run, &fixed, &checksum)?,
+            Progress::default(),
+        )
+    };
+    let mut info = run_info(config, &experiment, &net, &data, &data_dir, opts)?;
     info.epochs_run = progress.epoch;
     info.best_epoch = progress.best_epoch;
     info.best_val_loss = progress.best_val_loss;
@@ -95,8 +103,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
 
     let device = opts.backend.device();
     device.seed(experiment.train.seed);
-    let (mut model, mut optim) =
-        init_model(&net, &experiment, &device, &checkpointer, opts.resume)?;
+    let (mut model, mut optim) = init_model(&net, &experiment, &device, &checkpointer)?;
     eprintln!(
         "training {} ({} parameters) on {} train / {} val windows, run folder {}",
         experiment.name(),
@@ -122,6 +129,14 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         model = trained;
         let inference = model.valid();
         let (val_loss, val_metric) = validate(&net, &inference, &data, &robot, &device);
+        if !(train_loss.is_finite() && val_loss.is_finite() && val_metric.is_finite()) {
+            bail!(
+                "epoch {}: the training diverged (train loss {train_loss}, val loss {val_loss}, val metric {val_metric}); \
+                 the run folder keeps epoch {}: lower the learning rate and start again",
+                epoch + 1,
+                progress.epoch
+            );
+        }
         let record = EpochRecord {
             epoch,
             train_loss,
@@ -162,26 +177,23 @@ fn resolve_experiment(config: &Path, opts: &TrainOptions) -> Result<Experiment> 
     Ok(experiment)
 }
 
-/// The progress to start from: none for a new run (refused where a run already lives), the last
-/// epoch's when resuming a run of the same model.
-fn open_run(
-    run: &RunDir,
-    checkpointer: &Checkpointer,
+/// The committed run to resume and its progress: refused when the run was made with another
+/// model, and when anything else it was made with changed, unless `force` (then the changes are
+/// listed on stderr and the run's files replaced).
+fn open_run<'a>(
+    run: &'a RunDir,
     experiment: &Experiment,
     config: &Path,
-    resume: bool,
-) -> Result<Progress> {
-    if !resume {
-        if run.has_run() {
-            bail!(
-                "{}: a run already lives here; pass --resume to continue it or --out for a new folder",
-                run.display()
-            );
-        }
-        return Ok(Progress::default());
-    }
+    fixed: &FixedFiles,
+    data_checksum: &str,
+    force: bool,
+) -> Result<(Checkpointer<'a>, Progress)> {
+    let mut checkpointer = Checkpointer::open(run)?;
     let progress = checkpointer.load_progress()?;
-    let saved = Experiment::from_file(&run.config())?;
+    let saved: Experiment = toml::from_str(&String::from_utf8_lossy(
+        &checkpointer.committed(files::CONFIG)?,
+    ))
+    .with_context(|| format!("{}: not a valid experiment", run.config().display()))?;
     if saved.model != experiment.model {
         bail!(
             "{}: the run was made with another model; cannot resume it with {}",
@@ -189,18 +201,20 @@ fn open_run(
             config.display()
         );
     }
-    Ok(progress)
-}
-
-/// The robot to train on: a resumed run's own copy when it has one, else the experiment's robot.
-fn run_robot(run: &RunDir, experiment: &Experiment, resume: bool) -> Result<Robot> {
-    let copy = run.robot_copy();
-    if resume && copy.is_file() {
-        Robot::from_symmetry_file(&copy, None)
-            .with_context(|| format!("{}: cannot load the run's robot", copy.display()))
-    } else {
-        load_robot(&experiment.model.robot, None)
+    let changes = resume::changes(&checkpointer, experiment, fixed, data_checksum)?;
+    if !changes.is_empty() && !force {
+        bail!(
+            "{}: cannot resume, the run was made with other settings:\n  {}\npass --resume --force to go on with the new ones",
+            run.display(),
+            changes.join("\n  ")
+        );
     }
+    for c in &changes {
+        eprintln!("warning: resuming with a change: {c}");
+    }
+    // Also rewrites a config whose only change is its number of epochs.
+    checkpointer.replace_fixed(fixed, data_checksum)?;
+    Ok((checkpointer, progress))
 }
 
 /// The experiment's data set, with at least one training window.
@@ -216,33 +230,33 @@ fn load_data(experiment: &Experiment, net: &Network) -> Result<(PathBuf, Dataset
     Ok((data_dir, data))
 }
 
-/// Creates the run folder and writes what is fixed for the run: the resolved experiment, the
-/// robot's copy (kept when resuming), the standardisation; returns the run record to save.
-#[allow(clippy::too_many_arguments)]
-fn write_run_files(
-    run: &RunDir,
+/// The files fixed for the run: the resolved experiment, the standardisation and the robot's
+/// copy.
+fn fixed_files(experiment: &Experiment, robot: &Robot, data: &Dataset) -> Result<FixedFiles> {
+    let standardization = SavedStandardization {
+        inputs: data.input_std.clone(),
+        targets: data.target_std.clone(),
+    };
+    let mut fixed: FixedFiles = vec![
+        (files::CONFIG, toml::to_string(experiment)?.into_bytes()),
+        (
+            files::STANDARDIZATION,
+            serde_json::to_vec_pretty(&standardization)?,
+        ),
+    ];
+    fixed.extend(robot_copy_files(robot)?);
+    Ok(fixed)
+}
+
+/// The run's traceability record.
+fn run_info(
     config: &Path,
     experiment: &Experiment,
-    robot: &Robot,
     net: &Network,
     data: &Dataset,
     data_dir: &Path,
     opts: &TrainOptions,
 ) -> Result<RunInfo> {
-    std::fs::create_dir_all(run.path())
-        .with_context(|| format!("{}: cannot create the run folder", run.display()))?;
-    write_atomic(&run.config(), toml::to_string(experiment)?.as_bytes())?;
-    if !(opts.resume && run.robot_copy().is_file()) {
-        save_robot(robot, run.path())?;
-    }
-    let standardization = SavedStandardization {
-        inputs: data.input_std.clone(),
-        targets: data.target_std.clone(),
-    };
-    write_atomic(
-        &run.standardization(),
-        serde_json::to_string_pretty(&standardization)?.as_bytes(),
-    )?;
     Ok(RunInfo {
         experiment: experiment.name().to_string(),
         config_file: config.display().to_string(),
@@ -264,24 +278,16 @@ fn write_run_files(
     })
 }
 
-/// The model (on `device` with autodiff) and its Adam, fresh or from the last checkpoint.
+/// The model (on `device` with autodiff) and its Adam, fresh or from the committed epoch.
 fn init_model(
     net: &Network,
     experiment: &Experiment,
     device: &Device,
     checkpointer: &Checkpointer,
-    resume: bool,
 ) -> Result<(MsHgnn, ModuleOptimizer)> {
     let model: MsHgnn = net.init(&device.clone().autodiff())?;
-    let mut optim = experiment.train.optimizer.settings().burn_config().init();
-    if !resume {
-        return Ok((model, optim));
-    }
-    let (model, record) = checkpointer.load_last(model)?;
-    if let Some(record) = record {
-        optim = optim.load_record(record);
-    }
-    Ok((model, optim))
+    let optim = experiment.train.optimizer.settings().burn_config().init();
+    checkpointer.load_last(model, optim)
 }
 
 /// One epoch over the shuffled training windows: returns the model, the mean training loss and

@@ -6,7 +6,8 @@ use crate::common;
 
 use burn::module::Module;
 use mshgnn_model::checkpoint::{
-    files, load_checkpoint, robot_copy, save_robot, CheckpointError, RobotSource,
+    files, load_checkpoint, load_checkpoint_with, manifest, robot_copy, save_robot,
+    CheckpointError, RobotSource, RunManifest, Verify,
 };
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::standardize::{SavedStandardization, Standardizer};
@@ -195,5 +196,124 @@ fn weights_of_another_model_are_refused_naming_both_files() {
             assert_eq!(config, run.join(files::CONFIG));
         }
         e => panic!("{e:?}"),
+    }
+}
+
+/// Commits `run`'s files into a manifest, as the trainer does at the start of a run.
+fn commit_manifest(run: &Path) -> RunManifest {
+    let mut m = RunManifest::default();
+    for name in [
+        files::CONFIG,
+        files::BEST,
+        files::STANDARDIZATION,
+        files::ROBOT_SYMMETRY_PATH,
+        files::ROBOT_URDF_PATH,
+    ] {
+        m.record(name, &std::fs::read(run.join(name)).unwrap());
+    }
+    manifest::commit(run, &mut m, 1, &[]).unwrap();
+    m
+}
+
+#[test]
+fn a_run_edited_after_training_is_refused_or_loaded_with_its_changes_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path();
+    write_run(run);
+    commit_manifest(run);
+    let device = mshgnn_model::backend::ndarray();
+    assert!(load_checkpoint(run, RobotSource::RunFolder, &device).is_ok());
+    let config = std::fs::read_to_string(run.join(files::CONFIG)).unwrap();
+    std::fs::write(run.join(files::CONFIG), format!("{config}\n# edited\n")).unwrap();
+    match load_error(run, RobotSource::RunFolder) {
+        CheckpointError::Changed { dir, changed } => {
+            assert_eq!(dir, run);
+            assert_eq!(changed, [files::CONFIG]);
+        }
+        e => panic!("{e:?}"),
+    }
+    let c = load_checkpoint_with(run, RobotSource::RunFolder, &device, Verify::AllowChanged)
+        .unwrap();
+    assert_eq!(c.changed, [files::CONFIG]);
+}
+
+#[test]
+fn a_flipped_bit_in_listed_weights_is_refused_whatever_the_verification() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path();
+    write_run(run);
+    commit_manifest(run);
+    let mut bytes = std::fs::read(run.join(files::BEST)).unwrap();
+    let at = bytes.len() - 3;
+    bytes[at] ^= 1;
+    std::fs::write(run.join(files::BEST), &bytes).unwrap();
+    let device = mshgnn_model::backend::ndarray();
+    for verify in [Verify::Strict, Verify::AllowChanged] {
+        match load_checkpoint_with(run, RobotSource::RunFolder, &device, verify) {
+            Err(CheckpointError::Damaged { path, epoch }) => {
+                assert_eq!((path, epoch), (run.join(files::BEST), 1));
+            }
+            other => panic!("{:?}", other.map(|c| c.weights)),
+        }
+    }
+}
+
+#[test]
+fn a_device_given_as_weights_is_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    write_run(dir.path());
+    let fifo = dir.path().join("weights.bpk");
+    // A FIFO would block a reader forever; it is refused as not a regular file. Where mkfifo is
+    // missing the case is skipped.
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    if made {
+        let e = load_error(&fifo, RobotSource::RunFolder);
+        assert!(e.to_string().contains("weights.bpk"), "{e}");
+    }
+}
+
+/// The weights of a tiny model, written once for the fuzzing below.
+fn fuzz_run() -> &'static Path {
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        write_run(dir.path());
+        dir
+    })
+    .path()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+
+    /// The loader on a weights file truncated, with bytes flipped or with a length-like field
+    /// overwritten by a huge value: a typed error or a model, never a panic or an abort.
+    #[test]
+    fn a_mutated_weights_file_loads_or_is_an_error(
+        cut in 0.0f64..1.0,
+        truncate in proptest::bool::ANY,
+        flips in proptest::collection::vec((0.0f64..1.0, 1u8..=255), 0..6),
+        huge in proptest::option::of(0.0f64..1.0),
+    ) {
+        let run = fuzz_run();
+        let mut bytes = std::fs::read(run.join(files::BEST)).unwrap();
+        for (at, mask) in flips {
+            let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
+            bytes[i] ^= mask;
+        }
+        if let Some(at) = huge {
+            let i = ((at * bytes.len() as f64) as usize).min(bytes.len().saturating_sub(8));
+            bytes[i..i + 8].copy_from_slice(&u64::MAX.to_le_bytes());
+        }
+        if truncate {
+            bytes.truncate((cut * bytes.len() as f64) as usize);
+        }
+        let case = run.join("case.bpk");
+        std::fs::write(&case, &bytes).unwrap();
+        let device = mshgnn_model::backend::ndarray();
+        let _ = load_checkpoint(&case, RobotSource::RunFolder, &device);
     }
 }

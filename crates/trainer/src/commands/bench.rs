@@ -1,6 +1,7 @@
 //! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
 //! shapes (the measurements the speed targets are set on).
 
+use crate::outln;
 use crate::engine::{resolve_threads, Engine, Stepper};
 use crate::evaluate::HostData;
 use crate::experiment::Experiment;
@@ -21,13 +22,13 @@ pub struct BenchArgs {
     #[arg(long)]
     pub config: PathBuf,
     /// Batch size of the training and batched-inference measurements.
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = 64, value_parser = positive(crate::experiment::MAX_BATCH))]
     pub batch: usize,
     /// Timed training steps.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = positive(1_000_000))]
     pub steps: usize,
     /// Timed single-sample calls.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = positive(100_000_000))]
     pub calls: usize,
     /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
@@ -36,7 +37,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Threads of the frozen inference path (1 or 2: output columns split over two cores).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = positive(2))]
     pub infer_threads: usize,
     /// Gradients of the training measurement: fused (hand-written pass) or autodiff (Burn).
     #[arg(long, value_enum, default_value_t = Engine::default())]
@@ -44,6 +45,11 @@ pub struct BenchArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// A command-line count from 1 to `max`.
+fn positive(max: usize) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::new().range(1..=max as u64)
 }
 
 /// Constant targets of the task's shape: `[batch, width]` row-major, and `width`.
@@ -113,7 +119,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let net = Network::new(&e.model, &robot)?;
     let device = args.backend.device();
     device.seed(0);
-    let batch = args.batch.max(1);
+    let batch = args.batch;
     let windows = random_windows(&net, batch, 1);
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
 
@@ -143,18 +149,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
     }
     let t = Instant::now();
-    for _ in 0..args.steps.max(1) {
+    for _ in 0..args.steps {
         model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
     }
     let train_s = t.elapsed().as_secs_f64();
-    let train_rate = (args.steps.max(1) * batch) as f64 / train_s;
+    let train_rate = (args.steps * batch) as f64 / train_s;
     // The fused engine's weights and Adam state go back to Burn once per epoch, not per step.
     let _trained = stepper.finish(model, &mut optim);
 
     // Batched inference without autodiff, encoding included: Burn on the backend, then the
     // frozen path (weights read out and folded, buffers reused).
     let inference = net.init(&device)?;
-    let rounds = args.steps.max(1);
+    let rounds = args.steps;
     let burn_predict = |windows: &[&[f32]]| {
         let _ = inference
             .forward(encode_batch(&net.encoder, windows, &device))
@@ -199,26 +205,26 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if args.json {
         print_json(&report)
     } else {
-        println!(
+        outln!(
             "{} ({} parameters, backend {}):",
             e.name(),
             report["params"],
             args.backend
         );
-        println!(
+        outln!(
             "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {})",
             args.engine.name(),
             train_threads.map_or("Burn's threads".to_string(), |n| format!("{n} thread(s)"))
         );
-        println!(
+        outln!(
             "  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch}, {} thread(s))",
             args.infer_threads
         );
-        println!(
+        outln!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",
             args.backend
         );
-        println!(
+        outln!(
             "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
             frozen_lat.p50,
             frozen_lat.p99,
@@ -229,12 +235,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 String::new()
             }
         );
-        println!(
+        outln!(
             "  latency, {:<11} p50 {:.3} ms, p99 {:.3} ms (batch 1, Burn)",
             args.backend, backend_lat.p50, backend_lat.p99
         );
         if let Some(m) = peak_rss_mb() {
-            println!("  peak RSS             {m:.0} MiB");
+            outln!("  peak RSS             {m:.0} MiB");
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! `mshgnn check-equivariance`: `f(g . x) = g . f(x)` for every group element, on random inputs,
 //! with random weights or a checkpoint's.
 
+use crate::outln;
 use crate::checkpoint::load_checkpoint;
 use crate::experiment::Experiment;
 use crate::output::print_json;
@@ -13,6 +14,9 @@ use std::path::PathBuf;
 
 /// The largest relative error that still passes.
 pub const TOLERANCE: f64 = 1e-4;
+
+/// The most random windows one check takes (each is transformed by every group element).
+pub const MAX_SAMPLES: usize = 100_000;
 
 /// Arguments of `mshgnn check-equivariance`.
 #[derive(Debug, clap::Args)]
@@ -32,6 +36,9 @@ pub struct CheckArgs {
     /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
     pub backend: Backend,
+    /// Use the run's files although they changed since training (each is named on stderr).
+    #[arg(long)]
+    pub force: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -39,14 +46,17 @@ pub struct CheckArgs {
 
 /// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
 pub fn run(args: &CheckArgs) -> Result<()> {
-    if args.samples == 0 {
-        bail!("--samples 0: the check needs at least one input window");
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        bail!(
+            "--samples {}: the check takes from 1 to {MAX_SAMPLES} input windows",
+            args.samples
+        );
     }
     let device = args.backend.device();
     device.seed(args.seed);
     let (net, model) = match (&args.checkpoint, &args.config) {
         (Some(dir), _) => {
-            let c = load_checkpoint(dir, &device)?;
+            let c = load_checkpoint(dir, &device, args.force)?;
             (c.net, c.model)
         }
         (None, Some(config)) => {
@@ -73,9 +83,9 @@ pub fn run(args: &CheckArgs) -> Result<()> {
         }))?;
     } else {
         for (name, e) in &report.per_element {
-            println!("{name:>12}: max relative error {e:.3e}");
+            outln!("{name:>12}: max relative error {e:.3e}");
         }
-        println!(
+        outln!(
             "{}: max relative error {:.3e} (tolerance {TOLERANCE:e})",
             if ok { "equivariant" } else { "NOT equivariant" },
             report.max_rel_error

@@ -1,5 +1,6 @@
 //! `mshgnn eval`: a checkpoint's metrics on its run's test split, or on other data sets.
 
+use crate::outln;
 use crate::checkpoint::load_checkpoint;
 use crate::dataset::Dataset;
 use crate::evaluate::{metrics, predict};
@@ -11,6 +12,7 @@ use crate::run_info::RunInfo;
 use crate::train::ensure_data;
 use anyhow::{bail, Context, Result};
 use mshgnn_data::store::load_store;
+use mshgnn_model::checkpoint::RunManifest;
 use mshgnn_model::Backend;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -27,6 +29,9 @@ pub struct EvalArgs {
     /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
     pub backend: Backend,
+    /// Use the run's files although they changed since training (each is named on stderr).
+    #[arg(long)]
+    pub force: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -41,17 +46,47 @@ struct EvalReport<'a> {
     checkpoint: String,
     data_checksum: &'a str,
     run: Option<&'a RunInfo>,
+    /// The run's files used although changed since training (`--force`).
+    changed: &'a [String],
+}
+
+/// The run's own test split is only its test split when its data store is the one it was trained
+/// on: a regenerated or re-preprocessed store (another checksum) is refused unless `force`.
+fn check_data_unchanged(
+    run_dir: &std::path::Path,
+    store: &std::path::Path,
+    checksum: &str,
+    force: bool,
+) -> Result<()> {
+    let Some(trained_on) = RunManifest::read(run_dir)?.and_then(|m| m.data_checksum) else {
+        return Ok(());
+    };
+    if trained_on != checksum {
+        let message = format!(
+            "{}: the data set changed since training (checksum {} then, {} now)",
+            store.display(),
+            &trained_on[..trained_on.len().min(12)],
+            &checksum[..checksum.len().min(12)]
+        );
+        if !force {
+            bail!("{message}; pass --force to evaluate on it anyway");
+        }
+        eprintln!("warning: {message}");
+    }
+    Ok(())
 }
 
 /// Runs `mshgnn eval`.
 pub fn run(args: &EvalArgs) -> Result<()> {
     let device = args.backend.device();
-    let c = load_checkpoint(&args.checkpoint, &device)?;
+    let c = load_checkpoint(&args.checkpoint, &device, args.force)?;
     let run_dir = RunDir::new(&c.run_dir);
     let mut experiment = Experiment::from_file(&run_dir.config())?;
     let data = if args.data.is_empty() {
         let dir = ensure_data(&experiment)?;
-        Dataset::load(&dir, &experiment, &c.net)?
+        let data = Dataset::load(&dir, &experiment, &c.net)?;
+        check_data_unchanged(&c.run_dir, &dir, &data.manifest.checksum, args.force)?;
+        data
     } else {
         let mut manifest = None;
         let mut sequences = Vec::new();
@@ -104,23 +139,24 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         checkpoint: c.weights.display().to_string(),
         data_checksum: &data.manifest.checksum,
         run: run.as_ref(),
+        changed: &c.changed,
     };
     if args.json {
         print_json(&serde_json::to_value(&report)?)
     } else {
         if let Some(r) = &run {
-            println!(
+            outln!(
                 "run {} (config {}, seed {}, {} parameters)",
                 r.experiment, r.config_file, r.seed, r.params
             );
-            println!(
+            outln!(
                 "  version {} commit {} started {} finished {}",
                 r.version,
                 r.git_commit.as_deref().unwrap_or("-"),
                 r.started,
                 r.finished.as_deref().unwrap_or("-")
             );
-            println!(
+            outln!(
                 "  trained on {} (checksum {}), best epoch {} of {}",
                 r.data,
                 &r.data_checksum[..r.data_checksum.len().min(16)],
@@ -128,8 +164,8 @@ pub fn run(args: &EvalArgs) -> Result<()> {
                 r.epochs_run
             );
         }
-        println!("checkpoint {}", c.weights.display());
-        println!(
+        outln!("checkpoint {}", c.weights.display());
+        outln!(
             "test windows {} (data checksum {})",
             data.test.len(),
             &data.manifest.checksum[..data.manifest.checksum.len().min(16)]
@@ -137,7 +173,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         // The task's metrics, as `--json` names them.
         if let serde_json::Value::Object(obj) = serde_json::to_value(&metrics)? {
             for (k, v) in obj {
-                println!("{k}: {v}");
+                outln!("{k}: {v}");
             }
         }
         Ok(())

@@ -1,5 +1,6 @@
 //! `mshgnn graph`: the heterogeneous graph of a robot and group, as JSON, DOT or SVG.
 
+use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
@@ -73,16 +74,16 @@ pub fn run(args: &GraphArgs) -> Result<()> {
     if args.json {
         print_json(&summary)?;
     } else {
-        println!(
+        outln!(
             "{} graph of {} under {} (order {})",
             graph.kind.name(),
             robot.name(),
             graph.group.name,
             graph.group.order()
         );
-        println!("nodes: {nb} base, {nj} joint, {nf} foot");
+        outln!("nodes: {nb} base, {nj} joint, {nf} foot");
         for e in &graph.edge_types {
-            println!(
+            outln!(
                 "  {:<20} {:>5} -> {:<5} {:>3} edges  {}",
                 e.name,
                 e.src.name(),
@@ -92,8 +93,8 @@ pub fn run(args: &GraphArgs) -> Result<()> {
             );
         }
         match &check {
-            Ok(n) => println!("automorphisms: all {n} group elements preserve every edge type"),
-            Err(e) => println!("automorphism check FAILED: {e}"),
+            Ok(n) => outln!("automorphisms: all {n} group elements preserve every edge type"),
+            Err(e) => outln!("automorphism check FAILED: {e}"),
         }
     }
     check?;

@@ -1,5 +1,6 @@
 //! `mshgnn params`: the parameter count of an experiment's model.
 
+use crate::outln;
 use crate::experiment::Experiment;
 use crate::output::print_json;
 use crate::robots::load_robot;
@@ -39,7 +40,7 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
             "layers": e.model.layers,
         }))
     } else {
-        println!(
+        outln!(
             "{}: {params} parameters ({} on {}, group {}, {} edge types)",
             e.name(),
             net.graph.kind.name(),

@@ -1,6 +1,7 @@
 //! `mshgnn preprocess`: raw data (or a generated set) -> a preprocessed store (`manifest.json` +
 //! one `.npz` per sequence) that `train` and `eval` read.
 
+use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use crate::solo::{warn_defect, StderrProgress};
@@ -123,9 +124,7 @@ fn run_solo(args: &PreprocessArgs) -> Result<Manifest> {
         None => from_input,
     };
     let samples = args.samples.unwrap_or(DEFAULT_SOLO_SAMPLES);
-    if samples == 0 {
-        bail!("--samples 0: must be at least 1");
-    }
+    crate::solo::check_samples(samples).context("--samples")?;
     let seed = args.seed.unwrap_or(0);
     let robot = load_robot(&label, None)?;
     let started = std::time::Instant::now();
@@ -166,7 +165,7 @@ fn report(args: &PreprocessArgs, manifest: &Manifest) -> Result<()> {
         });
         print_json(&value)
     } else {
-        println!(
+        outln!(
             "{} sequences, {} samples ({}, robot {}) in {}",
             manifest.sequences.len(),
             manifest.total_samples(),

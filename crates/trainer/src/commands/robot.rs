@@ -1,6 +1,7 @@
 //! `mshgnn robot`: the kinematic tree, branches, classes and (with a group) the group table and
 //! how symmetric the description is.
 
+use crate::{out, outln};
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{bail, Result};
@@ -98,20 +99,20 @@ pub fn describe(robot: &Robot, group: Option<&Group>) -> Result<Value> {
 
 fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
     let t = &robot.tree;
-    println!("robot {} ({})", robot.name(), t.description.path.display());
-    println!(
+    outln!("robot {} ({})", robot.name(), t.description.path.display());
+    outln!(
         "base  {}   total mass {:.4} kg",
         report["base"].as_str().unwrap_or(""),
         t.total_mass()
     );
-    println!("branches:");
+    outln!("branches:");
     for b in &t.branches {
         let names: Vec<&str> = b
             .joints
             .iter()
             .map(|&j| t.joints[j].name.as_str())
             .collect();
-        println!(
+        outln!(
             "  {:<6} class {}  {} -> {}",
             b.name,
             b.class,
@@ -120,16 +121,16 @@ fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
         );
     }
     if !t.dropped_frames.is_empty() {
-        println!(
+        outln!(
             "dropped frames (merged for dynamics): {}",
             t.dropped_frames.join(", ")
         );
     }
     for w in &t.description.warnings {
-        println!("warning: {w}");
+        outln!("warning: {w}");
     }
     if let Some(g) = group {
-        println!(
+        outln!(
             "group {} = {} (order {}), generators {}",
             g.key,
             g.name,
@@ -143,28 +144,28 @@ fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
             .max()
             .unwrap_or(1)
             .max(1);
-        print!("{:>width$} |", "*");
+        out!("{:>width$} |", "*");
         for e in &g.elements {
-            print!(" {:>width$}", e.name);
+            out!(" {:>width$}", e.name);
         }
-        println!();
+        outln!();
         for (a, row) in g.cayley.iter().enumerate() {
-            print!("{:>width$} |", g.elements[a].name);
+            out!("{:>width$} |", g.elements[a].name);
             for &c in row {
-                print!(" {:>width$}", g.elements[c].name);
+                out!(" {:>width$}", g.elements[c].name);
             }
-            println!();
+            outln!();
         }
         if let Some(d) = report["symmetry_defect"].as_object() {
             for (k, e) in d {
-                println!(
+                outln!(
                     "symmetry defect {k}: {:.3e} (relative momentum equivariance error)",
                     e.as_f64().unwrap_or(f64::NAN)
                 );
             }
         }
     } else if !robot.group_keys().is_empty() {
-        println!(
+        outln!(
             "groups: {} (pick one with --group)",
             robot.group_keys().join(", ")
         );

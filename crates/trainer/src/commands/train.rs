@@ -1,5 +1,6 @@
 //! `mshgnn train`.
 
+use crate::outln;
 use crate::engine::Engine;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;
@@ -27,6 +28,10 @@ pub struct TrainArgs {
     /// Continue the run folder's last checkpoint.
     #[arg(long)]
     pub resume: bool,
+    /// With --resume: go on although the settings, the data or the robot changed (each change is
+    /// listed on stderr).
+    #[arg(long, requires = "resume")]
+    pub force: bool,
     /// Backend: ndarray or flex.
     #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
     pub backend: Backend,
@@ -51,12 +56,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             train_fraction: args.train_fraction,
             seed: args.seed,
             resume: args.resume,
+            force: args.force,
             quiet: args.quiet,
             backend: args.backend,
             engine: args.engine,
             threads: args.threads,
         },
     )?;
-    println!("{}", dir.display());
+    outln!("{}", dir.display());
     Ok(())
 }

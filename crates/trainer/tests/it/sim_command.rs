@@ -38,7 +38,9 @@ type Edit = fn(&mut SimulateArgs);
 fn bad_options_are_refused_with_a_message_and_nothing_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.mat");
-    let cases: [(&str, Edit); 6] = [
+    let cases: [(&str, Edit); 8] = [
+        ("nothing to record", |a| a.seconds = 1e-9),
+        ("solo", |a| a.robot = "solo".into()),
         ("--gait gallop", |a| a.gait = "gallop".into()),
         ("--terrain hilly", |a| a.terrain = "hilly".into()),
         ("--seconds", |a| a.seconds = -1.0),

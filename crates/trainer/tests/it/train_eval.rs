@@ -4,17 +4,17 @@ use assert_cmd::Command;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn mshgnn() -> Command {
+pub(crate) fn mshgnn() -> Command {
     let mut c = Command::cargo_bin("mshgnn").unwrap();
     c.current_dir(root());
     c
 }
 
-fn tiny_config(dir: &Path, kind: &str, group: &str, epochs: usize) -> PathBuf {
+pub(crate) fn tiny_config(dir: &Path, kind: &str, group: &str, epochs: usize) -> PathBuf {
     let text = format!(
         r#"name = "tiny"
 [model]
@@ -43,7 +43,7 @@ seed = 1
     path
 }
 
-fn train(config: &Path, out: &Path, extra: &[&str]) {
+pub(crate) fn train(config: &Path, out: &Path, extra: &[&str]) {
     let o = mshgnn()
         .args([
             "train",
@@ -59,7 +59,7 @@ fn train(config: &Path, out: &Path, extra: &[&str]) {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-fn eval(run: &Path) -> Value {
+pub(crate) fn eval(run: &Path) -> Value {
     let o = mshgnn()
         .args(["eval", "--json", "--checkpoint", run.to_str().unwrap()])
         .output()

@@ -30,19 +30,30 @@
 //! # }
 //! ```
 
+mod error;
+pub mod manifest;
+
+pub use error::CheckpointError;
+pub use manifest::RunManifest;
+
 use crate::error::ModelError;
 use crate::frozen::FrozenNet;
 use crate::model::MsHgnn;
 use crate::network::Network;
 use crate::spec::ModelSpec;
 use crate::standardize::SavedStandardization;
-use burn::module::Module;
-use burn::store::{ModuleRecord, RecordError};
-use burn::tensor::Device;
-use mshgnn_morphology::{MorphologyError, Robot};
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::store::ModuleRecord;
+use burn::tensor::{Device, Tensor};
+use mshgnn_morphology::Robot;
 use serde::Deserialize;
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use thiserror::Error;
+
+/// The largest file a run folder holds: weights of the largest network the settings' limits
+/// allow are far below it, and a larger file (or a device such as `/dev/zero`) is refused before
+/// it is read into memory.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// The names, inside a run folder, of the files this module reads and writes.
 pub mod files {
@@ -58,125 +69,25 @@ pub mod files {
     pub const ROBOT_SYMMETRY: &str = "symmetry.toml";
     /// The copied URDF, inside [`ROBOT_DIR`] (the copied symmetry file names it).
     pub const ROBOT_URDF: &str = "robot.urdf";
+    /// The run's manifest ([`RunManifest`](super::RunManifest)): the committed epoch and the
+    /// checksum of every file of it.
+    pub const MANIFEST: &str = "manifest.json";
+    /// The robot copy's symmetry file, relative to the run folder.
+    pub const ROBOT_SYMMETRY_PATH: &str = "robot/symmetry.toml";
+    /// The robot copy's URDF, relative to the run folder.
+    pub const ROBOT_URDF_PATH: &str = "robot/robot.urdf";
 }
 
-/// Why a run folder cannot be loaded, or its robot copy written.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum CheckpointError {
-    /// The path is neither a run folder nor a weights file.
-    #[error("{}: no such checkpoint (give a run folder or a .bpk file)", path.display())]
-    NotFound {
-        /// The path given.
-        path: PathBuf,
-    },
-    /// The folder has no `config.toml`.
-    #[error("{}: not a run folder (no {})", dir.display(), files::CONFIG)]
-    NotRunFolder {
-        /// The folder.
-        dir: PathBuf,
-    },
-    /// A file could not be read.
-    #[error("{}: cannot read", path.display())]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A file could not be written (the robot copy).
-    #[error("{}: cannot write", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// `config.toml` has no valid `[model]` table.
-    #[error("{}: no valid [model] table", path.display())]
-    Config {
-        /// The config file.
-        path: PathBuf,
-        /// The TOML error.
-        #[source]
-        source: toml::de::Error,
-    },
-    /// The run folder has no robot copy and no robot was given.
-    #[error(
-        "{}: no robot copy in the run folder (no {}/{}); the robot must be given",
-        dir.display(),
-        files::ROBOT_DIR,
-        files::ROBOT_SYMMETRY
-    )]
-    NoRobot {
-        /// The run folder.
-        dir: PathBuf,
-    },
-    /// The robot (copy or original) could not be loaded, or its symmetry file could not be
-    /// copied.
-    #[error("{}: cannot load the robot", path.display())]
-    Robot {
-        /// Its symmetry file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: MorphologyError,
-    },
-    /// A symmetry file to copy is not valid TOML.
-    #[error("{}: not a valid symmetry file", path.display())]
-    SymmetrySyntax {
-        /// The symmetry file.
-        path: PathBuf,
-        /// The TOML error.
-        #[source]
-        source: toml::de::Error,
-    },
-    /// A robot to copy was not loaded from a symmetry file.
-    #[error("robot \"{name}\" has no symmetry file to copy")]
-    NoSymmetryFile {
-        /// The robot's name.
-        name: String,
-    },
-    /// The model of `config.toml` does not fit the robot.
-    #[error("{}: the model does not fit the robot", path.display())]
-    Model {
-        /// The config file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: ModelError,
-    },
-    /// The weights file is not a Burn record.
-    #[error("{}: corrupt checkpoint", path.display())]
-    CorruptWeights {
-        /// The weights file.
-        path: PathBuf,
-        /// Burn's error.
-        #[source]
-        source: RecordError,
-    },
-    /// The weights do not fit the model the config describes.
-    #[error("{}: the checkpoint does not fit the model in {}", path.display(), config.display())]
-    WeightsMismatch {
-        /// The weights file.
-        path: PathBuf,
-        /// The config file.
-        config: PathBuf,
-        /// Burn's error.
-        #[source]
-        source: RecordError,
-    },
-    /// `standardization.json` is not valid.
-    #[error("{}: corrupt {}", path.display(), files::STANDARDIZATION)]
-    Standardization {
-        /// The file.
-        path: PathBuf,
-        /// The JSON error.
-        #[source]
-        source: serde_json::Error,
-    },
+/// What loading does with files the run was trained with (config, standardisation, robot copy)
+/// that were edited after training.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Verify {
+    /// Refuse them ([`CheckpointError::Changed`]).
+    #[default]
+    Strict,
+    /// Load them as they are now, listing them in [`Checkpoint::changed`]. Damaged weights are
+    /// refused either way.
+    AllowChanged,
 }
 
 /// Where the robot of a run comes from.
@@ -205,6 +116,8 @@ pub struct Checkpoint {
     pub model: MsHgnn,
     /// The training standardisation (none when the run saved none).
     pub standardization: SavedStandardization,
+    /// Files edited since training ([`Verify::AllowChanged`]), relative to the run folder.
+    pub changed: Vec<String>,
 }
 
 impl Checkpoint {
@@ -268,17 +181,52 @@ pub fn robot_copy(run_dir: &Path) -> PathBuf {
 }
 
 /// Loads `path` (a run folder, meaning its best weights, or a weights file inside one) onto
-/// `device`, with the robot from `robot`.
+/// `device`, with the robot from `robot`, refusing files changed since training.
 ///
 /// # Errors
 ///
-/// A [`CheckpointError`] naming the file that is missing, unreadable or does not fit.
+/// A [`CheckpointError`] naming the file that is missing, unreadable, damaged, changed or does
+/// not fit.
 pub fn load_checkpoint(
     path: &Path,
     robot: RobotSource<'_>,
     device: &Device,
 ) -> Result<Checkpoint, CheckpointError> {
+    load_checkpoint_with(path, robot, device, Verify::Strict)
+}
+
+/// [`load_checkpoint`], with what to do with files changed since training.
+///
+/// Where the run folder has a manifest, the weights must match it (or its committed pending copy)
+/// whatever `verify` says: a flipped bit is never loaded.
+///
+/// # Errors
+///
+/// As [`load_checkpoint`]; [`CheckpointError::Changed`] only under [`Verify::Strict`].
+pub fn load_checkpoint_with(
+    path: &Path,
+    robot: RobotSource<'_>,
+    device: &Device,
+    verify: Verify,
+) -> Result<Checkpoint, CheckpointError> {
     let (run_dir, weights) = locate(path)?;
+    let manifest = RunManifest::read(&run_dir)?;
+    let changed = match &manifest {
+        Some(m) => {
+            let mut fixed = vec![files::CONFIG, files::STANDARDIZATION];
+            if matches!(robot, RobotSource::RunFolder) {
+                fixed.extend([files::ROBOT_SYMMETRY_PATH, files::ROBOT_URDF_PATH]);
+            }
+            m.changed(&run_dir, &fixed)
+        }
+        None => Vec::new(),
+    };
+    if verify == Verify::Strict && !changed.is_empty() {
+        return Err(CheckpointError::Changed {
+            dir: run_dir,
+            changed,
+        });
+    }
     let spec = read_spec(&run_dir)?;
     let config = run_dir.join(files::CONFIG);
     let robot = match robot {
@@ -298,10 +246,15 @@ pub fn load_checkpoint(
     };
     let net = Network::new(&spec, &robot).map_err(model_error)?;
     // Read into memory: a lazily file-backed record is not accepted by every backend.
-    let bytes = std::fs::read(&weights).map_err(|source| CheckpointError::Read {
-        path: weights.clone(),
-        source,
-    })?;
+    let listed = weights
+        .strip_prefix(&run_dir)
+        .ok()
+        .and_then(Path::to_str)
+        .filter(|name| manifest.as_ref().is_some_and(|m| m.files.contains_key(*name)));
+    let bytes = match (&manifest, listed) {
+        (Some(m), Some(name)) => m.committed(&run_dir, name)?,
+        _ => read_limited(&weights)?,
+    };
     let record =
         ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes)).map_err(|source| {
             CheckpointError::CorruptWeights {
@@ -318,6 +271,11 @@ pub fn load_checkpoint(
             config: config.clone(),
             source,
         })?;
+    let mut finite = AllFinite(true);
+    model.visit(&mut finite);
+    if !finite.0 {
+        return Err(CheckpointError::NonFiniteWeights { path: weights });
+    }
     let std_path = run_dir.join(files::STANDARDIZATION);
     let standardization = if std_path.is_file() {
         serde_json::from_str(&read_text(&std_path)?).map_err(|source| {
@@ -337,25 +295,74 @@ pub fn load_checkpoint(
         net,
         model,
         standardization,
+        changed,
     })
 }
 
-/// Copies `robot`'s symmetry file and the URDF it names into `run_dir`'s robot folder, the copy's
-/// `urdf` pointing at the copied URDF, so [`RobotSource::RunFolder`] finds them. Each file is
-/// written under a temporary name, then renamed.
+/// Whether every float parameter of a module is finite: a record holds whatever was trained,
+/// and weights that diverged would load and predict NaN.
+struct AllFinite(bool);
+
+impl ModuleVisitor for AllFinite {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if self.0 {
+            self.0 = crate::host::read_param(param.val())
+                .is_ok_and(|values| values.iter().all(|v| v.is_finite()));
+        }
+    }
+}
+
+/// Reads a file of a run folder whole: only a regular file of at most [`MAX_FILE_BYTES`] (a
+/// device or a FIFO would never end).
+pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, CheckpointError> {
+    let read_error = |source| CheckpointError::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(read_error)?;
+    if !meta.is_file() {
+        return Err(read_error(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        )));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(CheckpointError::TooLarge {
+            path: path.to_path_buf(),
+            size: meta.len(),
+            max: MAX_FILE_BYTES,
+        });
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(CheckpointError::TooLarge {
+            path: path.to_path_buf(),
+            size: bytes.len() as u64,
+            max: MAX_FILE_BYTES,
+        });
+    }
+    Ok(bytes)
+}
+
+/// The files of `robot`'s copy in a run folder (path relative to it, content): its symmetry
+/// file, whose `urdf` points at the copied URDF, and the URDF it names, so
+/// [`RobotSource::RunFolder`] finds them.
 ///
 /// # Errors
 ///
-/// [`CheckpointError::NoSymmetryFile`] for a robot not loaded from a symmetry file; a read, parse
-/// or write error naming the file.
-pub fn save_robot(robot: &Robot, run_dir: &Path) -> Result<(), CheckpointError> {
+/// [`CheckpointError::NoSymmetryFile`] for a robot not loaded from a symmetry file; a read or
+/// parse error naming the file.
+pub fn robot_copy_files(robot: &Robot) -> Result<[(&'static str, Vec<u8>); 2], CheckpointError> {
     let symmetry = robot
         .symmetry
         .as_ref()
         .ok_or_else(|| CheckpointError::NoSymmetryFile {
             name: robot.name().to_string(),
         })?;
-    let urdf = read_text(&symmetry.urdf_path())?;
+    let urdf = read_limited(&symmetry.urdf_path())?;
     let text = read_text(&symmetry.path)?;
     let mut table: toml::Table =
         toml::from_str(&text).map_err(|source| CheckpointError::SymmetrySyntax {
@@ -363,39 +370,34 @@ pub fn save_robot(robot: &Robot, run_dir: &Path) -> Result<(), CheckpointError> 
             source,
         })?;
     table.insert("urdf".into(), toml::Value::String(files::ROBOT_URDF.into()));
+    Ok([
+        (files::ROBOT_URDF_PATH, urdf),
+        (files::ROBOT_SYMMETRY_PATH, table.to_string().into_bytes()),
+    ])
+}
+
+/// Writes `robot`'s copy ([`robot_copy_files`]) into `run_dir`, each file under a temporary name,
+/// then renamed.
+///
+/// # Errors
+///
+/// As [`robot_copy_files`]; a write error naming the file.
+pub fn save_robot(robot: &Robot, run_dir: &Path) -> Result<(), CheckpointError> {
     let dir = run_dir.join(files::ROBOT_DIR);
     std::fs::create_dir_all(&dir).map_err(|source| CheckpointError::Write {
         path: dir.clone(),
         source,
     })?;
-    write_renamed(&dir.join(files::ROBOT_URDF), urdf.as_bytes())?;
-    write_renamed(
-        &dir.join(files::ROBOT_SYMMETRY),
-        table.to_string().as_bytes(),
-    )
+    for (name, bytes) in robot_copy_files(robot)? {
+        manifest::write_renamed(&run_dir.join(name), &bytes)?;
+    }
+    Ok(())
 }
 
 fn read_text(path: &Path) -> Result<String, CheckpointError> {
-    std::fs::read_to_string(path).map_err(|source| CheckpointError::Read {
+    let bytes = read_limited(path)?;
+    String::from_utf8(bytes).map_err(|e| CheckpointError::Read {
         path: path.to_path_buf(),
-        source,
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
     })
-}
-
-/// Writes `bytes` beside `path` under a temporary name, then renames it into place.
-fn write_renamed(path: &Path, bytes: &[u8]) -> Result<(), CheckpointError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|source| {
-            let _ = std::fs::remove_file(&tmp);
-            CheckpointError::Write {
-                path: path.to_path_buf(),
-                source,
-            }
-        })
 }
