@@ -14,6 +14,7 @@ pub use svg::to_svg;
 use crate::hetero::{GraphKind, HeteroGraph};
 use crate::types::NodeType;
 use mshgnn_morphology::KinematicTree;
+use std::collections::HashSet;
 
 /// Identifier of a node in both pictures: `b`, `j` or `f` followed by its index within its type.
 pub fn node_id(t: NodeType, index: usize) -> String {
@@ -104,11 +105,20 @@ pub(crate) fn element_fill(p: usize) -> String {
     }
 }
 
-/// Stroke colour of every edge type: saturated and distinct within a graph, picked by the type's
-/// role (Cayley, base to joint, joint to base, kinematic) so that pictures of different graphs
-/// agree where they can.
+/// Spare colours tried for one edge type before one already in use is taken again.
+///
+/// The spare colours share a saturation and lightness, so only about 870 of them differ as
+/// `#rrggbb` (one channel at its top, one at its bottom, the third between); a graph with more
+/// edge types than that (about 435 branch classes, two edge types each) would search forever
+/// for an unused one. Past the bound colours repeat; the legend still names every edge type.
+const SPARE_TRIES: usize = 64;
+
+/// Stroke colour of every edge type: saturated and distinct within a graph where the palettes and
+/// [`SPARE_TRIES`] allow, picked by the type's role (Cayley, base to joint, joint to base,
+/// kinematic) so that pictures of different graphs agree where they can.
 pub(crate) fn edge_colours(graph: &HeteroGraph) -> Vec<String> {
     let mut used: Vec<String> = Vec::new();
+    let mut taken: HashSet<String> = HashSet::new();
     let mut counters = [0usize; 4];
     let mut spare = 0usize;
     for et in &graph.edge_types {
@@ -129,18 +139,27 @@ pub(crate) fn edge_colours(graph: &HeteroGraph) -> Vec<String> {
             })
         });
         let colour = match preferred {
-            Some(c) if !used.iter().any(|u| u == c) => c.to_string(),
-            _ => loop {
-                let c = hsl_hex(spare as f64 * 137.508 + 20.0, 0.75, 0.38);
-                spare += 1;
-                if !used.contains(&c) {
-                    break c;
-                }
-            },
+            Some(c) if !taken.contains(c) => c.to_string(),
+            _ => spare_colour(&mut spare, &taken),
         };
+        taken.insert(colour.clone());
         used.push(colour);
     }
     used
+}
+
+/// The next spare colour not in `taken`, along a golden-angle walk of hues from `*next`; after
+/// [`SPARE_TRIES`] misses, the last one tried even though it is taken.
+fn spare_colour(next: &mut usize, taken: &HashSet<String>) -> String {
+    let mut colour = String::new();
+    for _ in 0..SPARE_TRIES {
+        colour = hsl_hex(*next as f64 * 137.508 + 20.0, 0.75, 0.38);
+        *next += 1;
+        if !taken.contains(&colour) {
+            break;
+        }
+    }
+    colour
 }
 
 /// Physical names of the nodes' joints and feet, with fallbacks for a tree that does not match.
@@ -303,6 +322,19 @@ mod tests {
         assert_eq!(hsl_hex(0.0, 1.0, 0.5), "#ff0000");
         assert_eq!(hsl_hex(120.0, 1.0, 0.5), "#00ff00");
         assert_eq!(hsl_hex(240.0, 1.0, 0.5), "#0000ff");
+    }
+
+    #[test]
+    fn spare_colours_end_when_every_one_is_taken() {
+        // Every spare colour the walk can reach, taken: the search must still end, with a reuse.
+        let mut next = 0;
+        let all: HashSet<String> = (0..100_000)
+            .map(|k| hsl_hex(k as f64 * 137.508 + 20.0, 0.75, 0.38))
+            .collect();
+        assert!(all.len() < 1000, "{} spare colours", all.len());
+        let c = spare_colour(&mut next, &all);
+        assert!(all.contains(&c));
+        assert_eq!(next, SPARE_TRIES);
     }
 
     #[test]

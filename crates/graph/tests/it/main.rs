@@ -2,4 +2,5 @@
 //! the dependencies instead of one per file keeps a clean build's disk use and link time down.
 
 mod graph_shapes;
+mod many_classes;
 mod render;
