@@ -4,6 +4,9 @@
 
 use crate::error::{MorphologyError, Result};
 use crate::inertia::{check_inertia, inertia_matrix, Inertia, InertiaDefect};
+use crate::input::read_text;
+use crate::limits::{MAX_ABS_VALUE, MAX_XML_DEPTH};
+use crate::xml_depth::first_too_deep;
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -98,17 +101,25 @@ pub struct Description {
 }
 
 impl Description {
-    /// Reads and validates a URDF file.
+    /// Reads and validates a URDF file: a regular file of at most
+    /// [`MAX_FILE_BYTES`](crate::limits::MAX_FILE_BYTES).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| MorphologyError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         Self::from_str_at(&text, path)
     }
 
     /// Parses and validates URDF text; `path` is only used in messages.
+    ///
+    /// Text nested deeper than [`MAX_XML_DEPTH`] is refused before it reaches the XML parser, and
+    /// every number must be finite and at most [`MAX_ABS_VALUE`] in magnitude.
     pub fn from_str_at(text: &str, path: &Path) -> Result<Self> {
+        if let Some(line) = first_too_deep(text, MAX_XML_DEPTH) {
+            return Err(MorphologyError::TooDeep {
+                path: path.to_path_buf(),
+                line,
+                limit: MAX_XML_DEPTH,
+            });
+        }
         let robot = urdf_rs::read_from_string(text).map_err(|e| MorphologyError::UrdfSyntax {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -177,7 +188,8 @@ impl Description {
                     ),
                 ));
             }
-            let origin = parse_pose(&joint.origin).map_err(|p| err(element.clone(), p))?;
+            let origin =
+                parse_pose(&joint.origin, "origin").map_err(|p| err(element.clone(), p))?;
             let axis_vec = Vector3::from(joint.axis.xyz.0);
             let kind = match joint.joint_type {
                 urdf_rs::JointType::Fixed => JointKind::Fixed,
@@ -202,9 +214,7 @@ impl Description {
                 ("effort", l.effort),
                 ("velocity", l.velocity),
             ] {
-                if !v.is_finite() {
-                    return Err(err(element, format!("limit {what} is {v}")));
-                }
+                check_value(&format!("limit {what}"), v).map_err(|p| err(element.clone(), p))?;
             }
             let limits = if continuous || (l.lower == 0.0 && l.upper == 0.0) {
                 Limits {
@@ -286,15 +296,33 @@ impl Description {
     }
 }
 
-fn parse_pose(pose: &urdf_rs::Pose) -> std::result::Result<Isometry3<f64>, String> {
+/// Refuses a URDF number that is not finite or exceeds [`MAX_ABS_VALUE`] in magnitude; `field`
+/// names it in the message (`origin xyz[2]`, `limit effort`, `inertia ixx`).
+fn check_value(field: &str, v: f64) -> std::result::Result<(), String> {
+    if !v.is_finite() {
+        Err(format!("{field} is non-finite ({v})"))
+    } else if v.abs() > MAX_ABS_VALUE {
+        Err(format!(
+            "{field} is {v:e}, beyond the bound of {MAX_ABS_VALUE:e} on URDF values"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// [`check_value`] on each entry of a vector, named `field[k]`.
+fn check_values(field: &str, values: &[f64]) -> std::result::Result<(), String> {
+    values
+        .iter()
+        .enumerate()
+        .try_for_each(|(k, &v)| check_value(&format!("{field}[{k}]"), v))
+}
+
+fn parse_pose(pose: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>, String> {
+    check_values(&format!("{what} xyz"), &pose.xyz.0)?;
+    check_values(&format!("{what} rpy"), &pose.rpy.0)?;
     let [x, y, z] = pose.xyz.0;
     let [r, p, yaw] = pose.rpy.0;
-    if ![x, y, z, r, p, yaw].iter().all(|v| v.is_finite()) {
-        return Err(format!(
-            "origin has a non-finite number: xyz {:?} rpy {:?}",
-            pose.xyz.0, pose.rpy.0
-        ));
-    }
     // URDF: R = Rz(yaw) * Ry(pitch) * Rx(roll), nalgebra's from_euler_angles convention.
     Ok(Isometry3::from_parts(
         Translation3::new(x, y, z),
@@ -303,12 +331,7 @@ fn parse_pose(pose: &urdf_rs::Pose) -> std::result::Result<Isometry3<f64>, Strin
 }
 
 fn parse_axis(axis: Vector3<f64>) -> std::result::Result<Unit<Vector3<f64>>, String> {
-    if !axis.iter().all(|v| v.is_finite()) {
-        return Err(format!(
-            "axis has a non-finite number: {:?}",
-            axis.as_slice()
-        ));
-    }
+    check_values("axis xyz", axis.as_slice())?;
     Unit::try_new(axis, 1e-12).ok_or_else(|| "axis is the zero vector".to_string())
 }
 
@@ -318,18 +341,22 @@ fn parse_inertial(
     warnings: &mut Vec<String>,
 ) -> std::result::Result<Inertia, String> {
     let mass = inertial.mass.value;
-    if !mass.is_finite() {
-        return Err(format!("mass is {mass}"));
-    }
+    check_value("mass", mass)?;
     if mass < 0.0 {
         return Err(format!("mass is negative ({mass})"));
     }
     let i = &inertial.inertia;
-    let values = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-    if !values.iter().all(|v| v.is_finite()) {
-        return Err(format!("inertia has a non-finite number: {values:?}"));
+    for (name, v) in [
+        ("ixx", i.ixx),
+        ("ixy", i.ixy),
+        ("ixz", i.ixz),
+        ("iyy", i.iyy),
+        ("iyz", i.iyz),
+        ("izz", i.izz),
+    ] {
+        check_value(&format!("inertia {name}"), v)?;
     }
-    let pose = parse_pose(&inertial.origin)?;
+    let pose = parse_pose(&inertial.origin, "inertial origin")?;
     let local = inertia_matrix(i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz);
     match check_inertia(&local) {
         Some(InertiaDefect::NegativeEigenvalue(v)) => {

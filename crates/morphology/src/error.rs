@@ -17,6 +17,35 @@ pub enum MorphologyError {
         /// The underlying I/O error.
         source: std::io::Error,
     },
+    /// The path names something other than a regular file (a directory, a FIFO, a device), which
+    /// could block the reader or never end.
+    #[error("{path}: cannot read: it is {kind}, not a regular file")]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead, e.g. `a named pipe (FIFO)`.
+        kind: &'static str,
+    },
+    /// The file is larger than [`MAX_FILE_BYTES`](crate::limits::MAX_FILE_BYTES).
+    #[error(
+        "{path}: cannot read: larger than the {limit}-byte maximum for robot and symmetry files"
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The maximum, in bytes.
+        limit: u64,
+    },
+    /// The URDF nests elements deeper than [`MAX_XML_DEPTH`](crate::limits::MAX_XML_DEPTH).
+    #[error("{path}: line {line}: XML elements nest deeper than the maximum of {limit} levels")]
+    TooDeep {
+        /// The file (or `<string>`).
+        path: PathBuf,
+        /// The 1-based line of the first element past the limit.
+        line: usize,
+        /// The maximum depth.
+        limit: usize,
+    },
     /// The URDF is not well-formed XML or does not follow the URDF schema.
     #[error("{path}: malformed URDF: {message}")]
     UrdfSyntax {

@@ -10,12 +10,15 @@ mod description;
 mod error;
 mod group;
 mod inertia;
+mod input;
 mod kinematics;
+pub mod limits;
 mod representation;
 mod robot;
 mod sampling;
 mod symmetry_file;
 mod tree;
+mod xml_depth;
 
 pub use defect::symmetry_defect;
 pub use description::{Description, Joint, JointId, JointKind, Limits, Link, LinkId};

@@ -16,6 +16,7 @@
 //! ```
 
 use crate::error::{MorphologyError, Result};
+use crate::input::read_text;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -66,12 +67,10 @@ pub struct SymmetryFile {
 }
 
 impl SymmetryFile {
-    /// Reads a symmetry file.
+    /// Reads a symmetry file: a regular file of at most
+    /// [`MAX_FILE_BYTES`](crate::limits::MAX_FILE_BYTES).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| MorphologyError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         Self::from_str_at(&text, path)
     }
 
@@ -122,3 +121,4 @@ impl SymmetryFile {
             .collect()
     }
 }
+

@@ -1,5 +1,6 @@
 //! Bad URDFs end in a clear error naming the element; harmless oddities still load.
 
+use mshgnn_morphology::limits::MAX_XML_DEPTH;
 use mshgnn_morphology::{Description, KinematicTree, MorphologyError, TreeOptions};
 use std::path::Path;
 
@@ -146,4 +147,101 @@ fn harmless_oddities_still_load() {
 fn file_that_does_not_exist_names_the_path() {
     let e = Description::from_file(Path::new("/nonexistent/robot.urdf")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/robot.urdf"));
+}
+
+#[test]
+fn xml_nested_50000_deep_is_refused() {
+    let text = format!(
+        "<robot name=\"r\">\n{}{}</robot>",
+        "<a>".repeat(50_000),
+        "</a>".repeat(50_000)
+    );
+    let e = parse(&text).unwrap_err();
+    let m = e.to_string();
+    assert!(matches!(e, MorphologyError::TooDeep { .. }), "{m}");
+    assert!(
+        m.contains("test.urdf: line 2") && m.contains("deeper than the maximum of 256"),
+        "{m}"
+    );
+}
+
+#[test]
+fn nesting_at_the_maximum_depth_loads() {
+    // `robot` > `gazebo` > x > x ...: exactly the maximum depth, inside an element URDF ignores.
+    let text = leg(
+        "",
+        &format!(
+            "<gazebo>{}{}</gazebo>",
+            "<x>".repeat(MAX_XML_DEPTH - 2),
+            "</x>".repeat(MAX_XML_DEPTH - 2)
+        ),
+    );
+    let d = parse(&text).expect("the maximum depth loads");
+    assert_eq!(d.joints.len(), 2);
+}
+
+#[test]
+fn origin_of_1e200_is_refused_naming_the_joint_and_the_field() {
+    let m = message(&leg(
+        r#"<link name="far"/>"#,
+        r#"<joint name="far_joint" type="fixed"><parent link="base"/><child link="far"/><origin xyz="0 1e200 0"/></joint>"#,
+    ));
+    assert!(
+        m.contains("joint \"far_joint\"") && m.contains("origin xyz[1] is 1e200"),
+        "{m}"
+    );
+    assert!(m.contains("beyond the bound of 1e6"), "{m}");
+}
+
+#[test]
+fn absurd_values_are_refused_naming_the_element_and_the_field() {
+    let link =
+        |inertial: &str| format!(r#"<link name="odd"><inertial>{inertial}</inertial></link>"#);
+    let fixed = r#"<joint name="j" type="fixed"><parent link="base"/><child link="odd"/></joint>"#;
+    let inertia = r#"<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#;
+    let cases = [
+        (
+            link(&format!(r#"<mass value="2e6"/>{inertia}"#)),
+            fixed.to_string(),
+            "link \"odd\": mass is 2e6",
+        ),
+        (
+            link(r#"<mass value="1"/><inertia ixx="1e300" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#),
+            fixed.to_string(),
+            "link \"odd\": inertia ixx is 1e300",
+        ),
+        (
+            link(&format!(r#"<origin xyz="0 0 inf"/><mass value="1"/>{inertia}"#)),
+            fixed.to_string(),
+            "link \"odd\": inertial origin xyz[2] is non-finite (inf)",
+        ),
+        (
+            r#"<link name="odd"/>"#.to_string(),
+            r#"<joint name="j" type="revolute"><parent link="base"/><child link="odd"/><axis xyz="0 1e9 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#.to_string(),
+            "joint \"j\": axis xyz[1] is 1e9",
+        ),
+        (
+            r#"<link name="odd"/>"#.to_string(),
+            r#"<joint name="j" type="revolute"><parent link="base"/><child link="odd"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1e7" velocity="1"/></joint>"#.to_string(),
+            "joint \"j\": limit effort is 1e7",
+        ),
+        (
+            r#"<link name="odd"/>"#.to_string(),
+            r#"<joint name="j" type="fixed"><parent link="base"/><child link="odd"/><origin rpy="0 -1e300 0"/></joint>"#.to_string(),
+            "joint \"j\": origin rpy[1] is -1e300",
+        ),
+    ];
+    for (links, joints, expect) in cases {
+        let m = message(&leg(&links, &joints));
+        assert!(m.contains(expect), "expected {expect:?} in {m}");
+    }
+}
+
+#[test]
+fn values_at_the_bound_still_load() {
+    let text = leg(
+        r#"<link name="big"><inertial><mass value="1e6"/><inertia ixx="1e6" ixy="0" ixz="0" iyy="1e6" iyz="0" izz="1e6"/></inertial></link>"#,
+        r#"<joint name="j" type="fixed"><parent link="base"/><child link="big"/><origin xyz="-1e6 0 0"/></joint>"#,
+    );
+    parse(&text).expect("values of magnitude 1e6 are allowed");
 }
