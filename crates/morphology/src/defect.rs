@@ -1,6 +1,6 @@
 //! How symmetric a robot description is under a symmetry file's generators.
 
-use crate::error::Result;
+use crate::error::{MorphologyError, Result};
 use crate::group::Group;
 use crate::representation::Representation;
 use crate::robot::Robot;
@@ -10,6 +10,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// For each generator, the largest relative momentum-equivariance error over random states:
 /// `|h(rho_Q q, rho_Q dq) - (R_g (+) det(R_g) R_g) h(q, dq)| / |h(q, dq)|`.
+///
+/// A momentum, error or ratio that is not finite is an error naming the generator: `f64::max`
+/// drops a NaN, so an overflow would otherwise report a badly asymmetric robot as exact.
 pub fn symmetry_defect(
     robot: &Robot,
     group: &Group,
@@ -26,7 +29,7 @@ pub fn symmetry_defect(
         .map(|(name, &g)| {
             let rep = Representation::new(&group.elements[g].action, tree);
             let mut worst = 0.0_f64;
-            for (q, dq) in &states {
+            for (k, (q, dq)) in states.iter().enumerate() {
                 let h = tree.centroidal_momentum(q, dq)?;
                 let gq = rep.act_joints(&DVector::from_column_slice(q));
                 let gdq = rep.act_joints(&DVector::from_column_slice(dq));
@@ -39,9 +42,34 @@ pub fn symmetry_defect(
                     .sum::<f64>()
                     .sqrt();
                 let den: f64 = h.iter().map(|a| a * a).sum::<f64>().sqrt().max(1e-300);
-                worst = worst.max(num / den);
+                let ratio = num / den;
+                let checks = [
+                    ("the momentum h(q, dq)", h.iter().all(|v| v.is_finite())),
+                    (
+                        "the momentum h(g.q, g.dq) of the transformed state",
+                        hg.iter().all(|v| v.is_finite()),
+                    ),
+                    ("the error norm |h(g.x) - g.h(x)|", num.is_finite()),
+                    ("the momentum norm |h(x)|", den.is_finite()),
+                    ("the relative error", ratio.is_finite()),
+                ];
+                if let Some((what, _)) = checks.iter().find(|(_, finite)| !finite) {
+                    return Err(non_finite(robot, name, what, k));
+                }
+                worst = worst.max(ratio);
             }
             Ok((name.clone(), worst))
         })
         .collect()
+}
+
+fn non_finite(robot: &Robot, generator: &str, what: &str, sample: usize) -> MorphologyError {
+    MorphologyError::NonFiniteDefect {
+        path: robot.tree.description.path.clone(),
+        generator: generator.to_string(),
+        problem: format!(
+            "{what} of sample {sample} is not finite; the description's lengths, masses or \
+             inertias are likely too large for f64 arithmetic"
+        ),
+    }
 }

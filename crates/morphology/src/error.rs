@@ -82,6 +82,16 @@ pub enum MorphologyError {
         /// What is wrong with it.
         problem: String,
     },
+    /// A symmetry defect could not be measured: a momentum, error or ratio is not finite.
+    #[error("{path}: generator \"{generator}\": symmetry defect is not finite: {problem}")]
+    NonFiniteDefect {
+        /// The robot description whose values gave it.
+        path: PathBuf,
+        /// The generator being measured.
+        generator: String,
+        /// Which quantity, at which sample, and the likely cause.
+        problem: String,
+    },
     /// A state vector has the wrong length for the robot.
     #[error("state has {got} entries, the robot has {expected} joints")]
     StateLength {

@@ -1,6 +1,7 @@
 //! The crate's integration tests, one module per file, linked into one test binary: one link of
 //! the dependencies instead of one per file keeps a clean build's disk use and link time down.
 
+mod defect_errors;
 mod file_limits;
 mod shipped_robots;
 mod symmetry_errors;
