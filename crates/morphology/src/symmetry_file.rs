@@ -18,7 +18,7 @@
 use crate::error::{MorphologyError, Result};
 use crate::input::read_text;
 use serde::Deserialize;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
 /// One branch entry of the symmetry file.
@@ -75,6 +75,9 @@ impl SymmetryFile {
     }
 
     /// Parses symmetry-file text; `path` names it in messages and anchors the relative URDF path.
+    ///
+    /// Names must be unique (branches are found by name in permutations, generators in groups),
+    /// a given branch list must not be empty, and a group must list a generator.
     pub fn from_str_at(text: &str, path: &Path) -> Result<Self> {
         let mut file: SymmetryFile =
             toml::from_str(text).map_err(|e| MorphologyError::SymmetrySyntax {
@@ -82,7 +85,49 @@ impl SymmetryFile {
                 message: e.to_string(),
             })?;
         file.path = path.to_path_buf();
+        file.check_names()?;
         Ok(file)
+    }
+
+    /// Refuses what the rest of the crate would misread: a second branch or generator of one name
+    /// (lookups by name find the first), an empty branch list (a robot with no branches) and a group
+    /// with no generators or named `trivial` (a key [`Robot::group`](crate::Robot::group) keeps for
+    /// the trivial group, so the file's group would be ignored).
+    fn check_names(&self) -> Result<()> {
+        let err = |element: String, problem: &str| MorphologyError::Symmetry {
+            path: self.path.clone(),
+            element,
+            problem: problem.to_string(),
+        };
+        if let Some(branches) = &self.branches {
+            if branches.is_empty() {
+                return Err(err(
+                    "branches".into(),
+                    "is an empty list; list the branches, or leave the key out to detect them",
+                ));
+            }
+            if let Some(name) = first_duplicate(branches.iter().map(|b| b.name.as_str())) {
+                return Err(err(format!("branch \"{name}\""), "is defined twice"));
+            }
+        }
+        if let Some(name) = first_duplicate(self.generators.iter().map(|g| g.name.as_str())) {
+            return Err(err(format!("generator \"{name}\""), "is defined twice"));
+        }
+        for (key, generators) in &self.groups {
+            if key == "trivial" {
+                return Err(err(
+                    "group \"trivial\"".into(),
+                    "is a reserved name: the trivial group is always available under it",
+                ));
+            }
+            if generators.is_empty() {
+                return Err(err(
+                    format!("group \"{key}\""),
+                    "lists no generators (the trivial group is always available as \"trivial\")",
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The URDF path resolved against the symmetry file's folder.
@@ -122,3 +167,8 @@ impl SymmetryFile {
     }
 }
 
+/// The first name that occurs a second time.
+fn first_duplicate<'a>(names: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let mut seen = HashSet::new();
+    names.into_iter().find(|n| !seen.insert(*n))
+}

@@ -134,3 +134,53 @@ fn malformed_toml_and_unknown_group_are_refused() {
     let e = robot.group("k9").unwrap_err().to_string();
     assert!(e.contains("group \"k9\"") && e.contains("c2"), "{e}");
 }
+
+/// The error of parsing symmetry-file text (no robot is needed: these are refused on reading).
+fn read_error(text: &str) -> String {
+    SymmetryFile::from_str_at(text, &PathBuf::from("sym.toml"))
+        .expect_err("expected an error")
+        .to_string()
+}
+
+const TWO_BRANCHES: &str =
+    "urdf = \"x.urdf\"\nbranches = [{ name = \"L\", foot = \"L_foot\" }, { name = \"R\", foot = \"R_foot\" }]\n";
+
+#[test]
+fn two_generators_with_one_name_are_refused_on_reading() {
+    let g = generator(r#"["R", "L"]"#, MIRROR, "[[-1, 1], [-1, 1]]");
+    let m = read_error(&format!("{TWO_BRANCHES}{g}{g}[groups]\ng = [\"a\"]\n"));
+    assert_eq!(m, "sym.toml: generator \"a\": is defined twice");
+}
+
+#[test]
+fn two_branches_with_one_name_are_refused_on_reading() {
+    let m = read_error(
+        "urdf = \"x.urdf\"\nbranches = [{ name = \"L\", foot = \"L_foot\" }, { name = \"L\", foot = \"R_foot\" }]\n",
+    );
+    assert_eq!(m, "sym.toml: branch \"L\": is defined twice");
+}
+
+#[test]
+fn empty_branch_list_is_refused_on_reading() {
+    let m = read_error("urdf = \"x.urdf\"\nbranches = []\n");
+    assert!(m.starts_with("sym.toml: branches: is an empty list"), "{m}");
+}
+
+#[test]
+fn group_with_no_generators_is_refused_on_reading() {
+    let m = read_error(&format!("{TWO_BRANCHES}[groups]\nnone = []\n"));
+    assert!(
+        m.starts_with("sym.toml: group \"none\": lists no generators"),
+        "{m}"
+    );
+}
+
+#[test]
+fn group_named_trivial_is_refused_as_reserved() {
+    let g = generator(r#"["R", "L"]"#, MIRROR, "[[-1, 1], [-1, 1]]");
+    let m = read_error(&format!("{TWO_BRANCHES}{g}[groups]\ntrivial = [\"a\"]\n"));
+    assert!(
+        m.starts_with("sym.toml: group \"trivial\": is a reserved name"),
+        "{m}"
+    );
+}
