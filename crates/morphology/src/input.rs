@@ -1,4 +1,4 @@
-//! Reading a user-named file as text, within [`MAX_FILE_BYTES`](crate::limits::MAX_FILE_BYTES).
+//! Reading a user-named file as text, within [`MAX_FILE_BYTES`].
 //!
 //! Both readers (URDF and symmetry file) come through here, so a FIFO (which blocks a reader
 //! forever), a device such as `/dev/zero` (which never ends) or a directory is refused before it is

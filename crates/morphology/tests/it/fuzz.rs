@@ -3,7 +3,7 @@
 //! nesting, huge numbers and NaN/inf text; whatever still loads is carried on through the kinematic
 //! tree, the group and the symmetry defect, which must then be finite.
 //!
-//! Bounded so that all of them run in a few seconds in a debug build (`cases` below).
+//! Bounded: 256 cases each, about 2 s for all of them in a debug build on one thread.
 
 use mshgnn_morphology::{
     symmetry_defect, Description, KinematicTree, Robot, SymmetryFile, TreeOptions,
@@ -185,7 +185,7 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn urdf_reader_survives_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..2048)) {
@@ -216,7 +216,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(96))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn mutated_urdfs_end_in_ok_or_err(
