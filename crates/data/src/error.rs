@@ -63,6 +63,57 @@ pub enum DataError {
         /// What is wrong.
         problem: String,
     },
+    /// A variable exists but is not a numeric array (text, struct, cell, sparse, object, ...).
+    #[error("{path}: {key} is {what}, not a numeric array")]
+    NotNumeric {
+        /// The file.
+        path: PathBuf,
+        /// The variable's name.
+        key: String,
+        /// What it is, e.g. `a char array (text)`.
+        what: String,
+    },
+    /// A finite value that the store's `f32` cannot hold (its magnitude exceeds `f32::MAX`).
+    #[error("{path}: array {key}: value {value:e} at row {row} column {column} is beyond the store's 32-bit float range (largest magnitude {max:e})")]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// The value.
+        value: f64,
+        /// Its row (0-based).
+        row: usize,
+        /// Its column (0-based).
+        column: usize,
+        /// `f32::MAX`.
+        max: f32,
+    },
+    /// An input file cannot be read safely: not a regular file (a folder, pipe or device), or
+    /// larger than the limit for its kind.
+    #[error("{path}: {problem}")]
+    InputFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A store folder that exists already but is not a store (it holds other files).
+    #[error("{path}: {problem}")]
+    NotAStore {
+        /// The folder.
+        path: PathBuf,
+        /// What it holds instead.
+        problem: String,
+    },
+    /// A file holds the arrays of another format than the one asked for.
+    #[error("{path}: {problem}")]
+    WrongFormat {
+        /// The file.
+        path: PathBuf,
+        /// What was found and which format to use instead.
+        problem: String,
+    },
     /// An array holds NaN or infinite values.
     #[error("{path}: array {key}: {count} non-finite values, first at row {row} column {column}")]
     NonFinite {

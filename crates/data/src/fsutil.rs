@@ -1,8 +1,9 @@
 //! Small file-system helpers: atomic file writes (temporary name beside the target, then rename),
-//! used by the store, the `.mat` writer and the trainer's own result files.
+//! used by the store, the `.mat` writer and the trainer's own result files; and the one way the
+//! data layer reads a user's file ([`read_input_file`]): regular files only, with a size limit.
 
 use super::error::DataError;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -54,5 +55,122 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
 pub(crate) fn sync_dir(dir: &Path) {
     if let Ok(d) = std::fs::File::open(dir) {
         let _ = d.sync_all();
+    }
+}
+
+/// The largest raw `.mat` or store `.npz` file read: 4 GiB. A Level 5 MAT file holds variables of
+/// under 2 GB each (MathWorks, "MAT-File Versions"), and the data sets' sequences are far smaller;
+/// the limit keeps a wrong path (a disk image, a growing log) from filling the memory.
+pub const MAX_DATA_FILE_BYTES: u64 = 4 << 30;
+
+/// The largest store `manifest.json` read: 64 MiB (a manifest lists one short entry per sequence).
+pub const MAX_MANIFEST_BYTES: u64 = 64 << 20;
+
+/// Reads a user-supplied file whole, refusing what could hang or exhaust memory: anything that is
+/// not a regular file (a folder; a FIFO, whose open blocks until a writer comes; a device such as
+/// `/dev/zero`, which never ends) and files over `max_bytes`. The size is checked from the
+/// metadata before reading and again while reading (`take(max + 1)`), against a file that grows.
+///
+/// # Errors
+/// [`DataError::InputFile`] naming the file and the limit, or [`DataError::Io`] when it cannot be
+/// opened or read.
+pub fn read_input_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, DataError> {
+    let refuse = |problem: String| DataError::InputFile {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| DataError::io(path, "cannot read", e))?;
+    if !meta.is_file() {
+        return Err(refuse(not_regular(&meta)));
+    }
+    let too_large = |size: String| {
+        refuse(format!(
+            "{size} bytes, larger than the limit of {max_bytes} bytes ({}) for this kind of file",
+            human_bytes(max_bytes)
+        ))
+    };
+    if meta.len() > max_bytes {
+        return Err(too_large(meta.len().to_string()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| DataError::io(path, "cannot read", e))?;
+    // The path may have been replaced between the two looks; trust the opened file's own.
+    let opened = file
+        .metadata()
+        .map_err(|e| DataError::io(path, "cannot read", e))?;
+    if !opened.is_file() {
+        return Err(refuse(not_regular(&opened)));
+    }
+    let capacity = usize::try_from(opened.len().min(max_bytes)).unwrap_or(0);
+    let mut bytes = Vec::with_capacity(capacity);
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| DataError::io(path, "cannot read", e))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(format!("more than {max_bytes}")));
+    }
+    Ok(bytes)
+}
+
+fn not_regular(meta: &std::fs::Metadata) -> String {
+    let kind = if meta.is_dir() {
+        "a folder"
+    } else {
+        "a pipe, socket or device"
+    };
+    format!("not a regular file ({kind}); give the path of a data file")
+}
+
+/// `n` bytes in binary units, for messages.
+pub(crate) fn human_bytes(n: u64) -> String {
+    const UNITS: [(&str, u64); 3] = [("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)];
+    for (unit, size) in UNITS {
+        if n >= size && n.is_multiple_of(size) {
+            return format!("{} {unit}", n / size);
+        }
+    }
+    format!("{n} bytes")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_over_the_limit_is_refused_naming_the_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.bin");
+        std::fs::write(&path, [7u8; 2048]).unwrap();
+        let e = read_input_file(&path, 1024).unwrap_err().to_string();
+        assert!(
+            e.contains("big.bin: 2048 bytes, larger than the limit of 1024 bytes (1 KiB)"),
+            "{e}"
+        );
+        assert_eq!(read_input_file(&path, 2048).unwrap().len(), 2048);
+    }
+
+    #[test]
+    fn a_folder_is_not_read_as_a_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_input_file(dir.path(), 1024).unwrap_err().to_string();
+        assert!(e.contains("not a regular file (a folder)"), "{e}");
+    }
+
+    #[test]
+    fn a_device_is_refused_before_reading() {
+        // `/dev/zero` never ends: reading it whole would not return.
+        let e = read_input_file(Path::new("/dev/zero"), 1024)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("/dev/zero: not a regular file (a pipe, socket or device)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn limits_print_in_binary_units() {
+        assert_eq!(human_bytes(MAX_DATA_FILE_BYTES), "4 GiB");
+        assert_eq!(human_bytes(MAX_MANIFEST_BYTES), "64 MiB");
+        assert_eq!(human_bytes(1000), "1000 bytes");
     }
 }

@@ -8,11 +8,12 @@
 //! sequences, and every error is a [`DataError`] naming the file and array it is about.
 //!
 //! - [`formats`]: the one table per raw format (arrays -> channels, data legs -> robot names);
-//! - [`mat`] / [`mat_writer`]: reading (via the `matfile` crate) and writing Level 5 `.mat` files;
+//! - [`mat`] / [`mat_writer`]: reading and writing Level 5 `.mat` files (the project's own reader and writer);
 //! - [`convert`]: table-driven conversion of a `.mat` file into a store sequence;
 //! - [`solo`]: the Solo centroidal momentum set, generated from the robot description;
 //! - [`store`]: `manifest.json` + one `.npz` per sequence, written atomically, loaded with checks;
-//! - [`fsutil`]: atomic file writes (a temporary name in the same folder, then a rename).
+//! - [`fsutil`]: atomic file writes (a temporary name in the same folder, then a rename) and the
+//!   one guarded way user files are read (regular files only, with a size limit).
 
 pub mod convert;
 pub mod error;

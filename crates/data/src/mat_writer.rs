@@ -1,5 +1,5 @@
 //! A minimal writer of MATLAB Level 5 `.mat` files: uncompressed real double (or single) matrices,
-//! which MATLAB, scipy's `loadmat` and the `matfile` crate read.
+//! which MATLAB, scipy's `loadmat` and this crate's [`mat`](crate::mat) reader read.
 //!
 //! The 128-byte header carries a fixed text (no creation date), so the same arrays always give the
 //! same bytes. Layout per variable: a `miMATRIX` element holding the array flags (`mxDOUBLE_CLASS` or

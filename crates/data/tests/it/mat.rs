@@ -1,4 +1,4 @@
-//! The project's MAT v5 writer, read back with the `matfile` crate.
+//! The project's MAT v5 writer, read back with the project's reader.
 
 use mshgnn_data::mat::{parse_mat, read_mat};
 use mshgnn_data::mat_writer::{mat_bytes, write_mat, MatArray, HEADER_TEXT};
@@ -21,7 +21,7 @@ fn header_is_fixed_level5_little_endian() {
 }
 
 #[test]
-fn matfile_reads_back_doubles_row_major() {
+fn writer_output_reads_back_row_major() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.mat");
     let a: Vec<f64> = (0..12).map(|i| i as f64 * 1.5 - 3.0).collect(); // [4, 3]
@@ -35,17 +35,12 @@ fn matfile_reads_back_doubles_row_major() {
         ],
     )
     .unwrap();
-    let raw = matfile::MatFile::parse(std::fs::File::open(&path).unwrap()).unwrap();
-    let q = raw.find_by_name("q").unwrap();
-    assert_eq!(q.size(), &vec![4, 3]);
-    match q.data() {
-        // column-major in the file
-        matfile::NumericData::Double { real, imag: None } => {
-            assert_eq!(real[1], a[3]);
-            assert_eq!(real[4], a[1]);
-        }
-        other => panic!("unexpected {other:?}"),
-    }
+    // Column-major in the file: the first values after q's data tag are column 0 (a[0], a[3], ...).
+    let bytes = std::fs::read(&path).unwrap();
+    let at = 128 + 8 + 16 + 16 + 8 + 8;
+    let first =
+        |k: usize| f64::from_le_bytes(bytes[at + 8 * k..at + 8 * k + 8].try_into().unwrap());
+    assert_eq!((first(0), first(1), first(4)), (a[0], a[3], a[1]));
     let m = read_mat(&path).unwrap();
     assert_eq!(m.names(), vec!["q", "imu_omega", "empty"]);
     let q = m.matrix("q", 3, "test", "").unwrap();
