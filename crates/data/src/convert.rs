@@ -3,9 +3,11 @@
 
 use super::error::DataError;
 use super::formats::{
-    robot_file, target_names, ColumnMap, Columns, MatLayout, Role, CHANNEL_ORDER,
+    robot_file, target_names, ColumnMap, Columns, Format, MatLayout, Role, CHANNEL_ORDER,
 };
-use super::mat::{check_finite, read_mat, Matrix};
+use super::mat::{
+    check_f32_range, check_finite, check_finite_values, read_mat, MatContents, Matrix,
+};
 use super::store::{channels, Sequence, StoreHeader, Targets};
 use mshgnn_morphology::Robot;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -128,6 +130,7 @@ impl<'r> MatConverter<'r> {
         let contents = read_mat(path)?;
         let format = layout.format.name();
         let expected = layout.array_list();
+        check_format(&contents, layout)?;
         let mut arrays: Vec<Matrix> = Vec::with_capacity(layout.arrays.len());
         for spec in layout.arrays {
             let m = contents.matrix(spec.key, layout.width(spec.columns), format, &expected)?;
@@ -143,6 +146,7 @@ impl<'r> MatConverter<'r> {
                 }
             }
             check_finite(path, spec.key, &m)?;
+            check_f32_range(path, spec.key, &m)?;
             arrays.push(m);
         }
         let rows = arrays.first().map(|m| m.rows).unwrap_or(0);
@@ -305,6 +309,19 @@ impl<'r> MatConverter<'r> {
                 }
             }
         }
+        // Values computed from in-range data (a rotated force) can still leave f32's range.
+        check_finite_values(
+            path,
+            "(store inputs)",
+            width,
+            inputs.iter().map(|&v| f64::from(v)),
+        )?;
+        check_finite_values(
+            path,
+            "(store targets)",
+            t_cols,
+            targets.iter().map(|&v| f64::from(v)),
+        )?;
         Ok(Sequence {
             name: sequence_name(path),
             inputs,
@@ -312,6 +329,41 @@ impl<'r> MatConverter<'r> {
             samples: rows,
             split: None,
         })
+    }
+}
+
+/// Refuses a file that lacks some of `layout`'s arrays but holds all of another `.mat` format's:
+/// the formats share array names (`imu_acc`, `q`, `qd`) but not their leg order, so the file is
+/// the other format's, and the message says which to use.
+fn check_format(contents: &MatContents, layout: &MatLayout) -> Result<(), DataError> {
+    let missing: Vec<&str> = layout
+        .arrays
+        .iter()
+        .map(|a| a.key)
+        .filter(|k| !contents.contains(k))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let other = Format::ALL
+        .iter()
+        .filter(|f| **f != layout.format)
+        .filter_map(|f| f.layout())
+        .find(|l| l.arrays.iter().all(|a| contents.contains(a.key)));
+    match other {
+        None => Ok(()), // the array-by-array reading names what is missing
+        Some(other) => Err(DataError::WrongFormat {
+            path: contents.path().to_path_buf(),
+            problem: format!(
+                "read as {} but it holds the arrays of a {} file ({}), not {} (missing: {}); use --format {}",
+                layout.format,
+                other.format,
+                other.array_list(),
+                layout.format,
+                missing.join(", "),
+                other.format
+            ),
+        }),
     }
 }
 

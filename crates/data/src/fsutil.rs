@@ -66,49 +66,81 @@ pub const MAX_DATA_FILE_BYTES: u64 = 4 << 30;
 /// The largest store `manifest.json` read: 64 MiB (a manifest lists one short entry per sequence).
 pub const MAX_MANIFEST_BYTES: u64 = 64 << 20;
 
-/// Reads a user-supplied file whole, refusing what could hang or exhaust memory: anything that is
-/// not a regular file (a folder; a FIFO, whose open blocks until a writer comes; a device such as
-/// `/dev/zero`, which never ends) and files over `max_bytes`. The size is checked from the
-/// metadata before reading and again while reading (`take(max + 1)`), against a file that grows.
+/// Opens a user-supplied file for reading, refusing what could hang or exhaust memory: anything
+/// that is not a regular file (a folder; a FIFO, whose open blocks until a writer comes; a device
+/// such as `/dev/zero`, which never ends) and files over `max_bytes` (from the metadata). The
+/// reader returned stops one byte past `max_bytes`, against a file that grows while it is read;
+/// [`read_input_file`] and the store's checksum read through it.
 ///
 /// # Errors
 /// [`DataError::InputFile`] naming the file and the limit, or [`DataError::Io`] when it cannot be
-/// opened or read.
-pub fn read_input_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, DataError> {
-    let refuse = |problem: String| DataError::InputFile {
-        path: path.to_path_buf(),
-        problem,
-    };
+/// opened.
+pub fn open_input_file(
+    path: &Path,
+    max_bytes: u64,
+) -> Result<std::io::Take<std::fs::File>, DataError> {
     let meta = std::fs::metadata(path).map_err(|e| DataError::io(path, "cannot read", e))?;
-    if !meta.is_file() {
-        return Err(refuse(not_regular(&meta)));
-    }
-    let too_large = |size: String| {
-        refuse(format!(
-            "{size} bytes, larger than the limit of {max_bytes} bytes ({}) for this kind of file",
-            human_bytes(max_bytes)
-        ))
-    };
-    if meta.len() > max_bytes {
-        return Err(too_large(meta.len().to_string()));
-    }
+    check_input_meta(path, &meta, max_bytes)?;
     let file = std::fs::File::open(path).map_err(|e| DataError::io(path, "cannot read", e))?;
     // The path may have been replaced between the two looks; trust the opened file's own.
     let opened = file
         .metadata()
         .map_err(|e| DataError::io(path, "cannot read", e))?;
-    if !opened.is_file() {
-        return Err(refuse(not_regular(&opened)));
-    }
-    let capacity = usize::try_from(opened.len().min(max_bytes)).unwrap_or(0);
-    let mut bytes = Vec::with_capacity(capacity);
-    file.take(max_bytes.saturating_add(1))
+    check_input_meta(path, &opened, max_bytes)?;
+    Ok(file.take(max_bytes.saturating_add(1)))
+}
+
+/// Reads a user-supplied file whole through [`open_input_file`].
+///
+/// # Errors
+/// As [`open_input_file`]; also when the file grew past `max_bytes` while it was read.
+pub fn read_input_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, DataError> {
+    let mut reader = open_input_file(path, max_bytes)?;
+    let mut bytes = Vec::new();
+    reader
         .read_to_end(&mut bytes)
         .map_err(|e| DataError::io(path, "cannot read", e))?;
-    if bytes.len() as u64 > max_bytes {
-        return Err(too_large(format!("more than {max_bytes}")));
-    }
+    check_read_length(path, bytes.len() as u64, max_bytes)?;
     Ok(bytes)
+}
+
+/// Fails when `read` bytes came through an [`open_input_file`] reader: more than `max_bytes`.
+pub(crate) fn check_read_length(path: &Path, read: u64, max_bytes: u64) -> Result<(), DataError> {
+    if read > max_bytes {
+        return Err(too_large(
+            path,
+            &format!("more than {max_bytes}"),
+            max_bytes,
+        ));
+    }
+    Ok(())
+}
+
+fn check_input_meta(
+    path: &Path,
+    meta: &std::fs::Metadata,
+    max_bytes: u64,
+) -> Result<(), DataError> {
+    if !meta.is_file() {
+        return Err(DataError::InputFile {
+            path: path.to_path_buf(),
+            problem: not_regular(meta),
+        });
+    }
+    if meta.len() > max_bytes {
+        return Err(too_large(path, &meta.len().to_string(), max_bytes));
+    }
+    Ok(())
+}
+
+fn too_large(path: &Path, size: &str, max_bytes: u64) -> DataError {
+    DataError::InputFile {
+        path: path.to_path_buf(),
+        problem: format!(
+            "{size} bytes, larger than the limit of {max_bytes} bytes ({}) for this kind of file",
+            human_bytes(max_bytes)
+        ),
+    }
 }
 
 fn not_regular(meta: &std::fs::Metadata) -> String {

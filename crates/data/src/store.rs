@@ -9,7 +9,7 @@
 
 use super::error::DataError;
 use super::formats::{Format, TargetKind};
-use super::fsutil;
+use super::fsutil::{self, MAX_DATA_FILE_BYTES, MAX_MANIFEST_BYTES};
 use ndarray::{Array2, ArrayView2};
 use ndarray_npy::{NpzReader, NpzWriter};
 use serde::{Deserialize, Serialize};
@@ -337,10 +337,11 @@ pub fn write_store_with(
         }
     }
 
+    check_store_folder(dir)?;
     std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
     let manifest_path = dir.join(MANIFEST);
     // The old store's files, to tidy up afterwards; then invalidate it before touching anything.
-    let old_files: Vec<String> = std::fs::read(&manifest_path)
+    let old_files: Vec<String> = fsutil::read_input_file(&manifest_path, MAX_MANIFEST_BYTES)
         .ok()
         .and_then(|b| serde_json::from_slice::<Manifest>(&b).ok())
         .map(|m| m.sequences.into_iter().map(|s| s.file).collect())
@@ -413,12 +414,66 @@ pub fn write_store_with(
     Ok(manifest)
 }
 
+/// Whether a file in a store folder without a manifest can be a leftover of an interrupted
+/// [`write_store_with`] (which removes the manifest first): a sequence file or a temporary file.
+fn store_leftover(name: &str) -> bool {
+    name.ends_with(".npz") || (name.starts_with('.') && name.ends_with(".tmp"))
+}
+
+/// Refuses to write a store into a folder that exists and is something else: a file, or a folder
+/// holding files but no store manifest (e.g. `/etc`, or a home folder given by mistake), whose
+/// files a rewrite would mix with or replace. A new folder, an empty one, one with a store's
+/// `manifest.json`, and one holding only an interrupted write's `.npz` and temporary files are
+/// written into.
+///
+/// # Errors
+/// [`DataError::NotAStore`] naming the folder and what it holds.
+pub fn check_store_folder(dir: &Path) -> Result<(), DataError> {
+    let refuse = |problem: String| DataError::NotAStore {
+        path: dir.to_path_buf(),
+        problem,
+    };
+    let meta = match std::fs::metadata(dir) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(DataError::io(dir, "cannot inspect folder", e)),
+    };
+    if !meta.is_dir() {
+        return Err(refuse(
+            "exists and is not a folder; a store is written into a folder".into(),
+        ));
+    }
+    let manifest_path = dir.join(MANIFEST);
+    if manifest_path.exists() {
+        let bytes = fsutil::read_input_file(&manifest_path, MAX_MANIFEST_BYTES)?;
+        return match serde_json::from_slice::<Manifest>(&bytes) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(refuse(format!(
+                "holds a {MANIFEST} that is not a store manifest ({e}); refusing to write a store into it (choose a new or empty folder)"
+            ))),
+        };
+    }
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| DataError::io(dir, "cannot list folder", e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| DataError::io(dir, "cannot list folder", e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let is_file = entry.file_type().map(|t| t.is_file()).unwrap_or(false);
+        if !(is_file && store_leftover(&name)) {
+            return Err(refuse(format!(
+                "exists and holds {name:?} but no store {MANIFEST}: it is not a store this tool made; refusing to write into it (choose a new or empty folder)"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Reads and checks `dir/manifest.json` only (no sequence files).
 pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
     let path = dir.join(MANIFEST);
-    let bytes = match std::fs::read(&path) {
+    let bytes = match fsutil::read_input_file(&path, MAX_MANIFEST_BYTES) {
         Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+        Err(DataError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
             return Err(DataError::Manifest {
                 path,
                 key: "manifest.json".into(),
@@ -427,9 +482,15 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, DataError> {
                         .into(),
             })
         }
-        Err(e) => return Err(DataError::io(path, "cannot read", e)),
+        Err(e) => return Err(e),
     };
-    let manifest: Manifest = serde_json::from_slice(&bytes).map_err(|e| DataError::Manifest {
+    parse_manifest(&path, &bytes)
+}
+
+/// Parses and checks the bytes of a `manifest.json`; `path` is only used in messages.
+pub fn parse_manifest(path: &Path, bytes: &[u8]) -> Result<Manifest, DataError> {
+    let path = path.to_path_buf();
+    let manifest: Manifest = serde_json::from_slice(bytes).map_err(|e| DataError::Manifest {
         path: path.clone(),
         key: "json".into(),
         problem: e.to_string(),
@@ -500,7 +561,7 @@ fn validate_manifest(path: &Path, m: &Manifest) -> Result<(), DataError> {
 }
 
 fn read_file(path: &Path) -> Result<Vec<u8>, DataError> {
-    std::fs::read(path).map_err(|e| DataError::io(path, "cannot read", e))
+    fsutil::read_input_file(path, MAX_DATA_FILE_BYTES)
 }
 
 /// The checksum of the store's sequence files as they are on disk.
@@ -509,8 +570,8 @@ pub fn store_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataErr
     let mut buf = vec![0u8; 1 << 20];
     for s in &manifest.sequences {
         let path = dir.join(&s.file);
-        let mut f =
-            std::fs::File::open(&path).map_err(|e| DataError::io(&path, "cannot read", e))?;
+        let mut f = fsutil::open_input_file(&path, MAX_DATA_FILE_BYTES)?;
+        let mut read = 0u64;
         loop {
             let n = f
                 .read(&mut buf)
@@ -518,6 +579,8 @@ pub fn store_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataErr
             if n == 0 {
                 break;
             }
+            read += n as u64;
+            fsutil::check_read_length(&path, read, MAX_DATA_FILE_BYTES)?;
             hasher.update(&buf[..n]);
         }
     }
