@@ -179,3 +179,59 @@ fn tampered_store_fails_the_checksum() {
     assert!(matches!(e, DataError::Checksum { .. }), "{e}");
     assert!(e.to_string().contains("manifest.json: checksum"), "{e}");
 }
+
+#[test]
+fn finite_values_beyond_f32_are_refused_naming_the_mat_array_and_cell() {
+    // 1e39 is a finite f64 that f32 cannot hold: the store would get inf.
+    let m = umich_error("far.mat", |a| {
+        let q = a.iter_mut().find(|x| x.0 == "tau_est").unwrap();
+        q.3[4 * 12 + 7] = -1e39;
+    });
+    assert!(
+        m.contains("far.mat: array tau_est: value -1e39 at row 4 column 7 is beyond the store's 32-bit float range"),
+        "{m}"
+    );
+    // f32::MAX itself fits.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("edge.mat");
+    let mut arrays = umich_arrays(3);
+    let q = arrays.iter_mut().find(|x| x.0 == "tau_est").unwrap();
+    q.3[0] = f64::from(f32::MAX);
+    write(&path, &arrays);
+    let s = convert(&path, ReadOptions::default()).unwrap();
+    assert!(s.inputs.contains(&f32::MAX));
+}
+
+#[test]
+fn mini_cheetah_file_read_as_a1_format_is_refused_suggesting_umich_contact() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cheetah.mat");
+    write(&path, &umich_arrays(5));
+    let robot = load_robot("a1", None).unwrap();
+    let conv = MatConverter::new(&QUADSDK_GRF, &robot, "a1", ReadOptions::default()).unwrap();
+    let e = conv.convert(&path).unwrap_err();
+    assert!(matches!(e, DataError::WrongFormat { .. }), "{e}");
+    let m = e.to_string();
+    assert!(
+        m.starts_with("")
+            && m.contains(
+                "cheetah.mat: read as quadsdk-grf but it holds the arrays of a umich-contact file"
+            ),
+        "{m}"
+    );
+    assert!(
+        m.contains("missing: tau, F, r_p, r_o, timestamps")
+            && m.ends_with("use --format umich-contact"),
+        "{m}"
+    );
+    // And the other way round.
+    let a1 = dir.path().join("a1.mat");
+    write(&a1, &quadsdk_arrays(5, [0.0, 0.0, 0.0, 1.0]));
+    let m = convert(&a1, ReadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(m.ends_with("use --format quadsdk-grf"), "{m}");
+    // A file of neither format still names the first missing array.
+    let m = umich_error("odd.mat", |a| a.retain(|x| x.0 != "contacts"));
+    assert!(m.contains("odd.mat: array contacts is missing"), "{m}");
+}

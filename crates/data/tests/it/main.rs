@@ -4,7 +4,9 @@
 mod errors;
 mod fixtures;
 mod mat;
+mod matbytes;
 mod quadsdk;
+mod reader;
 mod solo;
 mod store;
 mod umich;

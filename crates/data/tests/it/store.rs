@@ -209,3 +209,82 @@ fn write_refuses_inconsistent_sequences() {
     assert!(write_store(dir.path(), &h, &[seq("../x", 1, None)]).is_err());
     assert!(write_store(dir.path(), &h, &[seq("manifest", 1, None)]).is_ok());
 }
+
+#[test]
+fn existing_folder_with_foreign_files_is_not_written_into() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("passwd"), b"root:x:0:0\n").unwrap();
+    let e = write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err();
+    assert!(matches!(e, DataError::NotAStore { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("holds \"passwd\" but no store manifest.json"),
+        "{e}"
+    );
+    // Nothing was written beside the foreign file.
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(names.len(), 1);
+
+    // A manifest.json that is not ours is not replaced either.
+    let other = tempfile::tempdir().unwrap();
+    std::fs::write(
+        other.path().join("manifest.json"),
+        b"{\"name\": \"web app\"}",
+    )
+    .unwrap();
+    let e = write_store(
+        other.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("holds a manifest.json that is not a store manifest"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read(other.path().join("manifest.json")).unwrap(),
+        b"{\"name\": \"web app\"}"
+    );
+    // A file where the folder should be.
+    let file = other.path().join("plain");
+    std::fs::write(&file, b"x").unwrap();
+    let e = write_store(
+        &file,
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("exists and is not a folder"), "{e}");
+}
+
+#[test]
+fn store_folders_of_ours_are_rewritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let seqs = vec![seq("one", 4, None), seq("two", 3, None)];
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    // A rewrite of a store is allowed.
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    // So is a folder that an interrupted write left with sequence files but no manifest.
+    std::fs::remove_file(dir.path().join("manifest.json")).unwrap();
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    load_store(dir.path()).unwrap();
+}
+
+#[test]
+fn manifest_that_is_a_folder_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("manifest.json")).unwrap();
+    let e = read_manifest(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("manifest.json: not a regular file (a folder)"),
+        "{e}"
+    );
+}
