@@ -11,7 +11,7 @@ use super::error::DataError;
 use super::formats::{Format, TargetKind};
 use super::fsutil::{self, MAX_DATA_FILE_BYTES, MAX_MANIFEST_BYTES};
 use ndarray::{Array2, ArrayView2};
-use ndarray_npy::{NpzReader, NpzWriter};
+use ndarray_npy::{NpzWriter, ReadNpyExt};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::HashSet;
@@ -221,6 +221,10 @@ fn finish_npz(path: &Path, npz: NpzWriter<Cursor<Vec<u8>>>) -> Result<Vec<u8>, D
 }
 
 /// Reads a 2-D array `key` of one element type (f32 or f64) from npz `bytes`.
+///
+/// The `.npy` header's shape is checked against the bytes stored before anything is allocated:
+/// `ndarray-npy` allocates the shape's length first, so a header claiming a huge shape would
+/// otherwise end the process on a failed allocation instead of giving an error.
 pub fn read_npz<T: ndarray_npy::ReadableElement>(
     path: &Path,
     bytes: &[u8],
@@ -231,9 +235,46 @@ pub fn read_npz<T: ndarray_npy::ReadableElement>(
         key: key.to_string(),
         problem,
     };
-    let mut npz = NpzReader::new(Cursor::new(bytes))
+    let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| npz_error("*", format!("not a readable .npz file: {e}")))?;
-    npz.by_name(key).map_err(|e| npz_error(key, e.to_string()))
+    let mut entry = zip
+        .by_name(&format!("{key}.npy"))
+        .map_err(|e| npz_error(key, e.to_string()))?;
+    let size = entry.size();
+    if size > bytes.len() as u64 {
+        return Err(npz_error(
+            key,
+            format!(
+                "its entry claims {size} bytes, more than the {} of the whole archive",
+                bytes.len()
+            ),
+        ));
+    }
+    let mut npy = Vec::new();
+    (&mut entry)
+        .take(size)
+        .read_to_end(&mut npy)
+        .map_err(|e| npz_error(key, e.to_string()))?;
+    drop(entry);
+    let mut cursor = Cursor::new(&npy[..]);
+    let header = ndarray_npy::npy::header::Header::from_reader(&mut cursor)
+        .map_err(|e| npz_error(key, e.to_string()))?;
+    let stored = npy.len() as u64 - cursor.position();
+    let needed = header
+        .shape
+        .iter()
+        .try_fold(1u64, |acc, &d| acc.checked_mul(d as u64))
+        .and_then(|n| n.checked_mul(std::mem::size_of::<T>() as u64));
+    if needed.is_none_or(|n| n > stored) {
+        return Err(npz_error(
+            key,
+            format!(
+                "its header claims shape {:?}, more values than the {stored} data bytes stored",
+                header.shape
+            ),
+        ));
+    }
+    Array2::<T>::read_npy(Cursor::new(&npy[..])).map_err(|e| npz_error(key, e.to_string()))
 }
 
 fn invalid(what: impl Into<String>, problem: impl Into<String>) -> DataError {

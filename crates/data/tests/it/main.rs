@@ -3,6 +3,7 @@
 
 mod errors;
 mod fixtures;
+mod fuzz;
 mod mat;
 mod matbytes;
 mod quadsdk;

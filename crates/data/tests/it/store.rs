@@ -2,7 +2,8 @@
 
 use mshgnn_data::formats::{Format, TargetKind};
 use mshgnn_data::store::{
-    channels, load_store, npz_bytes, read_manifest, write_store, Sequence, StoreHeader, Targets,
+    channels, load_store, npz_bytes, read_manifest, read_npz, write_store, Sequence, StoreHeader,
+    Targets,
 };
 use mshgnn_data::DataError;
 use std::path::Path;
@@ -287,4 +288,50 @@ fn manifest_that_is_a_folder_is_refused() {
         e.contains("manifest.json: not a regular file (a folder)"),
         "{e}"
     );
+}
+
+/// An `.npz` holding `inputs.npy` with this header dictionary and these data bytes.
+fn npz_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut header = dict.as_bytes().to_vec();
+    while !(10 + header.len() + 1).is_multiple_of(64) {
+        header.push(b' ');
+    }
+    header.push(b'\n');
+    let mut npy = b"\x93NUMPY\x01\x00".to_vec();
+    npy.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    npy.extend_from_slice(&header);
+    npy.extend_from_slice(data);
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("inputs.npy", options).unwrap();
+    zip.write_all(&npy).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+#[test]
+fn npz_header_claiming_a_huge_shape_is_refused_before_allocating() {
+    let data = [0u8; 8];
+    let ok = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }",
+        &data,
+    );
+    let p = Path::new("seq.npz");
+    assert_eq!(read_npz::<f32>(p, &ok, "inputs").unwrap().shape(), [1, 2]);
+    // 10^12 x 2 f32 values would be 8 TB: ndarray-npy allocates that before reading.
+    let huge = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000000000, 2), }",
+        &data,
+    );
+    let e = read_npz::<f32>(p, &huge, "inputs").unwrap_err().to_string();
+    assert!(
+        e.contains("seq.npz: array inputs: its header claims shape [1000000000000, 2], more values than the 8 data bytes stored"),
+        "{e}"
+    );
+    let overflow = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (18446744073709551615, 2), }",
+        &data,
+    );
+    assert!(read_npz::<f32>(p, &overflow, "inputs").is_err());
 }
