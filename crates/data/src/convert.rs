@@ -5,6 +5,7 @@ use super::error::DataError;
 use super::formats::{
     robot_file, target_names, ColumnMap, Columns, Format, MatLayout, Role, CHANNEL_ORDER,
 };
+use super::fsutil;
 use super::mat::{
     check_f32_range, check_finite, check_finite_values, read_mat, MatContents, Matrix,
 };
@@ -404,6 +405,9 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, DataError> {
             files.extend(found);
         } else if input.is_file() {
             files.push(input.clone());
+        } else if let Ok(meta) = std::fs::metadata(input) {
+            // It exists but is neither: a pipe, socket or device, refused as the reader would.
+            return Err(fsutil::not_regular_error(input, &meta));
         } else {
             return Err(DataError::io(
                 input,

@@ -122,10 +122,7 @@ fn check_input_meta(
     max_bytes: u64,
 ) -> Result<(), DataError> {
     if !meta.is_file() {
-        return Err(DataError::InputFile {
-            path: path.to_path_buf(),
-            problem: not_regular(meta),
-        });
+        return Err(not_regular_error(path, meta));
     }
     if meta.len() > max_bytes {
         return Err(too_large(path, &meta.len().to_string(), max_bytes));
@@ -140,6 +137,14 @@ fn too_large(path: &Path, size: &str, max_bytes: u64) -> DataError {
             "{size} bytes, larger than the limit of {max_bytes} bytes ({}) for this kind of file",
             human_bytes(max_bytes)
         ),
+    }
+}
+
+/// The error for a path that exists but is not a regular file.
+pub(crate) fn not_regular_error(path: &Path, meta: &std::fs::Metadata) -> DataError {
+    DataError::InputFile {
+        path: path.to_path_buf(),
+        problem: not_regular(meta),
     }
 }
 

@@ -235,3 +235,18 @@ fn mini_cheetah_file_read_as_a1_format_is_refused_suggesting_umich_contact() {
     let m = umich_error("odd.mat", |a| a.retain(|x| x.0 != "contacts"));
     assert!(m.contains("odd.mat: array contacts is missing"), "{m}");
 }
+
+#[test]
+fn inputs_that_are_devices_are_named_as_such_not_missing() {
+    let e = mshgnn_data::expand_inputs(&[std::path::PathBuf::from("/dev/zero")])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("/dev/zero: not a regular file (a pipe, socket or device)"),
+        "{e}"
+    );
+    let e = mshgnn_data::expand_inputs(&[std::path::PathBuf::from("/no/such.mat")])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no such file or folder"), "{e}");
+}
