@@ -364,3 +364,67 @@ fn file_over_the_size_limit_is_refused_before_reading() {
         "{e}"
     );
 }
+
+#[test]
+fn hand_built_bytes_match_the_writer() {
+    // The corpus's builder writes what the project's writer (read by MATLAB and scipy) writes.
+    let written = mat_bytes(&[MatArray::double("q", 2, 3, &ROW_MAJOR)]).unwrap();
+    let built = LE.numeric(MX_DOUBLE, MI_DOUBLE, &[2, 3], "q", &COLUMN_MAJOR);
+    assert_eq!(&written[128..], &built[..]);
+    let written = mat_bytes(&[MatArray::double("imu_acc", 1, 1, &[2.0])]).unwrap();
+    let built = LE.numeric(MX_DOUBLE, MI_DOUBLE, &[1, 1], "imu_acc", &[2.0]);
+    assert_eq!(&written[128..], &built[..]);
+}
+
+/// A file with elements that carry no variables: a top-level element of an unknown type, text.
+fn file_with_unknown_elements() -> Vec<u8> {
+    LE.file(&[
+        LE.element(99, &[1, 2, 3]),
+        LE.element(MI_UTF8, b"note"),
+        LE.matrix(
+            MX_CHAR,
+            &[1, 2],
+            "txt",
+            &[LE.element(MI_UTF16, &[b'h', 0, b'i', 0])],
+        ),
+        LE.numeric(MX_DOUBLE, MI_DOUBLE, &[1, 1], "x", &[2.0]),
+    ])
+}
+
+#[test]
+fn parsing_prints_nothing_on_stdout() {
+    // `--json` promises one JSON object on stdout; matfile 0.5 printed "Unsupported variable
+    // type" there. The parse runs in a child test process whose stdout is captured.
+    const CHILD: &str = "MSHGNN_DATA_PARSE_CHILD";
+    if std::env::var_os(CHILD).is_some() {
+        println!("CHILD-BEGIN");
+        let names = parse_mat(Path::new(P), &file_with_unknown_elements()).map(|m| {
+            let _ = m.matrix("txt", 2, "t", "");
+            m.names().iter().map(|n| n.to_string()).collect::<Vec<_>>()
+        });
+        println!("CHILD-DONE {names:?}");
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "reader::parsing_prints_nothing_on_stdout",
+            "--nocapture",
+        ])
+        .args(["--test-threads", "1"])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let begin = stdout
+        .find("CHILD-BEGIN\n")
+        .map(|i| i + "CHILD-BEGIN\n".len());
+    let end = stdout.find("CHILD-DONE");
+    let printed = match (begin, end) {
+        (Some(b), Some(e)) if b <= e => &stdout[b..e],
+        _ => panic!("markers missing: {stdout}"),
+    };
+    assert_eq!(printed, "", "the parse printed on stdout");
+    assert!(stdout.contains("CHILD-DONE Ok([\"x\"])"), "{stdout}");
+    assert!(out.status.success(), "{stdout}");
+}
