@@ -96,7 +96,8 @@ pub fn open_input_file(
 /// As [`open_input_file`]; also when the file grew past `max_bytes` while it was read.
 pub fn read_input_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, DataError> {
     let mut reader = open_input_file(path, max_bytes)?;
-    let mut bytes = Vec::new();
+    let size = reader.get_ref().metadata().map(|m| m.len()).unwrap_or(0);
+    let mut bytes = Vec::with_capacity(usize::try_from(size.min(max_bytes)).unwrap_or(0));
     reader
         .read_to_end(&mut bytes)
         .map_err(|e| DataError::io(path, "cannot read", e))?;
