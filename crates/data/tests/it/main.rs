@@ -3,8 +3,11 @@
 
 mod errors;
 mod fixtures;
+mod fuzz;
 mod mat;
+mod matbytes;
 mod quadsdk;
+mod reader;
 mod solo;
 mod store;
 mod umich;

@@ -2,7 +2,8 @@
 
 use mshgnn_data::formats::{Format, TargetKind};
 use mshgnn_data::store::{
-    channels, load_store, npz_bytes, read_manifest, write_store, Sequence, StoreHeader, Targets,
+    channels, load_store, npz_bytes, read_manifest, read_npz, write_store, Sequence, StoreHeader,
+    Targets,
 };
 use mshgnn_data::DataError;
 use std::path::Path;
@@ -208,4 +209,129 @@ fn write_refuses_inconsistent_sequences() {
     h.sources = vec![];
     assert!(write_store(dir.path(), &h, &[seq("../x", 1, None)]).is_err());
     assert!(write_store(dir.path(), &h, &[seq("manifest", 1, None)]).is_ok());
+}
+
+#[test]
+fn existing_folder_with_foreign_files_is_not_written_into() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("passwd"), b"root:x:0:0\n").unwrap();
+    let e = write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err();
+    assert!(matches!(e, DataError::NotAStore { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("holds \"passwd\" but no store manifest.json"),
+        "{e}"
+    );
+    // Nothing was written beside the foreign file.
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(names.len(), 1);
+
+    // A manifest.json that is not ours is not replaced either.
+    let other = tempfile::tempdir().unwrap();
+    std::fs::write(
+        other.path().join("manifest.json"),
+        b"{\"name\": \"web app\"}",
+    )
+    .unwrap();
+    let e = write_store(
+        other.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("holds a manifest.json that is not a store manifest"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read(other.path().join("manifest.json")).unwrap(),
+        b"{\"name\": \"web app\"}"
+    );
+    // A file where the folder should be.
+    let file = other.path().join("plain");
+    std::fs::write(&file, b"x").unwrap();
+    let e = write_store(
+        &file,
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("exists and is not a folder"), "{e}");
+}
+
+#[test]
+fn store_folders_of_ours_are_rewritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let seqs = vec![seq("one", 4, None), seq("two", 3, None)];
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    // A rewrite of a store is allowed.
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    // So is a folder that an interrupted write left with sequence files but no manifest.
+    std::fs::remove_file(dir.path().join("manifest.json")).unwrap();
+    write_store(dir.path(), &header(), &seqs).unwrap();
+    load_store(dir.path()).unwrap();
+}
+
+#[test]
+fn manifest_that_is_a_folder_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("manifest.json")).unwrap();
+    let e = read_manifest(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("manifest.json: not a regular file (a folder)"),
+        "{e}"
+    );
+}
+
+/// An `.npz` holding `inputs.npy` with this header dictionary and these data bytes.
+fn npz_with_header(dict: &str, data: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut header = dict.as_bytes().to_vec();
+    while !(10 + header.len() + 1).is_multiple_of(64) {
+        header.push(b' ');
+    }
+    header.push(b'\n');
+    let mut npy = b"\x93NUMPY\x01\x00".to_vec();
+    npy.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    npy.extend_from_slice(&header);
+    npy.extend_from_slice(data);
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("inputs.npy", options).unwrap();
+    zip.write_all(&npy).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+#[test]
+fn npz_header_claiming_a_huge_shape_is_refused_before_allocating() {
+    let data = [0u8; 8];
+    let ok = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }",
+        &data,
+    );
+    let p = Path::new("seq.npz");
+    assert_eq!(read_npz::<f32>(p, &ok, "inputs").unwrap().shape(), [1, 2]);
+    // 10^12 x 2 f32 values would be 8 TB: ndarray-npy allocates that before reading.
+    let huge = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000000000, 2), }",
+        &data,
+    );
+    let e = read_npz::<f32>(p, &huge, "inputs").unwrap_err().to_string();
+    assert!(
+        e.contains("seq.npz: array inputs: its header claims shape [1000000000000, 2], more values than the 8 data bytes stored"),
+        "{e}"
+    );
+    let overflow = npz_with_header(
+        "{'descr': '<f4', 'fortran_order': False, 'shape': (18446744073709551615, 2), }",
+        &data,
+    );
+    assert!(read_npz::<f32>(p, &overflow, "inputs").is_err());
 }
