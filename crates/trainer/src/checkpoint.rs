@@ -32,7 +32,9 @@ pub fn load_checkpoint(path: &Path, device: &Device, force: bool) -> Result<Chec
         let changed = matches!(e, checkpoint::CheckpointError::Changed { .. });
         let e = anyhow::Error::from(e);
         if changed {
-            e.context("the results would not be the run's; pass --force to use the files as they are now")
+            e.context(
+                "the results would not be the run's; pass --force to use the files as they are now",
+            )
         } else {
             e
         }

@@ -158,10 +158,7 @@ impl<'a> Checkpointer<'a> {
             .into_record()
             .into_bytes()
             .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e:?}"))?;
-        let optim_bytes = optim
-            .to_record()
-            .into_bytes()
-            .map_err(|e| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}"))?;
+        let optim_bytes = optimizer_bytes(optim)?;
         let progress_bytes = serde_json::to_vec_pretty(progress)?;
         let csv = progress.csv();
         let mut set: Vec<(&str, &[u8])> = vec![
@@ -246,6 +243,28 @@ impl<'a> Checkpointer<'a> {
             })?;
         Ok((model, optim.load_record(record)))
     }
+}
+
+/// The optimiser's state in a burnpack whose tensors are in name order. Burn lists them in the
+/// order of a hash map seeded afresh by each process, so two runs of one seed would write the
+/// same state in different bytes; sorted, the bytes are a function of the state.
+fn optimizer_bytes(optim: &ModuleOptimizer) -> Result<Vec<u8>> {
+    let error =
+        |e: &dyn std::fmt::Debug| anyhow::anyhow!("cannot serialise the optimiser state: {e:?}");
+    let bytes = optim.to_record().into_bytes().map_err(|e| error(&e))?;
+    let reader = burn_pack::Reader::from_bytes(bytes).map_err(|e| error(&e))?;
+    let scalars = reader.scalars().clone();
+    let metadata = reader.metadata().clone();
+    let mut tensors = reader.into_tensors().map_err(|e| error(&e))?;
+    tensors.sort_by(|a, b| a.name.cmp(&b.name));
+    let mut writer = burn_pack::Writer::new(tensors);
+    for (k, v) in &scalars {
+        writer = writer.with_scalar(k, *v);
+    }
+    for (k, v) in &metadata {
+        writer = writer.with_metadata(k, v);
+    }
+    Ok(writer.into_bytes().map_err(|e| error(&e))?.to_vec())
 }
 
 #[cfg(test)]

@@ -10,6 +10,9 @@ use std::io::Write;
 /// cannot be written.
 #[macro_export]
 macro_rules! outln {
+    () => {
+        $crate::output::write_line(format_args!(""))?
+    };
     ($($arg:tt)*) => {
         $crate::output::write_line(format_args!($($arg)*))?
     };

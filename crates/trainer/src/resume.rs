@@ -44,7 +44,8 @@ pub fn changes(
             continue;
         }
         let before = manifest.files.get(*name);
-        if before.map(String::as_str) != Some(&mshgnn_model::checkpoint::manifest::sha256_hex(bytes))
+        if before.map(String::as_str)
+            != Some(&mshgnn_model::checkpoint::manifest::sha256_hex(bytes))
         {
             out.push(format!("{name} differs"));
         }
@@ -93,10 +94,7 @@ mod tests {
         let b: toml::Value = toml::from_str("[train]\nlr = 0.01\nseed = 1\nnew = 2").unwrap();
         let mut out = Vec::new();
         diff_values("", &a, &b, &mut out);
-        assert_eq!(
-            out,
-            ["train.lr: 0.003 -> 0.01", "train.new: (unset) -> 2"]
-        );
+        assert_eq!(out, ["train.lr: 0.003 -> 0.01", "train.new: (unset) -> 2"]);
         out.clear();
         diff_values("", &a, &a, &mut out);
         assert!(out.is_empty());

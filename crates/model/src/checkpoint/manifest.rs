@@ -250,8 +250,8 @@ fn remove_leftovers(dir: &Path) -> Result<(), CheckpointError> {
     };
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        let leftover = name.ends_with(PENDING_SUFFIX)
-            || (name.starts_with('.') && name.ends_with(".tmp"));
+        let leftover =
+            name.ends_with(PENDING_SUFFIX) || (name.starts_with('.') && name.ends_with(".tmp"));
         if leftover && entry.file_type().is_ok_and(|t| t.is_file()) {
             remove_if_present(&entry.path())?;
         }
@@ -283,7 +283,13 @@ mod tests {
     fn a_commit_leaves_the_files_in_place_and_nothing_pending() {
         let dir = tempfile::tempdir().unwrap();
         let mut m = RunManifest::default();
-        commit(dir.path(), &mut m, 1, &[("a.bin", b"one"), ("b.bin", b"two")]).unwrap();
+        commit(
+            dir.path(),
+            &mut m,
+            1,
+            &[("a.bin", b"one"), ("b.bin", b"two")],
+        )
+        .unwrap();
         assert_eq!(listing(dir.path()), ["a.bin", "b.bin", "manifest.json"]);
         let read = RunManifest::read(dir.path()).unwrap().unwrap();
         assert_eq!(read, m);
@@ -351,6 +357,8 @@ mod tests {
         std::fs::write(RunManifest::path(dir.path()), b"{\"epoch\": ").unwrap();
         let e = RunManifest::read(dir.path()).unwrap_err().to_string();
         assert!(e.contains("manifest.json") && e.contains("corrupt"), "{e}");
-        assert!(RunManifest::read(&dir.path().join("none")).unwrap().is_none());
+        assert!(RunManifest::read(&dir.path().join("none"))
+            .unwrap()
+            .is_none());
     }
 }

@@ -250,7 +250,11 @@ pub fn load_checkpoint_with(
         .strip_prefix(&run_dir)
         .ok()
         .and_then(Path::to_str)
-        .filter(|name| manifest.as_ref().is_some_and(|m| m.files.contains_key(*name)));
+        .filter(|name| {
+            manifest
+                .as_ref()
+                .is_some_and(|m| m.files.contains_key(*name))
+        });
     let bytes = match (&manifest, listed) {
         (Some(m), Some(name)) => m.committed(&run_dir, name)?,
         _ => read_limited(&weights)?,

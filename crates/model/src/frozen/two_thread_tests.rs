@@ -65,8 +65,10 @@ fn cases(wide: usize) -> Vec<(ModelSpec, &'static str)> {
             spec("mini_cheetah", "k4", Task::Contact, wide),
             "mini_cheetah",
         ),
+        // Width 20: a whole 16-column panel and a tail (AVX2) or a tail alone (AVX-512), so every
+        // kernel has a split point; 16 would be one AVX2 panel with nothing to split.
         (spec("tripod", "c3", Task::Grf, 20), "tripod"),
-        (spec("solo", "k4", Task::Com, 16), "solo"),
+        (spec("solo", "k4", Task::Com, 20), "solo"),
         (mi, "a1"),
     ]
 }
@@ -120,7 +122,7 @@ fn a_workspace_moved_while_its_helper_finishes_an_abandoned_call_still_answers()
     // Under the old layout the helper read the node inputs through the headers stored inline in
     // the workspace: after the move below it would find the fresh workspace written over them.
     let pause = Duration::from_millis(if cfg!(miri) { 3000 } else { 50 });
-    let (s, name) = (spec("solo", "k4", Task::Com, 16), "solo");
+    let (s, name) = (spec("solo", "k4", Task::Com, 20), "solo");
     let (frozen, windows) = frozen(&s, name, 2, 9);
     let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
     let want = one_thread(&frozen, &refs);

@@ -232,8 +232,8 @@ fn a_run_edited_after_training_is_refused_or_loaded_with_its_changes_named() {
         }
         e => panic!("{e:?}"),
     }
-    let c = load_checkpoint_with(run, RobotSource::RunFolder, &device, Verify::AllowChanged)
-        .unwrap();
+    let c =
+        load_checkpoint_with(run, RobotSource::RunFolder, &device, Verify::AllowChanged).unwrap();
     assert_eq!(c.changed, [files::CONFIG]);
 }
 
@@ -315,5 +315,30 @@ proptest::proptest! {
         std::fs::write(&case, &bytes).unwrap();
         let device = mshgnn_model::backend::ndarray();
         let _ = load_checkpoint(&case, RobotSource::RunFolder, &device);
+    }
+}
+
+/// Multiplies every weight by NaN, as a diverged training leaves them.
+struct Poison;
+
+impl burn::module::ModuleMapper for Poison {
+    fn map_float<const D: usize>(
+        &mut self,
+        param: burn::module::Param<burn::tensor::Tensor<D>>,
+    ) -> burn::module::Param<burn::tensor::Tensor<D>> {
+        param.map(|t| t.mul_scalar(f32::NAN))
+    }
+}
+
+#[test]
+fn nan_weights_are_refused_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path();
+    let (_, model) = write_run(run);
+    let bytes = model.map(&mut Poison).into_record().into_bytes().unwrap();
+    std::fs::write(run.join(files::BEST), &bytes[..]).unwrap();
+    match load_error(run, RobotSource::RunFolder) {
+        CheckpointError::NonFiniteWeights { path } => assert_eq!(path, run.join(files::BEST)),
+        e => panic!("{e:?}"),
     }
 }

@@ -1,10 +1,10 @@
 //! `mshgnn bench`: training and inference speed of an experiment's model on random data of its
 //! shapes (the measurements the speed targets are set on).
 
-use crate::outln;
 use crate::engine::{resolve_threads, Engine, Stepper};
 use crate::evaluate::HostData;
 use crate::experiment::Experiment;
+use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
@@ -237,7 +237,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         );
         outln!(
             "  latency, {:<11} p50 {:.3} ms, p99 {:.3} ms (batch 1, Burn)",
-            args.backend, backend_lat.p50, backend_lat.p99
+            args.backend,
+            backend_lat.p50,
+            backend_lat.p99
         );
         if let Some(m) = peak_rss_mb() {
             outln!("  peak RSS             {m:.0} MiB");

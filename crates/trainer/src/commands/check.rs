@@ -1,9 +1,9 @@
 //! `mshgnn check-equivariance`: `f(g . x) = g . f(x)` for every group element, on random inputs,
 //! with random weights or a checkpoint's.
 
-use crate::outln;
 use crate::checkpoint::load_checkpoint;
 use crate::experiment::Experiment;
+use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{bail, Result};

@@ -1,11 +1,11 @@
 //! `mshgnn eval`: a checkpoint's metrics on its run's test split, or on other data sets.
 
-use crate::outln;
 use crate::checkpoint::load_checkpoint;
 use crate::dataset::Dataset;
 use crate::evaluate::{metrics, predict};
 use crate::experiment::Experiment;
 use crate::metrics::Metrics;
+use crate::outln;
 use crate::output::print_json;
 use crate::run_dir::RunDir;
 use crate::run_info::RunInfo;
@@ -147,7 +147,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         if let Some(r) = &run {
             outln!(
                 "run {} (config {}, seed {}, {} parameters)",
-                r.experiment, r.config_file, r.seed, r.params
+                r.experiment,
+                r.config_file,
+                r.seed,
+                r.params
             );
             outln!(
                 "  version {} commit {} started {} finished {}",
@@ -177,5 +180,30 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mshgnn_model::checkpoint::manifest;
+
+    #[test]
+    fn a_data_set_changed_since_training_is_refused_unless_forced() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut m = RunManifest {
+            data_checksum: Some("aaaa".into()),
+            ..RunManifest::default()
+        };
+        manifest::commit(dir.path(), &mut m, 1, &[]).unwrap();
+        let store = std::path::Path::new("store");
+        assert!(check_data_unchanged(dir.path(), store, "aaaa", false).is_ok());
+        let e = check_data_unchanged(dir.path(), store, "bbbb", false).unwrap_err();
+        let e = e.to_string();
+        assert!(
+            e.contains("store") && e.contains("changed since training"),
+            "{e}"
+        );
+        assert!(check_data_unchanged(dir.path(), store, "bbbb", true).is_ok());
     }
 }

@@ -1,7 +1,7 @@
 //! `mshgnn params`: the parameter count of an experiment's model.
 
-use crate::outln;
 use crate::experiment::Experiment;
+use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;

@@ -1,9 +1,9 @@
 //! `mshgnn robot`: the kinematic tree, branches, classes and (with a group) the group table and
 //! how symmetric the description is.
 
-use crate::{out, outln};
 use crate::output::print_json;
 use crate::robots::load_robot;
+use crate::{out, outln};
 use anyhow::{bail, Result};
 use mshgnn_morphology::{symmetry_defect, Group, Robot};
 use serde_json::{json, Value};
@@ -43,7 +43,7 @@ pub fn run(args: &RobotArgs) -> Result<()> {
     if args.json {
         print_json(&report)
     } else {
-        print_text(&robot, group.as_ref(), &report);
+        print_text(&robot, group.as_ref(), &report)?;
         Ok(())
     }
 }
@@ -97,7 +97,7 @@ pub fn describe(robot: &Robot, group: Option<&Group>) -> Result<Value> {
     Ok(v)
 }
 
-fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
+fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) -> Result<()> {
     let t = &robot.tree;
     outln!("robot {} ({})", robot.name(), t.description.path.display());
     outln!(
@@ -170,4 +170,5 @@ fn print_text(robot: &Robot, group: Option<&Group>, report: &Value) {
             robot.group_keys().join(", ")
         );
     }
+    Ok(())
 }

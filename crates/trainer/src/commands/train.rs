@@ -1,7 +1,7 @@
 //! `mshgnn train`.
 
-use crate::outln;
 use crate::engine::Engine;
+use crate::outln;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;
 use mshgnn_model::Backend;

@@ -5,12 +5,12 @@
 
 mod cli_robot_graph;
 mod data_preprocess;
-mod hostile_input;
 /// The data crate's `.mat` fixtures, one copy for both crates.
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
+mod hostile_input;
+mod run_folder;
 mod sim_command;
 mod solo_store;
-mod run_folder;
 mod train_eval;
 mod train_windows;

@@ -50,13 +50,16 @@ fn stderr_of(config: &Path, out: &Path, extra: &[&str]) -> (bool, String) {
         .args(extra)
         .output()
         .unwrap();
-    (o.status.success(), String::from_utf8_lossy(&o.stderr).into())
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into(),
+    )
 }
 
 #[test]
 fn kill_9_at_random_points_then_resume_gives_the_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
-    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 6);
+    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 40);
     // The uninterrupted run (which also generates the shared data store).
     let reference = dir.path().join("reference");
     let started = Instant::now();
@@ -67,7 +70,8 @@ fn kill_9_at_random_points_then_resume_gives_the_uninterrupted_run() {
     let bin = assert_cmd::cargo::cargo_bin("mshgnn");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let mut kills = 0;
-    for _ in 0..10 {
+    let mut epochs_at_kills = Vec::new();
+    for _ in 0..12 {
         let mut args = train_args(&config, &crashed);
         if crashed.join("manifest.json").exists() {
             args.push("--resume".into());
@@ -79,16 +83,31 @@ fn kill_9_at_random_points_then_resume_gives_the_uninterrupted_run() {
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();
+        // Within the first fifth of a whole run: from before the first commit to several epochs
+        // in, so most runs die with epochs left.
         std::thread::sleep(Duration::from_secs_f64(
-            rng.gen_range(0.0..1.0) * span.as_secs_f64(),
+            rng.gen_range(0.0..0.2) * span.as_secs_f64(),
         ));
-        if child.try_wait().unwrap().is_none() {
-            child.kill().unwrap();
-            kills += 1;
+        if child.try_wait().unwrap().is_some() {
+            // It finished before the kill: the run is complete.
+            break;
         }
+        child.kill().unwrap();
         child.wait().unwrap();
+        kills += 1;
+        let manifest = std::fs::read(crashed.join("manifest.json")).ok();
+        let epoch = manifest
+            .map(|m| serde_json::from_slice::<serde_json::Value>(&m).unwrap()["epoch"].clone());
+        epochs_at_kills.push(epoch);
     }
-    assert!(kills >= 5, "only {kills} of 10 runs were killed while running");
+    epochs_at_kills.dedup();
+    eprintln!("committed epoch at each kill: {epochs_at_kills:?}");
+    assert!(
+        epochs_at_kills.len() >= 3,
+        "the kills did not fall at several epochs: {epochs_at_kills:?}"
+    );
+    eprintln!("{kills} kills over a {span:?} run");
+    assert!(kills >= 6, "only {kills} runs were killed while running");
     let resume: &[&str] = if crashed.join("manifest.json").exists() {
         &["--threads", "1", "--resume"]
     } else {
@@ -130,9 +149,16 @@ fn damaged_or_mixed_epoch_files_are_refused_on_resume_and_load() {
     let pristine = std::fs::read(run.join("last.json")).unwrap();
     // An older last.json (another epoch's progress) in a finished run.
     let text = String::from_utf8(pristine.clone()).unwrap();
-    std::fs::write(run.join("last.json"), text.replacen("\"epoch\": 2", "\"epoch\": 1", 1)).unwrap();
+    std::fs::write(
+        run.join("last.json"),
+        text.replacen("\"epoch\": 2", "\"epoch\": 1", 1),
+    )
+    .unwrap();
     let (ok, err) = stderr_of(&config, &run, &["--resume", "--epochs", "3"]);
-    assert!(!ok && err.contains("last.json") && err.contains("damaged"), "{err}");
+    assert!(
+        !ok && err.contains("last.json") && err.contains("damaged"),
+        "{err}"
+    );
     std::fs::write(run.join("last.json"), &pristine).unwrap();
     // A truncated optimiser state is refused, not silently reset.
     let optim = std::fs::read(run.join("last-optim.bpk")).unwrap();
@@ -173,7 +199,10 @@ fn resume_refuses_changed_settings_unless_forced_and_says_what_changed() {
         "a refused resume wrote into the run"
     );
     let (ok, err) = stderr_of(&changed, &run, &["--resume", "--force", "--epochs", "2"]);
-    assert!(ok && err.contains("warning: resuming with a change: train.lr"), "{err}");
+    assert!(
+        ok && err.contains("warning: resuming with a change: train.lr"),
+        "{err}"
+    );
     assert_eq!(curve(&run).len(), 3);
     // More epochs alone is no change.
     let (ok, err) = stderr_of(&changed, &run, &["--resume", "--epochs", "3"]);

@@ -51,7 +51,7 @@ fn bad_options_are_refused_with_a_message_and_nothing_written() {
     for (needle, edit) in cases {
         let mut a = args(out.clone());
         edit(&mut a);
-        let msg = run(&a).unwrap_err().to_string();
+        let msg = format!("{:#}", run(&a).unwrap_err());
         assert!(msg.contains(needle), "{needle}: {msg}");
     }
     assert!(!out.exists());
