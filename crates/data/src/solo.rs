@@ -368,6 +368,8 @@ pub fn write_solo_store_with(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<(Manifest, SoloStore), DataError> {
+    // A folder that cannot take the store is refused before the samples are generated.
+    crate::store::check_store_folder(dir)?;
     let mut store = build_solo_store_with(robot, robot_label, samples, seed, progress)?;
     let extra = vec![(
         SOLO_COM_FILE.to_string(),

@@ -229,3 +229,31 @@ fn time_full_solo_generation() {
     eprintln!("generate_solo(100000): {gen:.3} s; whole store (generate, split, orbit, write): {all:.3} s");
     assert_eq!(data.len(), 100_000);
 }
+
+/// Counts the progress reports of a generation.
+struct Count(usize);
+
+impl Progress for Count {
+    fn update(&mut self, _what: &'static str, _done: usize, _total: usize) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn a_foreign_folder_is_refused_before_any_sample_is_generated() {
+    let robot = load_robot("solo", None).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("notes.txt"), b"mine").unwrap();
+    let mut count = Count(0);
+    let e = mshgnn_data::solo::write_solo_store_with(
+        dir.path(),
+        &robot,
+        "solo",
+        1_000_000,
+        0,
+        &mut count,
+    )
+    .unwrap_err();
+    assert!(matches!(e, DataError::NotAStore { .. }), "{e}");
+    assert_eq!(count.0, 0, "samples were generated before the refusal");
+}
