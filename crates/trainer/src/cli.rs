@@ -29,6 +29,8 @@ pub enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
     Eval(commands::eval::EvalArgs),
+    /// Train an experiment at every combination of seeds, training ratios and model sizes.
+    Sweep(commands::sweep::SweepArgs),
     /// Training and inference speed on random data of an experiment's shapes.
     Bench(commands::bench::BenchArgs),
     /// Simulate a robot (stand, walk, trot, pace, bound, pronk; flat or rough ground) and write a
@@ -47,6 +49,7 @@ impl Cli {
             Command::Preprocess(a) => commands::preprocess::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
+            Command::Sweep(a) => commands::sweep::run(a),
             Command::Bench(a) => commands::bench::run(a),
             Command::Simulate(a) => commands::simulate::run(a),
         }

@@ -142,7 +142,11 @@ impl Dataset {
                 _ => {
                     // The last part of each training sequence validates; windows never straddle.
                     let cut = ((seq.samples as f64) * (1.0 - data.val_fraction)).round() as usize;
-                    train.extend(ends(0, cut.max(history.min(seq.samples))));
+                    // The sample-efficiency split trains on the first part of the sequence only.
+                    let train_end = data.train_ratio.map_or(cut, |r| {
+                        (((seq.samples as f64) * r).round() as usize).min(cut)
+                    });
+                    train.extend(ends(0, train_end.max(history.min(seq.samples))));
                     if cut + history <= seq.samples {
                         val.extend(ends(cut, seq.samples));
                     }
@@ -242,6 +246,22 @@ impl Dataset {
         if let Some(s) = &self.target_std {
             s.apply(&mut out[start..]);
         }
+    }
+
+    /// The test windows of the named sequences (a test group, pooled); `None` when one of them
+    /// is not in the data set (e.g. `eval --data` with other stores).
+    pub fn test_windows_of(&self, names: &[String]) -> Option<Vec<WindowRef>> {
+        let seqs: Vec<usize> = names
+            .iter()
+            .map(|n| self.sequences.iter().position(|s| &s.name == n))
+            .collect::<Option<_>>()?;
+        Some(
+            self.test
+                .iter()
+                .copied()
+                .filter(|w| seqs.contains(&w.seq))
+                .collect(),
+        )
     }
 
     /// Name of the sequence a window belongs to.

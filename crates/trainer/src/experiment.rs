@@ -23,6 +23,7 @@
 use anyhow::{Context, Result};
 use mshgnn_model::{AdamSettings, ModelSpec};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// How to make a generated data set on first use.
@@ -61,6 +62,15 @@ pub struct DataConfig {
     /// Use every `stride`-th window end (1 = every time step).
     #[serde(default = "one")]
     pub stride: usize,
+    /// The reference's sample-efficiency split: train on the first `train_ratio` of each
+    /// training sequence (at most `1 - val_fraction`, which is all of its training part); its
+    /// last `val_fraction` still validates. Unset: all of the training part.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub train_ratio: Option<f64>,
+    /// Named groups of test sequences, each evaluated pooled as one set (the paper's GRF rows:
+    /// unseen friction, speed, terrain, all, total); `eval` reports each group's metrics.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub test_groups: BTreeMap<String, Vec<String>>,
 }
 
 fn default_batch() -> usize {
@@ -240,6 +250,21 @@ impl Experiment {
             (0.0..1.0).contains(&self.data.val_fraction),
             "data.val_fraction must be in [0, 1)"
         );
+        if let Some(r) = self.data.train_ratio {
+            let most = 1.0 - self.data.val_fraction;
+            anyhow::ensure!(
+                r > 0.0 && r <= most + 1e-12,
+                "data.train_ratio = {r}: must be in (0, {most}] (1 - data.val_fraction)"
+            );
+        }
+        for (group, names) in &self.data.test_groups {
+            anyhow::ensure!(!names.is_empty(), "data.test_groups.{group} is empty");
+            if let Some(n) = names.iter().find(|n| !self.data.test_sequences.contains(n)) {
+                anyhow::bail!(
+                    "data.test_groups.{group} names \"{n}\", which is not in data.test_sequences"
+                );
+            }
+        }
         Ok(())
     }
 

@@ -6,6 +6,7 @@
 //! `mshgnn eval --json` (the command line's contract), so code reads fields and only output
 //! speaks JSON.
 
+use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// Values by name (foot or sequence), in order; serialised as one JSON object.
@@ -33,8 +34,28 @@ impl Serialize for ByName {
     }
 }
 
+impl<'de> Deserialize<'de> for ByName {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct InOrder;
+        impl<'de> Visitor<'de> for InOrder {
+            type Value = ByName;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object of numbers by name")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ByName, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<String, f64>()? {
+                    out.push((k, v));
+                }
+                Ok(ByName(out))
+            }
+        }
+        d.deserialize_map(InOrder)
+    }
+}
+
 /// Contact detection: F1 per leg, legs-average F1, all-feet state accuracy.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactMetrics {
     /// F1 per foot, by foot name (positive = contact).
     pub f1_per_leg: ByName,
@@ -47,7 +68,7 @@ pub struct ContactMetrics {
 }
 
 /// Ground reaction forces: RMSE over everything and per sequence.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GrfMetrics {
     /// RMSE over all values.
     pub rmse: f64,
@@ -59,7 +80,7 @@ pub struct GrfMetrics {
 
 /// Centroidal momentum: mean cosine similarity of the linear and angular parts (physical units),
 /// MSE (standardised units).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ComMetrics {
     /// Mean cosine similarity of linear momentum.
     pub lin_cos: f64,
@@ -72,7 +93,7 @@ pub struct ComMetrics {
 }
 
 /// The paper's metrics of one task.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(untagged)]
 pub enum Metrics {
     /// Contact detection.

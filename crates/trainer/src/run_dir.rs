@@ -25,6 +25,8 @@ pub mod files {
     pub const LAST_OPTIM: &str = "last-optim.bpk";
     /// Progress of the last epoch ([`Progress`](crate::checkpointer::Progress)).
     pub const PROGRESS: &str = "last.json";
+    /// Test results of both weights of a finished run.
+    pub const RESULTS: &str = "results.json";
     /// Held locked by the `train` writing the folder.
     pub const LOCK: &str = ".lock";
 }
@@ -106,6 +108,11 @@ impl RunDir {
     /// `robot/symmetry.toml`: the copy of the run's robot (absent in older runs).
     pub fn robot_copy(&self) -> PathBuf {
         checkpoint::robot_copy(&self.root)
+    }
+
+    /// `results.json`: the finished run's test results (best and last weights).
+    pub fn results(&self) -> PathBuf {
+        self.root.join(files::RESULTS)
     }
 
     /// `manifest.json`: the committed epoch and the checksum of each of its files.

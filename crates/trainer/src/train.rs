@@ -9,6 +9,7 @@ use crate::checkpointer::{Checkpointer, EpochRecord, FixedFiles, Progress};
 use crate::dataset::Dataset;
 use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host, metrics, predict};
+use crate::evaluation::RunResults;
 use crate::experiment::Experiment;
 use crate::resume;
 use crate::robots::load_robot;
@@ -19,6 +20,7 @@ use burn::module::Module;
 use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
+use mshgnn_data::write_atomic;
 use mshgnn_model::checkpoint::robot_copy_files;
 use mshgnn_model::standardize::SavedStandardization;
 use mshgnn_model::{MsHgnn, Network};
@@ -158,6 +160,15 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     info.best_val_loss = progress.best_val_loss;
     info.stopped = Some(stopped.into());
     checkpointer.save_run_info(&info)?;
+    if data.test.is_empty() {
+        eprintln!("no test windows: no results.json");
+    } else {
+        let results = RunResults::of_run(&run, opts.backend)?;
+        write_atomic(
+            &run.results(),
+            serde_json::to_string_pretty(&results)?.as_bytes(),
+        )?;
+    }
     Ok(run.path().to_path_buf())
 }
 

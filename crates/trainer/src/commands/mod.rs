@@ -8,4 +8,5 @@ pub mod params;
 pub mod preprocess;
 pub mod robot;
 pub mod simulate;
+pub mod sweep;
 pub mod train;

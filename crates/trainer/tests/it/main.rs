@@ -9,6 +9,7 @@ mod data_preprocess;
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
 mod hostile_input;
+mod protocol;
 mod run_folder;
 mod sim_command;
 mod solo_store;
