@@ -107,6 +107,7 @@ impl SoloSamples {
             targets: self.h.iter().map(|&v| v as f32).collect(),
             samples: self.len(),
             split: split.map(String::from),
+            vertical: Vec::new(),
         }
     }
 }
@@ -315,6 +316,7 @@ pub fn build_solo_store_with(
             kind: TargetKind::Com,
             columns: names.len(),
             names,
+            vertical: Vec::new(),
         },
         generator: Some(Generator {
             samples,

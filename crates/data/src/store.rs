@@ -41,6 +41,14 @@ pub struct Targets {
     pub columns: usize,
     /// One name per column.
     pub names: Vec<String>,
+    /// Names of the columns of each sequence file's `vertical` array, empty when the files have
+    /// none. For `quadsdk-grf` it is one column per foot (robot foot order): the z component of the
+    /// force as recorded, in the world frame and not rotated, which is the reference's 1-D label
+    /// (it takes `F[..., [2, 5, 8, 11]]`), while the 3-D `targets` are in the base frame
+    /// (`docs/reference.md#data-formats`). A store written before this field existed reads as
+    /// empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub vertical: Vec<String>,
 }
 
 /// One sequence's entry in the manifest.
@@ -145,6 +153,8 @@ pub struct Sequence {
     pub samples: usize,
     /// `train`, `val`, `test` or `None`.
     pub split: Option<String>,
+    /// `[samples, V]` where `V` is the number of [`Targets::vertical`] names (empty when none).
+    pub vertical: Vec<f32>,
 }
 
 /// Builds the channel list from `(name, columns)` in order.
@@ -354,6 +364,17 @@ pub fn write_store_with(
                 "two sequences have this name (rename one of the raw files)",
             ));
         }
+        let n_vertical = header.targets.vertical.len();
+        if s.vertical.len() != s.samples * n_vertical {
+            return Err(invalid(
+                format!("sequence \"{}\"", s.name),
+                format!(
+                    "{} vertical-label values for {} samples of {n_vertical} columns",
+                    s.vertical.len(),
+                    s.samples
+                ),
+            ));
+        }
         if s.inputs.len() != s.samples * width
             || s.targets.len() != s.samples * header.targets.columns
         {
@@ -404,13 +425,19 @@ pub fn write_store_with(
     for (i, s) in sequences.iter().enumerate() {
         let file = format!("{}.npz", s.name);
         let path = dir.join(&file);
-        let bytes = npz_bytes(
-            &path,
-            &[
-                ("inputs", s.samples, width, &s.inputs),
-                ("targets", s.samples, header.targets.columns, &s.targets),
-            ],
-        )?;
+        let mut arrays = vec![
+            ("inputs", s.samples, width, &s.inputs[..]),
+            ("targets", s.samples, header.targets.columns, &s.targets[..]),
+        ];
+        if !header.targets.vertical.is_empty() {
+            arrays.push((
+                "vertical",
+                s.samples,
+                header.targets.vertical.len(),
+                &s.vertical[..],
+            ));
+        }
+        let bytes = npz_bytes(&path, &arrays)?;
         hasher.update(&bytes);
         fsutil::write_atomic(&path, &bytes)?;
         entries.push(SequenceEntry {
@@ -656,12 +683,23 @@ pub fn load_store(dir: &Path) -> Result<(Manifest, Vec<Sequence>), DataError> {
             "targets",
             [entry.samples, manifest.targets.columns],
         )?;
+        let vertical = if manifest.targets.vertical.is_empty() {
+            Vec::new()
+        } else {
+            read_checked(
+                &path,
+                &bytes,
+                "vertical",
+                [entry.samples, manifest.targets.vertical.len()],
+            )?
+        };
         sequences.push(Sequence {
             name: entry.name.clone(),
             inputs,
             targets,
             samples: entry.samples,
             split: entry.split.clone(),
+            vertical,
         });
     }
     Ok((manifest, sequences))

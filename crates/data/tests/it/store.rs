@@ -18,6 +18,7 @@ fn header() -> StoreHeader {
             kind: TargetKind::Contact,
             columns: 2,
             names: vec!["a".into(), "b".into()],
+            vertical: Vec::new(),
         },
         generator: None,
         sources: vec!["raw/one.mat".into(), "raw/two.mat".into()],
@@ -31,6 +32,7 @@ fn seq(name: &str, samples: usize, split: Option<&str>) -> Sequence {
         targets: (0..samples * 2).map(|i| (i % 2) as f32).collect(),
         samples,
         split: split.map(String::from),
+        vertical: Vec::new(),
     }
 }
 
