@@ -3,7 +3,8 @@
 
 use super::error::DataError;
 use super::formats::{
-    robot_file, target_names, ColumnMap, Columns, Format, MatLayout, Role, CHANNEL_ORDER,
+    robot_file, target_names, vertical_names, ColumnMap, Columns, Format, MatLayout, Role,
+    CHANNEL_ORDER,
 };
 use super::fsutil;
 use super::mat::{
@@ -101,6 +102,7 @@ impl<'r> MatConverter<'r> {
                 kind,
                 columns: names.len(),
                 names,
+                vertical: vertical_names(layout, robot),
             },
             generator: None,
             sources: Vec::new(),
@@ -125,36 +127,127 @@ impl<'r> MatConverter<'r> {
         &self.map
     }
 
-    /// Reads one `.mat` file into a sequence named after the file stem (split `None`).
+    /// Reads one `.mat` file into a sequence named by [`sequence_name`] (split `None`), with every
+    /// channel of [`Self::header`].
+    ///
+    /// # Errors
+    /// Besides what a file can get wrong, [`DataError::OptionalArrayMissing`] when the file lacks
+    /// an optional array (umich-contact's `tau_est`): the header has its channel, so the sequence
+    /// could not fill it; [`Self::convert_files`] writes a header without it instead.
     pub fn convert(&self, path: &Path) -> Result<Sequence, DataError> {
+        let (sequence, absent) = self.convert_present(path)?;
+        match absent.first() {
+            None => Ok(sequence),
+            Some(&i) => {
+                let spec = &self.layout.arrays[i];
+                Err(DataError::OptionalArrayMissing {
+                    path: path.to_path_buf(),
+                    key: spec.key.to_string(),
+                    channel: match spec.role {
+                        Role::Input(name) => name.to_string(),
+                        _ => spec.key.to_string(),
+                    },
+                })
+            }
+        }
+    }
+
+    /// Converts `files` (in order) into one store's sequences and the header that describes them
+    /// (with `sources` filled in). An optional array that none of the files holds leaves its
+    /// channel out of the header (so an experiment asking for it is told the store has no such
+    /// channel); one that some files hold and others lack is an error naming one of each, since a
+    /// store's sequences share one channel list. `on_file` is called after each file (for
+    /// progress messages).
+    pub fn convert_files(
+        &self,
+        files: &[PathBuf],
+        mut on_file: impl FnMut(&Path, &Sequence),
+    ) -> Result<(StoreHeader, Vec<Sequence>), DataError> {
+        let mut sequences = Vec::with_capacity(files.len());
+        let mut absent_sets: Vec<Vec<usize>> = Vec::with_capacity(files.len());
+        for file in files {
+            let (sequence, absent) = self.convert_present(file)?;
+            on_file(file, &sequence);
+            sequences.push(sequence);
+            absent_sets.push(absent);
+        }
+        let mut header = self.header.clone();
+        if let Some(first) = absent_sets.first() {
+            for (i, spec) in self.layout.arrays.iter().enumerate() {
+                if !spec.optional {
+                    continue;
+                }
+                let lacking = absent_sets.iter().position(|a| a.contains(&i));
+                let holding = absent_sets.iter().position(|a| !a.contains(&i));
+                if let (Some(l), Some(h)) = (lacking, holding) {
+                    return Err(DataError::MixedArrays {
+                        key: spec.key.to_string(),
+                        with: files[h].clone(),
+                        without: files[l].clone(),
+                    });
+                }
+            }
+            let kept: Vec<(&str, usize)> = self
+                .plan
+                .iter()
+                .filter(|(_, source, _)| !matches!(source, Source::Array(i) if first.contains(i)))
+                .map(|&(name, _, w)| (name, w))
+                .collect();
+            header.channels = channels(&kept);
+        }
+        header.sources = files.iter().map(|f| f.display().to_string()).collect();
+        Ok((header, sequences))
+    }
+
+    /// Reads one file into a sequence holding the channels whose arrays the file has, and the
+    /// indices (into the table) of the optional arrays it lacks.
+    fn convert_present(&self, path: &Path) -> Result<(Sequence, Vec<usize>), DataError> {
         let layout = self.layout;
         let contents = read_mat(path)?;
         let format = layout.format.name();
         let expected = layout.array_list();
         check_format(&contents, layout)?;
-        let mut arrays: Vec<Matrix> = Vec::with_capacity(layout.arrays.len());
-        for spec in layout.arrays {
+        let mut arrays: Vec<Option<Matrix>> = Vec::with_capacity(layout.arrays.len());
+        let mut absent = Vec::new();
+        // The row-count reference: the first array the file holds (the first array of every
+        // table is required).
+        let mut reference: Option<(usize, usize)> = None;
+        for (i, spec) in layout.arrays.iter().enumerate() {
+            if spec.optional && !contents.has_variable(spec.key) {
+                absent.push(i);
+                arrays.push(None);
+                continue;
+            }
             let m = contents.matrix(spec.key, layout.width(spec.columns), format, &expected)?;
-            if let Some(first) = arrays.first() {
-                if m.rows != first.rows {
+            match reference {
+                Some((r, reference_rows)) if m.rows != reference_rows => {
                     return Err(DataError::RowMismatch {
                         path: path.to_path_buf(),
                         key: spec.key.to_string(),
                         rows: m.rows,
-                        reference: layout.arrays[0].key.to_string(),
-                        reference_rows: first.rows,
+                        reference: layout.arrays[r].key.to_string(),
+                        reference_rows,
                     });
                 }
+                Some(_) => {}
+                None => reference = Some((i, m.rows)),
             }
             check_finite(path, spec.key, &m)?;
             check_f32_range(path, spec.key, &m)?;
-            arrays.push(m);
+            arrays.push(Some(m));
         }
-        let rows = arrays.first().map(|m| m.rows).unwrap_or(0);
+        let (reference_index, rows) = reference.unwrap_or((0, 0));
+        // Every array the table reads from here on is present: a missing required one was an
+        // error above, and plan entries of absent optional ones are skipped.
+        let array = |i: usize| -> &Matrix {
+            arrays[i]
+                .as_ref()
+                .expect("only present arrays are read (absent optional ones are skipped)")
+        };
         if rows < self.options.min_rows {
             return Err(DataError::TooFewRows {
                 path: path.to_path_buf(),
-                key: layout.arrays[0].key.to_string(),
+                key: layout.arrays[reference_index].key.to_string(),
                 rows,
                 min_rows: self.options.min_rows,
             });
@@ -166,16 +259,23 @@ impl<'r> MatConverter<'r> {
             .map(|(i, a)| (a.role, i))
             .collect();
         let n_joints = self.robot.tree.joints.len();
-        let width = self.header.inputs_width();
-        let t_cols = self.header.targets.columns;
-        let mut inputs = vec![0f32; rows * width];
-        let mut targets = vec![0f32; rows * t_cols];
-
-        // Robot-order joint positions and velocities, for forward kinematics.
-        let needs_fk = self
+        let plan: Vec<(Source, usize)> = self
             .plan
             .iter()
-            .any(|(_, s, _)| matches!(s, Source::FkPositions | Source::FkVelocities));
+            .filter(|(_, source, _)| !matches!(source, Source::Array(i) if absent.contains(i)))
+            .map(|&(_, source, w)| (source, w))
+            .collect();
+        let width: usize = plan.iter().map(|&(_, w)| w).sum();
+        let t_cols = self.header.targets.columns;
+        let v_cols = self.header.targets.vertical.len();
+        let mut inputs = vec![0f32; rows * width];
+        let mut targets = vec![0f32; rows * t_cols];
+        let mut vertical = vec![0f32; rows * v_cols];
+
+        // Robot-order joint positions and velocities, for forward kinematics.
+        let needs_fk = plan
+            .iter()
+            .any(|(s, _)| matches!(s, Source::FkPositions | Source::FkVelocities));
         let q_index = by_role.get(&Role::Input("q")).copied();
         let dq_index = by_role.get(&Role::Input("dq")).copied();
         let mut q = vec![0.0; n_joints];
@@ -196,8 +296,8 @@ impl<'r> MatConverter<'r> {
                     }
                 };
                 for (c, &j) in self.map.joints.iter().enumerate() {
-                    q[j] = arrays[qi].row(r)[c];
-                    dq[j] = arrays[dqi].row(r)[c];
+                    q[j] = array(qi).row(r)[c];
+                    dq[j] = array(dqi).row(r)[c];
                 }
                 let (p, v) =
                     self.robot
@@ -214,11 +314,11 @@ impl<'r> MatConverter<'r> {
             } else {
                 None
             };
-            for &(_, source, w) in &self.plan {
+            for &(source, w) in &plan {
                 let dst = &mut out[offset..offset + w];
                 match source {
                     Source::Array(i) => {
-                        let row = arrays[i].row(r);
+                        let row = array(i).row(r);
                         match layout.arrays[i].columns {
                             Columns::PerJoint => {
                                 for (c, &j) in self.map.joints.iter().enumerate() {
@@ -264,7 +364,7 @@ impl<'r> MatConverter<'r> {
 
             let trow = &mut targets[r * t_cols..(r + 1) * t_cols];
             if let Some(&i) = by_role.get(&Role::ContactTarget) {
-                let row = arrays[i].row(r);
+                let row = array(i).row(r);
                 for (l, &f) in self.map.feet.iter().enumerate() {
                     let c = row[l];
                     if c != 0.0 && c != 1.0 {
@@ -281,7 +381,7 @@ impl<'r> MatConverter<'r> {
             if let Some(&i) = by_role.get(&Role::WorldForceTarget) {
                 let rotation = match by_role.get(&Role::Orientation) {
                     Some(&o) => {
-                        let x = arrays[o].row(r);
+                        let x = array(o).row(r);
                         let quat = Quaternion::new(x[3], x[0], x[1], x[2]);
                         let norm = quat.norm();
                         if !norm.is_finite() || norm <= 1e-9 {
@@ -300,12 +400,17 @@ impl<'r> MatConverter<'r> {
                     None => UnitQuaternion::identity(),
                 };
                 let inverse = rotation.inverse();
-                let row = arrays[i].row(r);
+                let row = array(i).row(r);
+                let vrow = &mut vertical[r * v_cols..(r + 1) * v_cols];
                 for (l, &f) in self.map.feet.iter().enumerate() {
                     let world = Vector3::new(row[3 * l], row[3 * l + 1], row[3 * l + 2]);
                     let base = inverse * world;
                     for k in 0..3 {
                         trow[3 * f + k] = base[k] as f32;
+                    }
+                    // As recorded: the reference's 1-D label is F's z column, not rotated.
+                    if let Some(v) = vrow.get_mut(f) {
+                        *v = row[3 * l + 2] as f32;
                     }
                 }
             }
@@ -323,13 +428,15 @@ impl<'r> MatConverter<'r> {
             t_cols,
             targets.iter().map(|&v| f64::from(v)),
         )?;
-        Ok(Sequence {
+        let sequence = Sequence {
             name: sequence_name(path),
             inputs,
             targets,
             samples: rows,
             split: None,
-        })
+            vertical,
+        };
+        Ok((sequence, absent))
     }
 }
 
@@ -340,6 +447,7 @@ fn check_format(contents: &MatContents, layout: &MatLayout) -> Result<(), DataEr
     let missing: Vec<&str> = layout
         .arrays
         .iter()
+        .filter(|a| !a.optional)
         .map(|a| a.key)
         .filter(|k| !contents.contains(k))
         .collect();
@@ -350,7 +458,11 @@ fn check_format(contents: &MatContents, layout: &MatLayout) -> Result<(), DataEr
         .iter()
         .filter(|f| **f != layout.format)
         .filter_map(|f| f.layout())
-        .find(|l| l.arrays.iter().all(|a| contents.contains(a.key)));
+        .find(|l| {
+            l.arrays
+                .iter()
+                .all(|a| a.optional || contents.contains(a.key))
+        });
     match other {
         None => Ok(()), // the array-by-array reading names what is missing
         Some(other) => Err(DataError::WrongFormat {
@@ -368,19 +480,60 @@ fn check_format(contents: &MatContents, layout: &MatLayout) -> Result<(), DataEr
     }
 }
 
-/// A sequence's name: the file stem.
+/// The folder the reference's own processing writes each sequence's file into, and that file's
+/// name: `QuadSDK-A1-Alpha/processed/data.mat`, one sequence folder per sequence.
+const PROCESSED: &str = "processed";
+const PROCESSED_FILE: &str = "data.mat";
+/// The prefix of the reference's A1 sequence folders, left out of the sequence name.
+const A1_FOLDER_PREFIX: &str = "QuadSDK-A1-";
+
+/// A sequence's name: the file stem, except for a `processed/data.mat` (the reference's layout,
+/// `QuadSDK-A1-Alpha/processed/data.mat`, where every file is `data`), which is named
+/// after its sequence folder, without a `QuadSDK-A1-` prefix and lower-cased (`alpha`).
 pub fn sequence_name(path: &Path) -> String {
+    let sequence_folder = Some(path)
+        .filter(|p| p.file_name().is_some_and(|n| n == PROCESSED_FILE))
+        .and_then(Path::parent)
+        .filter(|p| p.file_name().is_some_and(|n| n == PROCESSED))
+        .and_then(Path::parent)
+        .and_then(Path::file_name)
+        .map(|n| n.to_string_lossy().into_owned());
+    if let Some(folder) = sequence_folder {
+        let name = match folder.get(..A1_FOLDER_PREFIX.len()) {
+            Some(head) if head.eq_ignore_ascii_case(A1_FOLDER_PREFIX) => {
+                &folder[A1_FOLDER_PREFIX.len()..]
+            }
+            _ => folder.as_str(),
+        };
+        if !name.is_empty() {
+            return name.to_lowercase();
+        }
+    }
     path.file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| path.display().to_string())
 }
 
-/// Expands `inputs` into `.mat` files: a file as given, a folder as all `*.mat` inside (not
-/// recursive), sorted by name.
+/// The reference's processed file of a sequence folder, if it has one
+/// (`FOLDER/processed/data.mat`).
+fn processed_file(folder: &Path) -> Option<PathBuf> {
+    let file = folder.join(PROCESSED).join(PROCESSED_FILE);
+    file.is_file().then_some(file)
+}
+
+/// Expands `inputs` into `.mat` files: a file as given; a folder as all `*.mat` inside (not
+/// recursive), sorted by name, or, in the reference's A1 layout, the `processed/data.mat` of the
+/// folder itself (a sequence folder, `QuadSDK-A1-Alpha/`) or of each folder inside it (the
+/// folder of sequence folders), sorted by path. [`sequence_name`] names the latter after their
+/// sequence folders.
 pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, DataError> {
     let mut files = Vec::new();
     for input in inputs {
         if input.is_dir() {
+            if let Some(file) = processed_file(input) {
+                files.push(file);
+                continue;
+            }
             let entries = std::fs::read_dir(input)
                 .map_err(|e| DataError::io(input, "cannot list folder", e))?;
             let mut found: Vec<PathBuf> = Vec::new();
@@ -393,12 +546,16 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, DataError> {
                     .unwrap_or(false);
                 if is_mat && p.is_file() {
                     found.push(p);
+                } else if p.is_dir() {
+                    found.extend(processed_file(&p));
                 }
             }
             if found.is_empty() {
                 return Err(DataError::Invalid {
                     what: input.display().to_string(),
-                    problem: "folder holds no .mat files".into(),
+                    problem: format!(
+                        "folder holds no .mat files, and no sequence folders with a {PROCESSED}/{PROCESSED_FILE} (the A1 layout, e.g. {A1_FOLDER_PREFIX}Alpha/{PROCESSED}/{PROCESSED_FILE})"
+                    ),
                 });
             }
             found.sort();

@@ -41,6 +41,29 @@ pub enum DataError {
         /// All arrays the format expects, comma-separated.
         expected: String,
     },
+    /// An optional array (one the format can do without, such as umich-contact's `tau_est`) is
+    /// missing from a file converted on its own, whose sequence must have every channel of the
+    /// converter's header.
+    #[error("{path}: array {key} is missing; it is optional, but a file converted on its own must have every channel of the store ({channel} among them): convert the files together (MatConverter::convert_files), which leaves the {channel} channel out when no file has {key}")]
+    OptionalArrayMissing {
+        /// The file.
+        path: PathBuf,
+        /// The array's name.
+        key: String,
+        /// The store channel it fills.
+        channel: String,
+    },
+    /// Some files of one store hold an optional array and others do not, so the store's sequences
+    /// would not share one channel list.
+    #[error("{without}: array {key} is missing, but {with} holds it; the sequences of one store share one channel list, so convert either files that all hold {key} or files that all lack it")]
+    MixedArrays {
+        /// The array's name.
+        key: String,
+        /// A file holding it.
+        with: PathBuf,
+        /// A file lacking it.
+        without: PathBuf,
+    },
     /// An array has the wrong shape.
     #[error("{path}: array {key} has shape {got:?}, expected {expected}")]
     Shape {

@@ -139,8 +139,10 @@ pub enum Role {
     Input(&'static str),
     /// The contact target (per-foot 0/1).
     ContactTarget,
-    /// The force target, given in the world frame; rotated into the base frame with the inverse
-    /// of the base orientation.
+    /// The force target, given in the world frame: the 3-D targets are it rotated into the base
+    /// frame with the inverse of the base orientation (where the symmetry group's `R_g` act on a
+    /// per-foot vector), and its z component as recorded, not rotated, is the vertical label (the
+    /// reference's 1-D label, `F[..., [2, 5, 8, 11]]`); see `docs/reference.md#data-formats`.
     WorldForceTarget,
     /// The base orientation quaternion `(x, y, z, w)`, base to world.
     Orientation,
@@ -157,6 +159,8 @@ pub struct ArraySpec {
     pub columns: Columns,
     /// What it becomes.
     pub role: Role,
+    /// Whether a file may lack it; a store of files without it has no channel for it.
+    pub optional: bool,
 }
 
 /// The table of one `.mat` format.
@@ -194,41 +198,50 @@ pub const UMICH_CONTACT: MatLayout = MatLayout {
             key: "imu_acc",
             columns: Columns::Base3,
             role: Role::Input("imu_acc"),
+            optional: false,
         },
         ArraySpec {
             key: "imu_omega",
             columns: Columns::Base3,
             role: Role::Input("imu_omega"),
+            optional: false,
         },
         ArraySpec {
             key: "q",
             columns: Columns::PerJoint,
             role: Role::Input("q"),
+            optional: false,
         },
         ArraySpec {
             key: "qd",
             columns: Columns::PerJoint,
             role: Role::Input("dq"),
+            optional: false,
         },
         ArraySpec {
             key: "tau_est",
             columns: Columns::PerJoint,
             role: Role::Input("tau"),
+            // The UMich files do not all hold it, and the paper's contact inputs never use it.
+            optional: true,
         },
         ArraySpec {
             key: "p",
             columns: Columns::PerFoot3,
             role: Role::Input("p"),
+            optional: false,
         },
         ArraySpec {
             key: "v",
             columns: Columns::PerFoot3,
             role: Role::Input("v"),
+            optional: false,
         },
         ArraySpec {
             key: "contacts",
             columns: Columns::PerFoot,
             role: Role::ContactTarget,
+            optional: false,
         },
     ],
 };
@@ -247,46 +260,55 @@ pub const QUADSDK_GRF: MatLayout = MatLayout {
             key: "imu_acc",
             columns: Columns::Base3,
             role: Role::Input("imu_acc"),
+            optional: false,
         },
         ArraySpec {
             key: "imu_omega",
             columns: Columns::Base3,
             role: Role::Input("imu_omega"),
+            optional: false,
         },
         ArraySpec {
             key: "q",
             columns: Columns::PerJoint,
             role: Role::Input("q"),
+            optional: false,
         },
         ArraySpec {
             key: "qd",
             columns: Columns::PerJoint,
             role: Role::Input("dq"),
+            optional: false,
         },
         ArraySpec {
             key: "tau",
             columns: Columns::PerJoint,
             role: Role::Input("tau"),
+            optional: false,
         },
         ArraySpec {
             key: "F",
             columns: Columns::PerFoot3,
             role: Role::WorldForceTarget,
+            optional: false,
         },
         ArraySpec {
             key: "r_p",
             columns: Columns::Fixed(3),
             role: Role::Unused,
+            optional: false,
         },
         ArraySpec {
             key: "r_o",
             columns: Columns::Fixed(4),
             role: Role::Orientation,
+            optional: false,
         },
         ArraySpec {
             key: "timestamps",
             columns: Columns::Fixed(3),
             role: Role::Unused,
+            optional: false,
         },
     ],
 };
@@ -321,11 +343,17 @@ impl MatLayout {
         }
     }
 
-    /// The array names, comma-separated (for messages).
+    /// The array names, comma-separated (for messages); optional ones are marked so.
     pub fn array_list(&self) -> String {
         self.arrays
             .iter()
-            .map(|a| a.key)
+            .map(|a| {
+                if a.optional {
+                    format!("{} (optional)", a.key)
+                } else {
+                    a.key.to_string()
+                }
+            })
             .collect::<Vec<_>>()
             .join(", ")
     }
@@ -391,6 +419,25 @@ impl MatLayout {
             });
         }
         Ok(ColumnMap { joints, feet })
+    }
+}
+
+/// Names of the vertical-label columns of a format whose table has a world-frame force
+/// ([`Role::WorldForceTarget`]): `{foot}_z` per robot foot; empty for the other formats.
+pub fn vertical_names(layout: &MatLayout, robot: &Robot) -> Vec<String> {
+    if layout
+        .arrays
+        .iter()
+        .any(|a| a.role == Role::WorldForceTarget)
+    {
+        robot
+            .tree
+            .foot_names()
+            .iter()
+            .map(|f| format!("{f}_z"))
+            .collect()
+    } else {
+        Vec::new()
     }
 }
 

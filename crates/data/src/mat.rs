@@ -169,6 +169,12 @@ impl MatContents {
         self.numeric().map(|v| v.name.as_str()).collect()
     }
 
+    /// Whether the file holds a variable named `key` of any kind (an optional array that is
+    /// present but not numeric is an error, not an absence).
+    pub fn has_variable(&self, key: &str) -> bool {
+        self.variables.iter().any(|v| v.name == key)
+    }
+
     /// Whether the file holds a numeric array `key`.
     pub fn contains(&self, key: &str) -> bool {
         self.numeric().any(|v| v.name == key)

@@ -26,8 +26,8 @@ fn umich_error(name: &str, edit: impl FnOnce(&mut Vec<Arr>)) -> String {
 
 #[test]
 fn missing_array() {
-    let m = umich_error("grass.mat", |a| a.retain(|x| x.0 != "tau_est"));
-    assert!(m.contains("grass.mat: array tau_est is missing"), "{m}");
+    let m = umich_error("grass.mat", |a| a.retain(|x| x.0 != "qd"));
+    assert!(m.contains("grass.mat: array qd is missing"), "{m}");
     assert!(m.contains("umich-contact"), "{m}");
 }
 

@@ -5,6 +5,7 @@ use crate::load_robot;
 use mshgnn_data::convert::{MatConverter, ReadOptions};
 use mshgnn_data::formats::{Format, TargetKind, UMICH_CONTACT};
 use mshgnn_data::store::{load_store, write_store};
+use mshgnn_data::DataError;
 
 fn base(name: &str) -> f64 {
     UMICH_BASES.iter().find(|b| b.0 == name).unwrap().2
@@ -156,4 +157,141 @@ fn single_precision_files_are_accepted() {
         .position(|n| *n == "FR_calf_joint")
         .unwrap();
     assert_eq!(seq.inputs[2 * 66 + 6 + j] as f64, code(base("q"), 2, 2));
+}
+
+fn without_tau_est(dir: &std::path::Path, name: &str, rows: usize) -> std::path::PathBuf {
+    let path = dir.join(name);
+    let mut arrays = umich_arrays(rows);
+    arrays.retain(|a| a.0 != "tau_est");
+    write(&path, &arrays);
+    path
+}
+
+fn mini_cheetah_converter(robot: &mshgnn_morphology::Robot) -> MatConverter<'_> {
+    MatConverter::new(
+        &UMICH_CONTACT,
+        robot,
+        "mini_cheetah",
+        ReadOptions::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn files_without_tau_est_make_a_store_without_the_tau_channel() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = vec![
+        without_tau_est(dir.path(), "grass.mat", 6),
+        without_tau_est(dir.path(), "forest.mat", 4),
+    ];
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let conv = mini_cheetah_converter(&robot);
+    let mut seen = Vec::new();
+    let (header, seqs) = conv
+        .convert_files(&files, |f, s| seen.push((f.to_path_buf(), s.samples)))
+        .unwrap();
+    assert_eq!(seen, vec![(files[0].clone(), 6), (files[1].clone(), 4)]);
+    let out = dir.path().join("store");
+    write_store(&out, &header, &seqs).unwrap();
+    let (m, loaded) = load_store(&out).unwrap();
+    let names: Vec<(&str, usize, usize)> = m
+        .channels
+        .iter()
+        .map(|c| (c.name.as_str(), c.offset, c.columns))
+        .collect();
+    assert_eq!(
+        names,
+        vec![
+            ("imu_acc", 0, 3),
+            ("imu_omega", 3, 3),
+            ("q", 6, 12),
+            ("dq", 18, 12),
+            ("p", 30, 12),
+            ("v", 42, 12)
+        ]
+    );
+    assert!(m.channel("tau").is_none());
+    assert_eq!(m.inputs_width, 54);
+    assert!(m.sequences[1].source.ends_with("forest.mat"));
+    // The columns after the missing channel moved up, values intact.
+    let joints = robot.tree.joint_names();
+    let j = joints.iter().position(|n| *n == "FR_calf_joint").unwrap();
+    let feet = robot.tree.foot_names();
+    let f = feet.iter().position(|n| *n == "FL_foot").unwrap();
+    let s = &loaded[0];
+    assert_eq!(s.inputs[5 * 54 + 18 + j] as f64, code(base("qd"), 5, 2));
+    assert_eq!(s.inputs[5 * 54 + 30 + 3 * f] as f64, code(base("p"), 5, 3));
+    assert_eq!(s.targets[5 * 4 + f] as f64, contact(5, 1));
+}
+
+#[test]
+fn files_with_tau_est_keep_the_tau_channel_through_convert_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = dir.path().join("grass.mat");
+    write(&raw, &umich_arrays(3));
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let conv = mini_cheetah_converter(&robot);
+    let (header, seqs) = conv
+        .convert_files(std::slice::from_ref(&raw), |_, _| {})
+        .unwrap();
+    assert_eq!(header.channels, conv.header().channels);
+    assert_eq!(header.sources, vec![raw.display().to_string()]);
+    assert_eq!(seqs, vec![conv.convert(&raw).unwrap()]);
+}
+
+#[test]
+fn converting_a_file_without_tau_est_on_its_own_names_the_array_and_channel() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = without_tau_est(dir.path(), "grass.mat", 3);
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let e = mini_cheetah_converter(&robot).convert(&raw).unwrap_err();
+    assert!(
+        matches!(&e, DataError::OptionalArrayMissing { key, channel, .. } if key == "tau_est" && channel == "tau"),
+        "{e:?}"
+    );
+    let m = e.to_string();
+    assert!(m.contains("grass.mat: array tau_est is missing"), "{m}");
+    assert!(m.contains("convert_files"), "{m}");
+}
+
+#[test]
+fn files_that_disagree_on_tau_est_are_refused_naming_one_of_each() {
+    let dir = tempfile::tempdir().unwrap();
+    let with = dir.path().join("grass.mat");
+    write(&with, &umich_arrays(3));
+    let without = without_tau_est(dir.path(), "forest.mat", 3);
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let e = mini_cheetah_converter(&robot)
+        .convert_files(&[with, without], |_, _| {})
+        .unwrap_err();
+    let m = e.to_string();
+    assert!(m.contains("forest.mat: array tau_est is missing"), "{m}");
+    assert!(m.contains("grass.mat holds it"), "{m}");
+}
+
+#[test]
+fn a_tau_est_that_is_not_numeric_is_still_an_error_not_an_absence() {
+    use crate::matbytes::{LE, MI_UTF16, MX_CHAR};
+    use mshgnn_data::mat_writer::{mat_bytes, MatArray};
+    let dir = tempfile::tempdir().unwrap();
+    let raw = dir.path().join("grass.mat");
+    let mut arrays = umich_arrays(3);
+    arrays.retain(|a| a.0 != "tau_est");
+    let list: Vec<MatArray> = arrays
+        .iter()
+        .map(|(n, r, c, v)| MatArray::double(n, *r, *c, v))
+        .collect();
+    // The writer's elements (after its 128-byte header), then a text variable named tau_est.
+    let numeric = mat_bytes(&list).unwrap()[128..].to_vec();
+    let text = LE.element(MI_UTF16, &[b'h', 0, b'i', 0]);
+    let tau_est = LE.matrix(MX_CHAR, &[1, 2], "tau_est", &[text]);
+    std::fs::write(&raw, LE.file(&[numeric, tau_est])).unwrap();
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let e = mini_cheetah_converter(&robot)
+        .convert_files(&[raw], |_, _| {})
+        .unwrap_err();
+    assert!(
+        matches!(e, DataError::NotNumeric { ref key, .. } if key == "tau_est"),
+        "{e:?}"
+    );
 }
