@@ -35,6 +35,8 @@ pub struct Dataset {
     target_columns: Vec<usize>,
     /// History length.
     pub history: usize,
+    /// Whether targets are the store's vertical force labels (1-D GRF) instead of its targets.
+    vertical: bool,
     /// Training windows.
     pub train: Vec<WindowRef>,
     /// Validation windows.
@@ -105,9 +107,19 @@ impl Dataset {
             columns.extend(c.offset..c.offset + c.columns);
         }
         let t = manifest.targets.columns;
-        let target_columns: Vec<usize> = match spec.task {
-            Task::Grf if spec.grf_dims == 1 => (0..t / 3).map(|f| 3 * f + 2).collect(),
-            _ => (0..t).collect(),
+        // The 1-D force label is the stored (world-frame) z of each foot, unrotated, as the
+        // reference takes it (docs/reference.md#data-formats); the store keeps it apart.
+        let vertical = spec.task == Task::Grf && spec.grf_dims == 1;
+        if vertical && manifest.targets.vertical.is_empty() {
+            bail!(
+                "the data set has no vertical force labels (made by an older mshgnn preprocess); \
+                 preprocess it again for a 1-D GRF model"
+            );
+        }
+        let target_columns: Vec<usize> = if vertical {
+            (0..manifest.targets.vertical.len()).collect()
+        } else {
+            (0..t).collect()
         };
         if target_columns.len()
             != net.decoder.n_out / if spec.task == Task::Contact { 2 } else { 1 }
@@ -120,8 +132,11 @@ impl Dataset {
         let history = spec.history;
         let data = &experiment.data;
         let (mut train, mut val, mut test) = (Vec::new(), Vec::new(), Vec::new());
+        // The reference drops the last window of every force sequence (its dynamics data sets
+        // cannot use the last entry).
+        let drop_last = usize::from(spec.task == Task::Grf);
         for (s, seq) in sequences.iter().enumerate() {
-            if seq.samples < history {
+            if seq.samples < history + drop_last {
                 bail!(
                     "sequence \"{}\" has {} rows, fewer than one window of {history}",
                     seq.name,
@@ -129,7 +144,7 @@ impl Dataset {
                 );
             }
             let ends = |from: usize, to: usize| -> Vec<WindowRef> {
-                (from + history - 1..to)
+                (from + history - 1..to.min(seq.samples - drop_last))
                     .step_by(data.stride)
                     .map(|end| WindowRef { seq: s, end })
                     .collect()
@@ -171,6 +186,7 @@ impl Dataset {
             columns,
             target_columns,
             history,
+            vertical,
             train,
             val,
             test,
@@ -218,12 +234,12 @@ impl Dataset {
 
     fn raw_target(&self, w: WindowRef, out: &mut Vec<f32>) {
         let seq = &self.sequences[w.seq];
-        let t = self.manifest.targets.columns;
-        out.extend(
-            self.target_columns
-                .iter()
-                .map(|&c| seq.targets[w.end * t + c]),
-        );
+        let (values, t) = if self.vertical {
+            (&seq.vertical, self.manifest.targets.vertical.len())
+        } else {
+            (&seq.targets, self.manifest.targets.columns)
+        };
+        out.extend(self.target_columns.iter().map(|&c| values[w.end * t + c]));
     }
 
     /// Appends the window `[history, width]` (standardised when history is 1).

@@ -91,19 +91,14 @@ fn run_mat(args: &PreprocessArgs, format: Format) -> Result<Manifest> {
         },
     )?;
     let files = expand_inputs(&args.input)?;
-    let mut sequences = Vec::with_capacity(files.len());
-    let mut header = converter.header().clone();
-    for file in &files {
-        let sequence = converter.convert(file)?;
+    let (header, sequences) = converter.convert_files(&files, |file, sequence| {
         eprintln!(
             "{}: {} samples from {}",
             sequence.name,
             sequence.samples,
             file.display()
         );
-        header.sources.push(file.display().to_string());
-        sequences.push(sequence);
-    }
+    })?;
     write_store(&args.output, &header, &sequences)
         .with_context(|| format!("writing the store in {}", args.output.display()))
 }

@@ -106,7 +106,8 @@ epochs = 1
         (group("friction") - v["rmse"].as_f64().unwrap()).abs() < 1e-9,
         "{v}"
     );
-    assert_eq!(v["groups"]["first"]["windows"], 36);
+    // 40 rows, history 5: 36 window ends, less the last one the reference drops.
+    assert_eq!(v["groups"]["first"]["windows"], 35);
 }
 
 #[test]
