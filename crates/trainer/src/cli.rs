@@ -29,6 +29,8 @@ pub enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
     Eval(commands::eval::EvalArgs),
+    /// The paper's tables and figures from finished runs and sweeps.
+    Report(commands::report::ReportArgs),
     /// Train an experiment at every combination of seeds, training ratios and model sizes.
     Sweep(commands::sweep::SweepArgs),
     /// Training and inference speed on random data of an experiment's shapes.
@@ -50,6 +52,7 @@ impl Cli {
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
             Command::Sweep(a) => commands::sweep::run(a),
+            Command::Report(a) => commands::report::run(a),
             Command::Bench(a) => commands::bench::run(a),
             Command::Simulate(a) => commands::simulate::run(a),
         }

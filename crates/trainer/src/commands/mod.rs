@@ -6,6 +6,7 @@ pub mod eval;
 pub mod graph;
 pub mod params;
 pub mod preprocess;
+pub mod report;
 pub mod robot;
 pub mod simulate;
 pub mod sweep;

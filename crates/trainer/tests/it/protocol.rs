@@ -4,6 +4,7 @@
 use super::train_eval::{mshgnn, root, tiny_config, train};
 use crate::fixtures_data::{quadsdk_arrays, write};
 use serde_json::Value;
+use std::path::Path;
 
 fn eval_json(args: &[&str]) -> Value {
     let o = mshgnn()
@@ -206,4 +207,81 @@ fn two_shards_side_by_side_run_a_sweep_between_them_and_a_rerun_skips_it() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("another sweep"));
+}
+
+#[test]
+fn the_report_tables_are_the_runs_own_results_and_its_bytes_repeat() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 2);
+    let sweep = dir.path().join("sweep");
+    let o = mshgnn()
+        .args([
+            "sweep",
+            "--seeds",
+            "1,2",
+            "--sizes",
+            "8:1,8:2",
+            "--threads",
+            "1",
+        ])
+        .arg("--config")
+        .arg(&config)
+        .arg("--out")
+        .arg(&sweep)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = |out: &Path| {
+        let o = mshgnn()
+            .arg("report")
+            .arg(&sweep)
+            .arg("--out")
+            .arg(out)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<Value>(&o.stdout).unwrap()
+    };
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let summary = report(&a);
+    report(&b);
+    assert_eq!(summary["runs"], 4);
+    let figures: Vec<&str> = summary["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    assert!(figures.contains(&"fig-com.svg"), "{figures:?}");
+    assert!(figures.contains(&"fig-model-efficiency.svg"), "{figures:?}");
+    for f in figures.iter().copied().chain(["report.md"]) {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(x == y, "{f} differs between two reports of the same runs");
+        if f.ends_with(".svg") {
+            assert!(String::from_utf8(x).unwrap().starts_with("<svg"), "{f}");
+        }
+    }
+    // The momentum row of the 8 x 1 model: the mean and deviation of its two seeds' own results.
+    let lin: Vec<f64> = ["h8-l1_s1", "h8-l1_s2"]
+        .iter()
+        .map(|p| {
+            let r: Value =
+                serde_json::from_slice(&std::fs::read(sweep.join(p).join("results.json")).unwrap())
+                    .unwrap();
+            r["last"]["lin_cos"].as_f64().unwrap()
+        })
+        .collect();
+    let mean = (lin[0] + lin[1]) / 2.0;
+    let std = ((lin[0] - mean).powi(2) + (lin[1] - mean).powi(2)).sqrt();
+    let md = std::fs::read_to_string(a.join("report.md")).unwrap();
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| MS-HGNN C2 | 8 x 1 |"))
+        .unwrap_or_else(|| panic!("no 8 x 1 row in\n{md}"));
+    assert!(row.contains(&format!("{mean:.4} ± {std:.4}")), "{row}");
+    assert!(row.ends_with("| 2 |"), "{row}");
 }

@@ -1,0 +1,37 @@
+//! `mshgnn report`: `report.md` with the paper's tables, and SVG figures, from finished runs and
+//! sweeps.
+
+use crate::outln;
+use crate::output::print_json;
+use crate::report::write_report;
+use anyhow::Result;
+use std::path::PathBuf;
+
+/// Arguments of `mshgnn report`.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Run folders, sweep folders, or folders holding them.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Folder for `report.md` and the figures.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `mshgnn report`.
+pub fn run(args: &ReportArgs) -> Result<()> {
+    let s = write_report(&args.dirs, &args.out)?;
+    if args.json {
+        return print_json(&serde_json::to_value(&s)?);
+    }
+    outln!(
+        "{} ({} runs, {} figures)",
+        s.report.display(),
+        s.runs,
+        s.figures.len()
+    );
+    Ok(())
+}

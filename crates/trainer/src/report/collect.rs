@@ -1,0 +1,126 @@
+//! Finding the finished runs under the folders a report is given, and what each run was.
+
+use crate::evaluation::RunResults;
+use crate::experiment::Experiment;
+use crate::metrics::Metrics;
+use crate::run_dir::RunDir;
+use crate::sweep::{SweepRecord, SWEEP_RECORD};
+use anyhow::{bail, Context, Result};
+use mshgnn_model::{ModelKind, Task};
+use std::path::{Path, PathBuf};
+
+/// One finished run.
+#[derive(Debug, Clone)]
+pub struct RunEntry {
+    /// Its folder.
+    pub dir: PathBuf,
+    /// The experiment it ran (its `config.toml`).
+    pub experiment: Experiment,
+    /// Parameters of its model.
+    pub params: usize,
+    /// Its test results.
+    pub results: RunResults,
+}
+
+impl RunEntry {
+    /// The metrics the report shows: the last epoch's weights, as the paper reports.
+    pub fn metrics(&self) -> &Metrics {
+        &self.results.last.metrics
+    }
+
+    /// The task.
+    pub fn task(&self) -> Task {
+        self.experiment.model.task
+    }
+
+    /// The model's name as the paper writes it: `MS-HGNN K4`, `MI-HGNN`.
+    pub fn model(&self) -> String {
+        let m = &self.experiment.model;
+        match m.kind {
+            ModelKind::MsHgnn => format!(
+                "MS-HGNN {}",
+                m.group.as_deref().unwrap_or("?").to_uppercase()
+            ),
+            ModelKind::MiHgnn => "MI-HGNN".to_string(),
+        }
+    }
+
+    /// The run's folder name, for figure files.
+    pub fn name(&self) -> String {
+        self.dir
+            .file_name()
+            .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned())
+    }
+}
+
+/// Every finished run under `dirs`: a run folder itself, a sweep folder's points, or the run and
+/// sweep folders directly inside a folder; sorted by path so the same folders give the same
+/// report. A run without results (unfinished) is left out and named in the returned list.
+pub fn collect(dirs: &[PathBuf]) -> Result<(Vec<RunEntry>, Vec<PathBuf>)> {
+    let mut folders = Vec::new();
+    for dir in dirs {
+        if !dir.is_dir() {
+            bail!("{}: not a folder", dir.display());
+        }
+        if is_run(dir) || dir.join(SWEEP_RECORD).is_file() {
+            expand(dir, &mut folders)?;
+        } else {
+            let mut inside: Vec<PathBuf> = std::fs::read_dir(dir)
+                .with_context(|| format!("{}: cannot list", dir.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_dir())
+                .collect();
+            inside.sort();
+            for d in inside {
+                expand(&d, &mut folders)?;
+            }
+        }
+    }
+    folders.sort();
+    folders.dedup();
+    let mut runs = Vec::new();
+    let mut unfinished = Vec::new();
+    for dir in folders {
+        let run = RunDir::new(&dir);
+        let Some(results) = RunResults::read(&run)? else {
+            unfinished.push(dir);
+            continue;
+        };
+        let experiment = Experiment::from_file(&run.config())?;
+        let params = run
+            .read_run_info()
+            .map(|i| i.params)
+            .with_context(|| format!("{}: no readable run.json", dir.display()))?;
+        runs.push(RunEntry {
+            dir,
+            experiment,
+            params,
+            results,
+        });
+    }
+    Ok((runs, unfinished))
+}
+
+fn is_run(dir: &Path) -> bool {
+    RunDir::new(dir).has_run()
+}
+
+/// The run folders of `dir`: itself, or a sweep's points.
+fn expand(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+    let record = dir.join(SWEEP_RECORD);
+    if record.is_file() {
+        let text = std::fs::read_to_string(&record)
+            .with_context(|| format!("{}: cannot read", record.display()))?;
+        let sweep: SweepRecord = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a sweep record", record.display()))?;
+        for p in sweep.points {
+            let d = dir.join(&p.name);
+            if is_run(&d) {
+                out.push(d);
+            }
+        }
+    } else if is_run(dir) {
+        out.push(dir.to_path_buf());
+    }
+    Ok(())
+}

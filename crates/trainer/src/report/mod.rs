@@ -1,0 +1,82 @@
+//! `mshgnn report`: the paper's tables and figures from finished runs and sweeps. Every number is
+//! of the last epoch's weights, as the paper reports ("those trained the longest"), read from the
+//! runs' own `results.json`; rows are mean ± standard deviation over seeds.
+
+pub mod collect;
+pub mod figures;
+pub mod stats;
+pub mod tables;
+
+use anyhow::{bail, Result};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// What a report was made of.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ReportSummary {
+    /// `report.md`.
+    pub report: PathBuf,
+    /// The figures written, relative to the report folder.
+    pub figures: Vec<String>,
+    /// Finished runs read.
+    pub runs: usize,
+    /// Run folders left out because they have not finished.
+    pub unfinished: Vec<PathBuf>,
+}
+
+/// Writes `report.md` and the figures for the runs under `dirs` into `out`.
+pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
+    let (runs, unfinished) = collect::collect(dirs)?;
+    if runs.is_empty() {
+        bail!(
+            "no finished run under {} (a finished run has a results.json)",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let figures = figures::figures(&runs)?;
+    let mut md = String::from("# Results\n\n");
+    let _ = writeln!(
+        md,
+        "{} finished runs; every figure is of the last epoch's weights (as the paper reports), \
+         mean ± sample standard deviation over the runs of a row (its seeds).\n",
+        runs.len()
+    );
+    md.push_str(&tables::tables(&runs));
+    md.push_str("## Figures\n\n");
+    for (name, _) in figures.iter().filter(|(n, _)| !n.starts_with("curves/")) {
+        let _ = writeln!(md, "![{name}]({name})\n");
+    }
+    md.push_str(
+        "## Runs\n\n| run | model | seed | params | curves |\n| --- | --- | --- | --- | --- |\n",
+    );
+    for r in &runs {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} | [curves](curves/{}.svg) |",
+            r.dir.display(),
+            r.model(),
+            r.experiment.train.seed,
+            tables::group_thousands(r.params),
+            r.name()
+        );
+    }
+    if !unfinished.is_empty() {
+        md.push_str("\nNot finished (left out):\n\n");
+        for d in &unfinished {
+            let _ = writeln!(md, "- `{}`", d.display());
+        }
+    }
+    std::fs::create_dir_all(out)?;
+    figures::write_figures(out, &figures)?;
+    let report = out.join("report.md");
+    mshgnn_data::write_atomic(&report, md.as_bytes())?;
+    Ok(ReportSummary {
+        report,
+        figures: figures.into_iter().map(|(n, _)| n).collect(),
+        runs: runs.len(),
+        unfinished,
+    })
+}
