@@ -26,6 +26,25 @@ impl GraphKind {
     }
 }
 
+/// Construction options that do not depend on the group.
+///
+/// The graph does not know the learning task; whoever builds it (the model's network builder)
+/// decides from what the task reads and predicts whether the feet are needed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GraphOptions {
+    /// Build a foot node per branch instance, with the `foot->joint` and `joint->foot` edge
+    /// types. Without them the graph has base and joint nodes only, as the reference's momentum
+    /// graph (docs/reference.md#parameter-counts).
+    pub feet: bool,
+}
+
+impl Default for GraphOptions {
+    /// Base, joint and foot nodes (paper, Methodology, step 2).
+    fn default() -> Self {
+        Self { feet: true }
+    }
+}
+
 /// A typed heterogeneous graph with fixed node instances and edge types.
 #[derive(Debug, Clone)]
 pub struct HeteroGraph {
@@ -39,7 +58,8 @@ pub struct HeteroGraph {
     pub base: Vec<BaseNode>,
     /// Joint nodes, ordered by class, element, then DOF.
     pub joints: Vec<JointNode>,
-    /// Foot nodes, ordered by class, then element.
+    /// Foot nodes, ordered by class, then element; empty when built without feet
+    /// ([`GraphOptions::feet`]).
     pub feet: Vec<FootNode>,
     /// Edge types: Cayley types first, then base<->joint per class, then the shared kinematic types.
     pub edge_types: Vec<EdgeType>,
@@ -50,7 +70,7 @@ struct Instance {
     element: usize,
     class: usize,
     joints: Vec<usize>,
-    foot: usize,
+    foot: Option<usize>,
 }
 
 impl HeteroGraph {
@@ -59,6 +79,15 @@ impl HeteroGraph {
     /// Classes `q` are the branch orbits; instance `(p, q)` is branch `g_p . b_q` for every `p`, so
     /// an orbit smaller than |G| repeats physical branches (orbit completion, step 4).
     pub fn ms_hgnn(tree: &KinematicTree, group: &Group) -> Result<Self, GraphError> {
+        Self::ms_hgnn_with(tree, group, GraphOptions::default())
+    }
+
+    /// [`ms_hgnn`](Self::ms_hgnn) with construction `options` (e.g. without foot nodes).
+    pub fn ms_hgnn_with(
+        tree: &KinematicTree,
+        group: &Group,
+        options: GraphOptions,
+    ) -> Result<Self, GraphError> {
         let classes: Vec<BranchClass> = group
             .branch_orbits()
             .into_iter()
@@ -76,11 +105,17 @@ impl HeteroGraph {
             classes,
             |class, p| group.elements[p].action.perm[class.representative],
             &elements,
+            options,
         )
     }
 
     /// The MI-HGNN graph: one base node, every branch an instance of one class.
     pub fn mi_hgnn(tree: &KinematicTree) -> Result<Self, GraphError> {
+        Self::mi_hgnn_with(tree, GraphOptions::default())
+    }
+
+    /// [`mi_hgnn`](Self::mi_hgnn) with construction `options` (e.g. without foot nodes).
+    pub fn mi_hgnn_with(tree: &KinematicTree, options: GraphOptions) -> Result<Self, GraphError> {
         if let Some(b) = tree
             .branches
             .iter()
@@ -110,6 +145,7 @@ impl HeteroGraph {
             vec![class],
             |_, b| b,
             &branches,
+            options,
         )?;
         for j in graph.joints.iter_mut() {
             j.element = 0;
@@ -127,6 +163,7 @@ impl HeteroGraph {
         classes: Vec<BranchClass>,
         branch_of: impl Fn(&BranchClass, usize) -> usize,
         instances_per_class: &[usize],
+        options: GraphOptions,
     ) -> Result<Self, GraphError> {
         let mut joints = Vec::new();
         let mut feet = Vec::new();
@@ -149,14 +186,16 @@ impl HeteroGraph {
                     element: p,
                     class: q,
                     joints: (first..joints.len()).collect(),
-                    foot: feet.len(),
+                    foot: options.feet.then_some(feet.len()),
                 });
-                feet.push(FootNode {
-                    element: p,
-                    class: q,
-                    branch,
-                    foot: b.foot,
-                });
+                if options.feet {
+                    feet.push(FootNode {
+                        element: p,
+                        class: q,
+                        branch,
+                        foot: b.foot,
+                    });
+                }
             }
         }
         let n_base = group.order();
@@ -200,8 +239,8 @@ impl HeteroGraph {
                 jj.push((w[0], w[1]));
                 jj.push((w[1], w[0]));
             }
-            if let Some(&last) = inst.joints.last() {
-                fj.push((inst.foot, last));
+            if let (Some(foot), Some(&last)) = (inst.foot, inst.joints.last()) {
+                fj.push((foot, last));
             }
         }
         edge_types.push(EdgeType {
@@ -211,20 +250,24 @@ impl HeteroGraph {
             edges: jj,
             aggregation: Aggregation::Add,
         });
-        edge_types.push(EdgeType {
-            name: "foot->joint".into(),
-            src: NodeType::Foot,
-            dst: NodeType::Joint,
-            edges: fj.clone(),
-            aggregation: Aggregation::Add,
-        });
-        edge_types.push(EdgeType {
-            name: "joint->foot".into(),
-            src: NodeType::Joint,
-            dst: NodeType::Foot,
-            edges: fj.iter().map(|&(f, j)| (j, f)).collect(),
-            aggregation: Aggregation::Add,
-        });
+        // The foot relations exist with the foot nodes: a graph without feet has no edge type
+        // into or out of an empty node set.
+        if options.feet {
+            edge_types.push(EdgeType {
+                name: "foot->joint".into(),
+                src: NodeType::Foot,
+                dst: NodeType::Joint,
+                edges: fj.clone(),
+                aggregation: Aggregation::Add,
+            });
+            edge_types.push(EdgeType {
+                name: "joint->foot".into(),
+                src: NodeType::Joint,
+                dst: NodeType::Foot,
+                edges: fj.iter().map(|&(f, j)| (j, f)).collect(),
+                aggregation: Aggregation::Add,
+            });
+        }
         let graph = Self {
             kind,
             group,
@@ -278,9 +321,33 @@ impl HeteroGraph {
         if self.kind == GraphKind::MsHgnn {
             let n = self.group.order();
             for q in 0..self.classes.len() {
+                // An instance is seen by its foot or, in a graph without feet, its joints; a
+                // class without any node (no feet and no joints) has nothing to complete.
                 let mut seen = vec![false; n];
-                for f in self.feet.iter().filter(|f| f.class == q) {
-                    seen[f.element] = true;
+                let elements = self
+                    .feet
+                    .iter()
+                    .filter(|f| f.class == q)
+                    .map(|f| f.element)
+                    .chain(
+                        self.joints
+                            .iter()
+                            .filter(|j| j.class == q)
+                            .map(|j| j.element),
+                    );
+                let mut any = false;
+                for p in elements {
+                    if p >= n {
+                        return bad(format!(
+                            "a node of class {} names element {p} of a group of order {n}",
+                            self.classes[q].name
+                        ));
+                    }
+                    seen[p] = true;
+                    any = true;
+                }
+                if !any {
+                    continue;
                 }
                 if let Some(p) = seen.iter().position(|s| !s) {
                     return bad(format!(

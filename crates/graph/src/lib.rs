@@ -18,7 +18,7 @@ pub use automorphism::NodePermutation;
 pub use cayley::cayley_edge_types;
 pub use edges::EdgeType;
 pub use error::GraphError;
-pub use hetero::{GraphKind, HeteroGraph};
+pub use hetero::{GraphKind, GraphOptions, HeteroGraph};
 pub use nodes::{BaseNode, BranchClass, FootNode, JointNode};
 pub use per_type::PerType;
 pub use types::{Aggregation, NodeType};

@@ -1,6 +1,6 @@
 //! Graph construction on every shipped robot: shapes, classes, orbit completion, automorphisms.
 
-use mshgnn_graph::{Aggregation, GraphError, HeteroGraph, NodeType};
+use mshgnn_graph::{Aggregation, GraphError, GraphOptions, HeteroGraph, NodeType};
 use mshgnn_morphology::{Group, Robot};
 use std::path::PathBuf;
 
@@ -195,4 +195,62 @@ fn dense_adjacency_normalises_mean_rows() {
         .dense(12, 12);
     // The thigh joint (row 1) receives from its hip (column 0) and its calf (column 2).
     assert_eq!(jj[12] + jj[14], 2.0);
+}
+
+const NO_FEET: GraphOptions = GraphOptions { feet: false };
+
+#[test]
+fn a_graph_without_feet_drops_the_foot_nodes_and_relations_and_keeps_the_rest() {
+    let r = robot("solo");
+    for key in ["c2", "k4"] {
+        let group = r.group(key).unwrap();
+        let with = HeteroGraph::ms_hgnn(&r.tree, &group).unwrap();
+        let without = HeteroGraph::ms_hgnn_with(&r.tree, &group, NO_FEET).unwrap();
+        assert_eq!(
+            without.counts(),
+            [with.base.len(), with.joints.len(), 0],
+            "{key}"
+        );
+        let kept: Vec<&str> = names(&with)
+            .into_iter()
+            .filter(|n| !n.contains("foot"))
+            .collect();
+        assert_eq!(names(&without), kept, "{key}");
+        assert_eq!(names(&with).len(), kept.len() + 2, "{key}");
+        assert_eq!(without.joints, with.joints, "{key}");
+        assert_eq!(
+            without.check_automorphisms().unwrap(),
+            group.order(),
+            "{key}"
+        );
+    }
+    let mi = HeteroGraph::mi_hgnn_with(&r.tree, NO_FEET).unwrap();
+    assert_eq!(mi.counts(), [1, 12, 0]);
+    assert_eq!(names(&mi), ["base->joint", "joint->base", "joint->joint"]);
+    mi.check_automorphisms().unwrap();
+}
+
+#[test]
+fn a_graph_without_feet_still_checks_orbit_completeness_on_its_joints() {
+    let mut g = HeteroGraph::ms_hgnn_with(
+        &robot("solo").tree,
+        &robot("solo").group("k4").unwrap(),
+        NO_FEET,
+    )
+    .unwrap();
+    // Every joint of element 3 relabelled as element 0: no instance is left for element 3.
+    for j in g.joints.iter_mut().filter(|j| j.element == 3) {
+        j.element = 0;
+    }
+    let err = g.validate().unwrap_err().to_string();
+    assert!(err.contains("orbit") && err.contains("incomplete"), "{err}");
+}
+
+#[test]
+fn the_default_options_build_the_feet() {
+    assert!(GraphOptions::default().feet);
+    let r = robot("a1");
+    let g = HeteroGraph::ms_hgnn_with(&r.tree, &r.group("c2").unwrap(), GraphOptions::default())
+        .unwrap();
+    assert_eq!(g.counts(), ms("a1", "c2").counts());
 }
