@@ -9,7 +9,7 @@
 
 use crate::channels::{Channel, ChannelKind};
 use crate::error::ModelError;
-use crate::spec::{ModelSpec, WindowNorm};
+use crate::spec::{ModelSpec, Task, WindowNorm};
 use mshgnn_graph::{HeteroGraph, NodeType};
 use mshgnn_morphology::{KinematicTree, Representation};
 use nalgebra::Matrix3;
@@ -103,8 +103,10 @@ impl InputLayout {
 pub struct TypeEncoder {
     /// Nodes of this type.
     pub nodes: usize,
-    /// Scalar channels each node reads per time step (0: the node gets a constant 1).
+    /// Scalar channels each node reads per time step (0: the node gets [`constant`](Self::constant)).
     pub per_node: usize,
+    /// The input of every node of a type that reads no channel: see [`constant_input`].
+    pub constant: Vec<f32>,
     /// For node `n`, channel `c`: the `(column, coefficient)` terms, at `n * per_node + c`.
     pub rows: Vec<Vec<(usize, f32)>>,
 }
@@ -227,16 +229,19 @@ impl InputEncoder {
             TypeEncoder {
                 nodes: graph.base.len(),
                 per_node: per(&base_ch),
+                constant: constant_input(NodeType::Base, spec.task),
                 rows: base_rows,
             },
             TypeEncoder {
                 nodes: graph.joints.len(),
                 per_node: per(&joint_ch),
+                constant: constant_input(NodeType::Joint, spec.task),
                 rows: joint_rows,
             },
             TypeEncoder {
                 nodes: graph.feet.len(),
                 per_node: per(&foot_ch),
+                constant: constant_input(NodeType::Foot, spec.task),
                 rows: foot_rows,
             },
         ];
@@ -248,14 +253,14 @@ impl InputEncoder {
         })
     }
 
-    /// Input width per node type: `per_node * history`, or 1 (a constant) when a type reads no
-    /// channel, or 0 when it has no nodes.
+    /// Input width per node type: `per_node * history`, or the width of its constant input
+    /// ([`constant_input`]) when a type reads no channel, or 0 when it has no nodes.
     pub fn in_widths(&self) -> [usize; 3] {
         self.types.each_ref().map(|t| {
             if t.nodes == 0 {
                 0
             } else if t.per_node == 0 {
-                1
+                t.constant.len()
             } else {
                 t.per_node * self.history
             }
@@ -281,7 +286,9 @@ impl InputEncoder {
         for (t, enc) in self.types.iter().enumerate() {
             let dst = &mut out[t];
             if enc.per_node == 0 {
-                dst.extend(std::iter::repeat_n(1.0, enc.nodes));
+                for _ in 0..enc.nodes {
+                    dst.extend_from_slice(&enc.constant);
+                }
                 continue;
             }
             for row in &enc.rows {
@@ -295,5 +302,19 @@ impl InputEncoder {
                 }
             }
         }
+    }
+}
+
+/// The input a node of type `node_type` gets when it reads no channel of the task's inputs.
+///
+/// The momentum model's base reads nothing (its inputs are joint `q`, `dq`; paper, Experiments);
+/// the reference feeds it six zeros, so its encoder is `Linear(6 -> H)`
+/// (docs/reference.md#parameter-counts). Every other node without channels (a foot or a base that
+/// reads nothing in a contact or GRF model) gets the constant 1. Either is the same for every
+/// node and group element, so the encoding stays equivariant.
+pub fn constant_input(node_type: NodeType, task: Task) -> Vec<f32> {
+    match (node_type, task) {
+        (NodeType::Base, Task::Com) => vec![0.0; 6],
+        _ => vec![1.0],
     }
 }

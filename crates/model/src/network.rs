@@ -6,11 +6,11 @@ use crate::decoder::OutputDecoder;
 use crate::encoder::InputEncoder;
 use crate::error::ModelError;
 use crate::model::MsHgnn;
-use crate::spec::{ModelKind, ModelSpec};
+use crate::spec::{ModelKind, ModelSpec, Task};
 use crate::topology::{Relation, Topology};
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
 use burn::tensor::{Device, Tensor};
-use mshgnn_graph::HeteroGraph;
+use mshgnn_graph::{GraphOptions, HeteroGraph, NodeType};
 use mshgnn_morphology::{Action, Group, Representation, Robot};
 
 /// Everything fixed about a model before its weights exist.
@@ -51,9 +51,9 @@ impl Network {
                         robot.group_keys().join(", ")
                     ))
                 })?;
-                HeteroGraph::ms_hgnn(tree, &group)?
+                HeteroGraph::ms_hgnn_with(tree, &group, graph_options(spec))?
             }
-            ModelKind::MiHgnn => HeteroGraph::mi_hgnn(tree)?,
+            ModelKind::MiHgnn => HeteroGraph::mi_hgnn_with(tree, graph_options(spec))?,
         };
         let symmetries = match (spec.kind, &named_group) {
             (ModelKind::MsHgnn, Some(g)) => reps(g, tree, |a| a.clone()),
@@ -149,6 +149,22 @@ impl ModuleVisitor for DrawAll {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         // The values are only needed to exist; `val` materialises them.
         let _ = param.val();
+    }
+}
+
+/// The graph a spec needs: foot nodes only when the task reads or predicts something at the
+/// feet.
+///
+/// Contact and GRF predict on the feet, so they always have them. Momentum predicts on the base
+/// (paper, Experiments); unless an input channel lives on the feet, the foot nodes would only
+/// carry a constant, so the graph is built without them, as the reference's momentum graph
+/// (docs/reference.md#parameter-counts). The graph crate knows no tasks; this is the one place
+/// that maps a task to the graph's nodes.
+pub fn graph_options(spec: &ModelSpec) -> GraphOptions {
+    let predicts_at_feet = spec.task != Task::Com;
+    let reads_at_feet = spec.inputs.iter().any(|c| c.node_type() == NodeType::Foot);
+    GraphOptions {
+        feet: predicts_at_feet || reads_at_feet,
     }
 }
 
