@@ -472,3 +472,28 @@ fn its_adam_state_crosses_to_and_from_burns_optimiser_record() {
     );
     assert_eq!(e, 0.0);
 }
+
+#[test]
+fn fused_gradients_match_autodiff_on_the_momentum_graph_without_feet() {
+    let r = common::shipped_robot("solo");
+    for (kind, group) in [
+        (ModelKind::MsHgnn, "c2"),
+        (ModelKind::MsHgnn, "k4"),
+        (ModelKind::MiHgnn, "k4"),
+    ] {
+        let mut s = common::small_spec("solo", group, (Task::Com, 3), 16, 1);
+        s.kind = kind;
+        let net = Network::new(&s, &r).unwrap();
+        assert!(
+            net.graph.feet.is_empty(),
+            "{kind:?} {group}: the graph has feet"
+        );
+        for (batch, threads) in [(1, 1), (3, 2)] {
+            let (l, g) = backprop_vs_autodiff(&s, batch, 13, threads);
+            assert!(
+                l < 1e-5 && g < 1e-5,
+                "{kind:?} {group} batch {batch} threads {threads}: loss {l:e} grads {g:e}"
+            );
+        }
+    }
+}

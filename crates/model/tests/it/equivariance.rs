@@ -159,3 +159,33 @@ fn outputs_that_are_not_finite_or_missing_fail_the_check() {
     let fine = check_equivariance(&net, &model, 3, 0, &device);
     assert!(fine.finite && fine.max_rel_error < 1e-4);
 }
+
+/// The momentum nets on Solo (paper, Experiments) run on a graph without foot nodes
+/// (docs/reference.md#parameter-counts); Burn's forward stays equivariant on it under every
+/// element of C2 and K4, and MI-HGNN under K4's leg permutations.
+fn foot_less_momentum_error(kind: ModelKind, group: &str) -> f64 {
+    let r = robot("solo");
+    let mut s = spec("solo", group, Task::Com, 3);
+    s.kind = kind;
+    let net = Network::new(&s, &r).unwrap();
+    assert!(
+        net.graph.feet.is_empty(),
+        "{kind:?} {group}: the graph has feet"
+    );
+    assert_eq!(net.topology.counts[2], 0);
+    max_error(&s, &r, 7)
+}
+
+#[test]
+fn momentum_graph_without_feet_is_equivariant_under_k4() {
+    let e = foot_less_momentum_error(ModelKind::MsHgnn, "k4");
+    assert!(e < 1e-4, "{e:e}");
+    let e = foot_less_momentum_error(ModelKind::MiHgnn, "k4");
+    assert!(e < 1e-4, "MI-HGNN: {e:e}");
+}
+
+#[test]
+fn momentum_graph_without_feet_is_equivariant_under_c2() {
+    let e = foot_less_momentum_error(ModelKind::MsHgnn, "c2");
+    assert!(e < 1e-4, "{e:e}");
+}

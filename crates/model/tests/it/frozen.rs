@@ -247,3 +247,39 @@ fn a_two_thread_workspace_answers_after_its_helper_naps_and_when_cloned_or_dropp
         );
     }
 }
+
+#[test]
+fn frozen_path_matches_burn_and_is_equivariant_on_the_momentum_graph_without_feet() {
+    let r = robot("solo");
+    for (kind, group) in [
+        (ModelKind::MsHgnn, "c2"),
+        (ModelKind::MsHgnn, "k4"),
+        (ModelKind::MiHgnn, "k4"),
+    ] {
+        let mut s = spec("solo", group, Task::Com, 3, 16);
+        s.kind = kind;
+        let net = Network::new(&s, &r).unwrap();
+        assert!(
+            net.graph.feet.is_empty(),
+            "{kind:?} {group}: the graph has feet"
+        );
+        for batch in [1, 3] {
+            let e = frozen_vs_burn(&s, &r, batch, 17);
+            assert!(e < 1e-5, "{kind:?} {group} batch {batch}: {e:e}");
+        }
+        let device = mshgnn_model::backend::ndarray();
+        device.seed(5);
+        let frozen = FrozenNet::new(&net.init(&device).unwrap(), &net.encoder).unwrap();
+        let mut ws = Workspace::default();
+        let report = check_equivariance_with(&net, 4, 9, |x| {
+            let refs: Vec<&[f32]> = x.iter().map(|w| w.as_slice()).collect();
+            frozen.predict(&refs, &mut ws).unwrap().to_vec()
+        });
+        assert_eq!(report.per_element.len(), net.symmetries.len());
+        assert!(
+            report.max_rel_error < 1e-4,
+            "{kind:?} {group}: {:?}",
+            report.per_element
+        );
+    }
+}

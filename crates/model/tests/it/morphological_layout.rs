@@ -74,8 +74,9 @@ fn decoder_averages_repeated_instances_and_base_nodes() {
     assert_eq!(net.decoder.pool[0], 0.25);
     assert_eq!(net.decoder.pool[6], 0.25);
     assert_eq!(net.decoder.pool.len(), 6 * n);
-    // Base nodes get a constant input: no base channels in this task.
-    assert_eq!(net.encoder.in_widths()[0], 1);
+    // Base nodes get the reference's constant input, six zeros: no base channels in this task.
+    assert_eq!(net.encoder.in_widths()[0], 6);
+    assert_eq!(net.encoder.types[0].constant, vec![0.0; 6]);
 }
 
 fn window(history: usize, width: usize, seed: u32) -> Vec<f32> {
