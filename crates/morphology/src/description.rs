@@ -120,9 +120,9 @@ impl Description {
                 limit: MAX_XML_DEPTH,
             });
         }
-        let robot = urdf_rs::read_from_string(text).map_err(|e| MorphologyError::UrdfSyntax {
+        let robot = parse_urdf(text).map_err(|message| MorphologyError::UrdfSyntax {
             path: path.to_path_buf(),
-            message: e.to_string(),
+            message,
         })?;
         Self::try_from_urdf(robot, path)
     }
@@ -316,6 +316,28 @@ fn check_values(field: &str, values: &[f64]) -> std::result::Result<(), String> 
         .iter()
         .enumerate()
         .try_for_each(|(k, &v)| check_value(&format!("{field}[{k}]"), v))
+}
+
+/// Stack of the thread the XML parsers run on: they recurse once per nesting level (building and
+/// dropping their element tree), and the depth scan bounds the nesting, but a caller's thread may
+/// have as little as 2 MiB (a test thread); this leaves a wide margin whoever calls. Only the pages
+/// used are committed.
+const PARSER_STACK_BYTES: usize = 64 << 20;
+
+/// `urdf-rs` on its own thread with [`PARSER_STACK_BYTES`] of stack.
+fn parse_urdf(text: &str) -> std::result::Result<urdf_rs::Robot, String> {
+    std::thread::scope(|scope| {
+        let parser = std::thread::Builder::new()
+            .name("urdf-parser".into())
+            .stack_size(PARSER_STACK_BYTES)
+            .spawn_scoped(scope, || {
+                urdf_rs::read_from_string(text).map_err(|e| e.to_string())
+            })
+            .map_err(|e| format!("cannot start the URDF parser: {e}"))?;
+        parser
+            .join()
+            .unwrap_or_else(|_| Err("the URDF parser failed on malformed content".into()))
+    })
 }
 
 fn parse_pose(pose: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>, String> {

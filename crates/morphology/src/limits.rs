@@ -16,7 +16,7 @@ pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 /// `urdf-rs` recurse once per level, so a file nested tens of thousands deep overflows the stack
 /// and aborts the process; the text is scanned for its depth before it reaches them.
 /// URDF schema: <http://wiki.ros.org/urdf/XML>.
-pub const MAX_XML_DEPTH: usize = 256;
+pub const MAX_XML_DEPTH: usize = 64;
 
 /// Largest magnitude of any number in a URDF: lengths (m), angles (rad), masses (kg), inertias
 /// (kg m^2), axes and joint limits.

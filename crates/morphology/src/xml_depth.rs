@@ -4,12 +4,23 @@
 //! overflows the stack and aborts the process before any error can be returned; the URDF reader
 //! asks this scanner first. It only counts: start tags (`<name ...>`) open a level, end tags
 //! (`</name>`) close one, empty-element tags (`<name .../>`) do neither; comments, CDATA sections,
-//! processing instructions, declarations (`<!DOCTYPE ...>`) and quoted attribute values are skipped
-//! so that a `<` or `>` inside them is not taken for a tag. Well-formedness is left to the parser.
+//! processing instructions and declarations (`<!DOCTYPE ...>`) are skipped so that a `<` or `>`
+//! inside them is not taken for a tag; tags are read both with and without their quoted values
+//! honoured (see `first_too_deep`). Well-formedness is left to the parser.
 //! Syntax of tags: XML 1.0, section 3.1, <https://www.w3.org/TR/xml/#sec-starttags>.
 
-/// The 1-based line of the first start tag that nests deeper than `max`, if any does.
+/// The 1-based line of the first start tag that nests deeper than `max`, if any does, read both
+/// with quoted attribute values honoured and with tags ending at their first `>`: a parser's
+/// reading of a malformed value is one of the two, so neither a quote it ignores nor one it
+/// honours can hide levels from the scan.
 pub(crate) fn first_too_deep(text: &str, max: usize) -> Option<usize> {
+    match (scan(text, max, true), scan(text, max, false)) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
+}
+
+fn scan(text: &str, max: usize, quotes: bool) -> Option<usize> {
     let bytes = text.as_bytes();
     let mut depth = 0usize;
     let mut i = 0;
@@ -26,9 +37,9 @@ pub(crate) fn first_too_deep(text: &str, max: usize) -> Option<usize> {
             past_declaration(bytes, at + 2)
         } else if rest.starts_with("</") {
             depth = depth.saturating_sub(1);
-            past_tag(bytes, at + 2).0
+            past_tag(bytes, at + 2, quotes).0
         } else {
-            let (end, empty) = past_tag(bytes, at + 1);
+            let (end, empty) = past_tag(bytes, at + 1, quotes);
             if !empty {
                 depth += 1;
                 if depth > max {
@@ -49,8 +60,9 @@ fn past(text: &str, from: usize, end: &str) -> usize {
 }
 
 /// The index just past the `>` closing a tag whose name starts at `from`, and whether the tag is
-/// an empty-element tag (`/>`). Quoted attribute values may hold `>` and `/`.
-fn past_tag(bytes: &[u8], from: usize) -> (usize, bool) {
+/// an empty-element tag (`/>`). With `quotes`, quoted attribute values may hold `>` and `/`;
+/// without, the tag ends at its first `>`.
+fn past_tag(bytes: &[u8], from: usize, quotes: bool) -> (usize, bool) {
     let mut quote: Option<u8> = None;
     let mut last = 0u8;
     for (k, &b) in bytes.iter().enumerate().skip(from) {
@@ -58,7 +70,7 @@ fn past_tag(bytes: &[u8], from: usize) -> (usize, bool) {
             Some(q) if b == q => quote = None,
             Some(_) => {}
             None => match b {
-                b'"' | b'\'' => quote = Some(b),
+                b'"' | b'\'' if quotes => quote = Some(b),
                 b'>' => return (k + 1, last == b'/'),
                 b if b.is_ascii_whitespace() => {}
                 b => last = b,
@@ -122,15 +134,19 @@ mod tests {
     }
 
     #[test]
-    fn tags_inside_comments_cdata_instructions_and_quotes_are_not_counted() {
+    fn tags_inside_comments_cdata_and_instructions_are_not_counted() {
         let text = concat!(
             "<?xml version=\"1.0\"?><!DOCTYPE r [ <!ENTITY e \"<x>\"> ]>",
             "<a><!-- <b><b><b> --><![CDATA[<b><b>]]><?pi <b><b> ?>",
             "<c v=\"<b>\" w='/>'></c></a>"
         );
         assert!(depth_ok(text, 2));
-        // The `w='/>'` value does not make `<c ...>` an empty element: it opens level 2.
+        // `<c ...>` opens level 2.
         assert!(!depth_ok(text, 1));
+        // A `<` inside a quoted value counts: a value the parser reads differently cannot hide
+        // levels from the scan.
+        let quoted = format!("<a v=\"{}\"></a>", "<b>".repeat(5));
+        assert!(!depth_ok(&quoted, 3));
     }
 
     #[test]

@@ -37,12 +37,12 @@ fn urdf_corpus_cases_fail_with_their_messages() {
         (
             "nested 50,000 deep (stack overflow in the XML parser)",
             deep("<a>", "</a>", 50_000),
-            "case.urdf: line 1: XML elements nest deeper than the maximum of 256 levels",
+            "case.urdf: line 1: XML elements nest deeper than the maximum of 64 levels",
         ),
         (
             "nested 257 deep with attributes",
             deep("<a x=\"/>\">", "</a>", 257),
-            "nest deeper than the maximum of 256",
+            "nest deeper than the maximum of 64",
         ),
         (
             "origin 1e200 (overflowing momentum read as no defect)",

@@ -160,7 +160,7 @@ fn xml_nested_50000_deep_is_refused() {
     let m = e.to_string();
     assert!(matches!(e, MorphologyError::TooDeep { .. }), "{m}");
     assert!(
-        m.contains("test.urdf: line 2") && m.contains("deeper than the maximum of 256"),
+        m.contains("test.urdf: line 2") && m.contains("deeper than the maximum of 64"),
         "{m}"
     );
 }
@@ -244,4 +244,28 @@ fn values_at_the_bound_still_load() {
         r#"<joint name="j" type="fixed"><parent link="base"/><child link="big"/><origin xyz="-1e6 0 0"/></joint>"#,
     );
     parse(&text).expect("values of magnitude 1e6 are allowed");
+}
+
+#[test]
+fn nesting_at_the_maximum_depth_inside_every_element_loads_on_a_test_thread() {
+    // Test threads have 2 MiB of stack, the least any caller gives: the deepest accepted nesting
+    // must parse there wherever it is put (the parser's cost per level depends on the element
+    // around it).
+    let nest = |levels: usize| format!("{}{}", "<x>".repeat(levels), "</x>".repeat(levels));
+    let places = [
+        ("<link name=\"base\">", 2),
+        ("<inertial>", 3),
+        ("<mass value=\"1\"/>", 3),
+        ("<joint name=\"hip\" type=\"revolute\">", 2),
+        ("<axis xyz=\"0 1 0\"/>", 2),
+    ];
+    for (after, depth) in places {
+        let text =
+            leg("", "").replacen(after, &format!("{after}{}", nest(MAX_XML_DEPTH - depth)), 1);
+        let r = parse(&text);
+        assert!(
+            r.is_ok() || !matches!(r, Err(MorphologyError::TooDeep { .. })),
+            "{after}"
+        );
+    }
 }

@@ -1,7 +1,7 @@
 //! `mshgnn sweep`: an experiment at every combination of seeds, training ratios and model sizes,
 //! one run folder per point under `--out`, resumable, splittable over machines with `--shard`.
 
-use crate::engine::Engine;
+use crate::cli::ComputeArgs;
 use crate::evaluation::RunResults;
 use crate::outln;
 use crate::output::print_json;
@@ -10,7 +10,6 @@ use crate::sweep::{run_sweep, Shard, Size, SweepAxes};
 use crate::train::TrainOptions;
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
-use mshgnn_model::Backend;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -39,15 +38,9 @@ pub struct SweepArgs {
     /// Maximum epochs of every point (overrides the config).
     #[arg(long)]
     pub epochs: Option<usize>,
-    /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
-    pub backend: Backend,
-    /// Gradients: fused or autodiff.
-    #[arg(long, value_enum, default_value_t = Engine::default())]
-    pub engine: Engine,
-    /// Threads of the fused pass (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
+    /// Backend, engine and threads of every point.
+    #[command(flatten)]
+    pub compute: ComputeArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -63,9 +56,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let opts = TrainOptions {
         epochs: args.epochs,
         quiet: true,
-        backend: args.backend,
-        engine: args.engine,
-        threads: args.threads,
+        backend: args.compute.backend,
+        engine: args.compute.engine,
+        threads: args.compute.threads,
         ..TrainOptions::default()
     };
     let bar = ProgressBar::new(0);

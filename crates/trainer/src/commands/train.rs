@@ -1,10 +1,9 @@
 //! `mshgnn train`.
 
-use crate::engine::Engine;
+use crate::cli::ComputeArgs;
 use crate::outln;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;
-use mshgnn_model::Backend;
 use std::path::PathBuf;
 
 /// Arguments of `mshgnn train`.
@@ -32,15 +31,9 @@ pub struct TrainArgs {
     /// listed on stderr).
     #[arg(long, requires = "resume")]
     pub force: bool,
-    /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
-    pub backend: Backend,
-    /// Gradients: fused (the hand-written pass) or autodiff (Burn's graph on the backend).
-    #[arg(long, value_enum, default_value_t = Engine::default())]
-    pub engine: Engine,
-    /// Threads of the fused pass, each on a share of every batch (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
+    /// Backend, engine and threads.
+    #[command(flatten)]
+    pub compute: ComputeArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -58,9 +51,9 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             resume: args.resume,
             force: args.force,
             quiet: args.quiet,
-            backend: args.backend,
-            engine: args.engine,
-            threads: args.threads,
+            backend: args.compute.backend,
+            engine: args.compute.engine,
+            threads: args.compute.threads,
         },
     )?;
     outln!("{}", dir.display());
