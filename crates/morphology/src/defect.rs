@@ -19,6 +19,9 @@ pub fn symmetry_defect(
     samples: usize,
     seed: u64,
 ) -> Result<Vec<(String, f64)>> {
+    if samples == 0 {
+        return Err(MorphologyError::NoSamples);
+    }
     let tree = &robot.tree;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let states: Vec<_> = (0..samples).map(|_| tree.sample_state(&mut rng)).collect();

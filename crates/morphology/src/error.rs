@@ -92,6 +92,9 @@ pub enum MorphologyError {
         /// Which quantity, at which sample, and the likely cause.
         problem: String,
     },
+    /// A symmetry defect over no sampled states would report a perfect symmetry it never measured.
+    #[error("the symmetry defect needs at least one sampled state (0 given)")]
+    NoSamples,
     /// A state vector has the wrong length for the robot.
     #[error("state has {got} entries, the robot has {expected} joints")]
     StateLength {

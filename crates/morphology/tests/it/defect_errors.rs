@@ -70,3 +70,15 @@ fn an_origin_of_1e200_is_a_non_finite_defect_error_not_zero() {
     );
     assert!(m.contains("not finite"), "{m}");
 }
+
+#[test]
+fn a_defect_over_no_samples_is_an_error_not_a_perfect_symmetry() {
+    let tree = KinematicTree::new(two_legs(), &TreeOptions::default()).unwrap();
+    let robot = Robot {
+        tree,
+        symmetry: None,
+    };
+    let group = Group::generate("c2", &[&mirror()], &robot.tree, Path::new("two.toml")).unwrap();
+    let e = symmetry_defect(&robot, &group, 0, 1).unwrap_err();
+    assert!(matches!(e, MorphologyError::NoSamples), "{e}");
+}
