@@ -163,6 +163,18 @@ pub struct ArraySpec {
     pub optional: bool,
 }
 
+impl ArraySpec {
+    /// An array every file of the format holds.
+    pub const fn required(key: &'static str, columns: Columns, role: Role) -> Self {
+        Self {
+            key,
+            columns,
+            role,
+            optional: false,
+        }
+    }
+}
+
 /// The table of one `.mat` format.
 #[derive(Debug, Clone, Copy)]
 pub struct MatLayout {
@@ -194,30 +206,10 @@ pub const UMICH_CONTACT: MatLayout = MatLayout {
     joint_suffixes: &["hip_joint", "thigh_joint", "calf_joint"],
     foot_suffix: "foot",
     arrays: &[
-        ArraySpec {
-            key: "imu_acc",
-            columns: Columns::Base3,
-            role: Role::Input("imu_acc"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "imu_omega",
-            columns: Columns::Base3,
-            role: Role::Input("imu_omega"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "q",
-            columns: Columns::PerJoint,
-            role: Role::Input("q"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "qd",
-            columns: Columns::PerJoint,
-            role: Role::Input("dq"),
-            optional: false,
-        },
+        ArraySpec::required("imu_acc", Columns::Base3, Role::Input("imu_acc")),
+        ArraySpec::required("imu_omega", Columns::Base3, Role::Input("imu_omega")),
+        ArraySpec::required("q", Columns::PerJoint, Role::Input("q")),
+        ArraySpec::required("qd", Columns::PerJoint, Role::Input("dq")),
         ArraySpec {
             key: "tau_est",
             columns: Columns::PerJoint,
@@ -225,24 +217,9 @@ pub const UMICH_CONTACT: MatLayout = MatLayout {
             // The UMich files do not all hold it, and the paper's contact inputs never use it.
             optional: true,
         },
-        ArraySpec {
-            key: "p",
-            columns: Columns::PerFoot3,
-            role: Role::Input("p"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "v",
-            columns: Columns::PerFoot3,
-            role: Role::Input("v"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "contacts",
-            columns: Columns::PerFoot,
-            role: Role::ContactTarget,
-            optional: false,
-        },
+        ArraySpec::required("p", Columns::PerFoot3, Role::Input("p")),
+        ArraySpec::required("v", Columns::PerFoot3, Role::Input("v")),
+        ArraySpec::required("contacts", Columns::PerFoot, Role::ContactTarget),
     ],
 };
 
@@ -256,42 +233,12 @@ pub const QUADSDK_GRF: MatLayout = MatLayout {
     joint_suffixes: &["hip_joint", "thigh_joint", "calf_joint"],
     foot_suffix: "foot",
     arrays: &[
-        ArraySpec {
-            key: "imu_acc",
-            columns: Columns::Base3,
-            role: Role::Input("imu_acc"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "imu_omega",
-            columns: Columns::Base3,
-            role: Role::Input("imu_omega"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "q",
-            columns: Columns::PerJoint,
-            role: Role::Input("q"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "qd",
-            columns: Columns::PerJoint,
-            role: Role::Input("dq"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "tau",
-            columns: Columns::PerJoint,
-            role: Role::Input("tau"),
-            optional: false,
-        },
-        ArraySpec {
-            key: "F",
-            columns: Columns::PerFoot3,
-            role: Role::WorldForceTarget,
-            optional: false,
-        },
+        ArraySpec::required("imu_acc", Columns::Base3, Role::Input("imu_acc")),
+        ArraySpec::required("imu_omega", Columns::Base3, Role::Input("imu_omega")),
+        ArraySpec::required("q", Columns::PerJoint, Role::Input("q")),
+        ArraySpec::required("qd", Columns::PerJoint, Role::Input("dq")),
+        ArraySpec::required("tau", Columns::PerJoint, Role::Input("tau")),
+        ArraySpec::required("F", Columns::PerFoot3, Role::WorldForceTarget),
         ArraySpec {
             key: "r_p",
             columns: Columns::Fixed(3),
