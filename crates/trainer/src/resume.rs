@@ -5,21 +5,19 @@
 use crate::checkpointer::{Checkpointer, FixedFiles};
 use crate::experiment::Experiment;
 use crate::run_dir::files;
-use anyhow::{Context, Result};
+use anyhow::Result;
 
-/// The differences between the committed run and the one asked for: the experiment's settings
+/// The differences between the committed run (`saved`, its committed config) and the one asked for: the experiment's settings
 /// (all but the number of epochs, which a resume may raise), the data store's checksum and the
 /// run's fixed files.
 pub fn changes(
     checkpointer: &Checkpointer,
+    saved: &Experiment,
     experiment: &Experiment,
     fixed: &FixedFiles,
     data_checksum: &str,
 ) -> Result<Vec<String>> {
-    let saved_text = String::from_utf8(checkpointer.committed(files::CONFIG)?)
-        .with_context(|| format!("{}: not UTF-8", files::CONFIG))?;
-    let mut saved: Experiment = toml::from_str(&saved_text)
-        .with_context(|| format!("the run's {} is not a valid experiment", files::CONFIG))?;
+    let mut saved = saved.clone();
     saved.train.epochs = experiment.train.epochs;
     let mut out = Vec::new();
     diff_values(

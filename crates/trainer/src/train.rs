@@ -212,7 +212,7 @@ fn open_run<'a>(
             config.display()
         );
     }
-    let changes = resume::changes(&checkpointer, experiment, fixed, data_checksum)?;
+    let changes = resume::changes(&checkpointer, &saved, experiment, fixed, data_checksum)?;
     if !changes.is_empty() && !force {
         bail!(
             "{}: cannot resume, the run was made with other settings:\n  {}\npass --resume --force to go on with the new ones",
