@@ -65,4 +65,30 @@ impl Representation {
         let k = self.pseudo_vector * Vector3::new(h[3], h[4], h[5]);
         [l.x, l.y, l.z, k.x, k.y, k.z]
     }
+
+    /// The permutation this element induces on joint contact states (the 16-way label of the
+    /// CNN baseline on a quadruped; paper, Experiments): state `s` has bit `f` set when foot `f`
+    /// (in the tree's foot order) is in contact, and `g` carries foot `src` onto foot `dst`, so
+    /// bit `dst` of `g . s` is bit `src` of `s`. Entry `s` of the result is `g . s`; there are
+    /// `2^n_feet` states.
+    pub fn contact_states(&self) -> Vec<usize> {
+        let nf = self.foot_labels.nrows();
+        let mut moves = vec![0usize; nf];
+        for dst in 0..nf {
+            for (src, to) in moves.iter_mut().enumerate() {
+                if self.foot_labels[(dst, src)] != 0.0 {
+                    *to = dst;
+                }
+            }
+        }
+        (0..1usize << nf)
+            .map(|s| {
+                moves
+                    .iter()
+                    .enumerate()
+                    .filter(|&(src, _)| s >> src & 1 == 1)
+                    .fold(0, |t, (_, &dst)| t | 1 << dst)
+            })
+            .collect()
+    }
 }

@@ -255,3 +255,39 @@ fn real_solo_is_measurably_asymmetric_under_the_shipped_symmetry() {
     let d = symmetry_defect(&r, &g, 200, 3).unwrap();
     assert!(d.iter().all(|(_, e)| *e > 1e-5 && *e < 0.1), "{d:?}");
 }
+
+#[test]
+fn contact_state_permutations_compose_like_the_group_and_move_each_foot_bit() {
+    for (name, groups) in SHIPPED {
+        let r = robot(name);
+        let nf = r.tree.feet.len();
+        for key in groups {
+            let g = r.group(key).unwrap_or_else(|e| panic!("{e}"));
+            let perms: Vec<Vec<usize>> = g
+                .elements
+                .iter()
+                .map(|e| Representation::new(&e.action, &r.tree).contact_states())
+                .collect();
+            for (a, pa) in perms.iter().enumerate() {
+                let mut sorted = pa.clone();
+                sorted.sort_unstable();
+                assert_eq!(
+                    sorted,
+                    (0..1 << nf).collect::<Vec<_>>(),
+                    "{name} {key}: a bijection"
+                );
+                let labels = &Representation::new(&g.elements[a].action, &r.tree).foot_labels;
+                for src in 0..nf {
+                    let dst = (0..nf).find(|&d| labels[(d, src)] == 1.0).unwrap();
+                    assert_eq!(pa[1 << src], 1 << dst, "{name} {key}: foot {src} alone");
+                }
+                for (b, pb) in perms.iter().enumerate() {
+                    let ab = &perms[g.cayley[a][b]];
+                    for s in 0..1 << nf {
+                        assert_eq!(pa[pb[s]], ab[s], "{name} {key}: ({a} {b}) on state {s}");
+                    }
+                }
+            }
+        }
+    }
+}
