@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The paper's contact and GRF experiments on the simulated sets (scripts/make-sim-datasets.sh):
+# MS-HGNN C2, K4 and MI-HGNN on Mini-Cheetah contact with the contact seeds, the four GRF models on
+# A1 with the GRF seeds, the sample-efficiency sweep on contact (seed 3407), a report of each, and
+# last the full-size K4 contact run on every window. Resumable: run it again after an interruption
+# and finished points are skipped, a killed run resumes. Wall times on 2 cores are in the README.
+#
+#   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios full (default: all)
+# MSHGNN=path/to/mshgnn skips the release build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [[ -z "${MSHGNN:-}" ]]; then
+    cargo build --release --workspace --bin mshgnn
+fi
+bin="${MSHGNN:-${CARGO_TARGET_DIR:-target}/release/mshgnn}"
+steps=("$@")
+[[ ${#steps[@]} -eq 0 ]] && steps=(contact grf ratios full)
+if [[ ! -d datasets/generated/mini_cheetah-contact-sim || ! -d datasets/generated/a1-grf-sim ]]; then
+    MSHGNN="$bin" bash scripts/make-sim-datasets.sh
+fi
+timed() { # name command...: runs the command and appends its wall time to runs/sim-times.txt
+    local name=$1 start rc=0
+    shift
+    start=$(date +%s)
+    "$@" || rc=$?
+    mkdir -p runs
+    echo "$name rc=$rc $(( $(date +%s) - start )) s" >> runs/sim-times.txt
+    return $rc
+}
+contact=(c2 k4 mi-hgnn)
+grf=(c2-1d c2-3d mi-hgnn-1d mi-hgnn-3d)
+for step in "${steps[@]}"; do
+    case $step in
+    contact)
+        for m in "${contact[@]}"; do
+            timed "contact-$m" "$bin" sweep --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/sim-contact-$m" --seeds 0,5,42,3407
+        done
+        "$bin" report "${contact[@]/#/runs/sim-contact-}" --out runs/report-sim-contact
+        ;;
+    grf)
+        for m in "${grf[@]}"; do
+            timed "grf-$m" "$bin" sweep --config "configs/experiments/sim-grf-a1-$m.toml" \
+                --out "runs/sim-grf-$m" --seeds 0,10,42,3407
+        done
+        "$bin" report "${grf[@]/#/runs/sim-grf-}" --out runs/report-sim-grf
+        ;;
+    ratios)
+        for m in "${contact[@]}"; do
+            timed "ratios-$m" "$bin" sweep --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/sim-ratios-$m" --seeds 3407 \
+                --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
+        done
+        "$bin" report "${contact[@]/#/runs/sim-ratios-}" --out runs/report-sim-ratios
+        ;;
+    full)
+        run=runs/sim-contact-full-k4
+        config=configs/experiments/sim-contact-mini_cheetah-k4-full.toml
+        if [[ -f $run/results.json ]]; then
+            echo "full: $run has finished"
+        elif [[ -f $run/manifest.json ]]; then
+            timed full-k4-resumed "$bin" train --config "$config" --out "$run" --resume
+        else
+            timed full-k4 "$bin" train --config "$config" --out "$run"
+        fi
+        "$bin" report "$run" --out runs/report-sim-full
+        ;;
+    *)
+        echo "sim-experiments: unknown step $step (contact grf ratios full)" >&2
+        exit 2
+        ;;
+    esac
+done
