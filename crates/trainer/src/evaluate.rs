@@ -2,8 +2,8 @@
 
 use crate::dataset::{Dataset, WindowRef};
 use crate::metrics::{
-    contact_metrics, mean_cosine, mse, rmse, ByName, ComMetrics, ContactMetrics, GrfMetrics,
-    Metrics,
+    contact_metrics, mean_cosine, mse, reference_com_metrics, rmse, ByName, ComMetrics,
+    ContactMetrics, GrfMetrics, Metrics,
 };
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_model::{encode_host, task_loss, HostBatch, MsHgnn, Network, Task};
@@ -17,6 +17,9 @@ pub struct Predictions {
     pub truth: Vec<f32>,
     /// Mean task loss.
     pub loss: f64,
+    /// Every output node's prediction on its physical branch, `[n, nodes, node_width]` (the
+    /// reference's momentum metrics read each base node's), and `nodes`.
+    pub instances: (Vec<f32>, usize),
 }
 
 /// A batch prepared on the host: encoded inputs and `[batch, target_width]` targets.
@@ -92,18 +95,24 @@ pub fn predict(
     let mut truth = Vec::with_capacity(windows.len() * data.target_width());
     let mut loss = 0.0;
     let mut buf = Vec::new();
+    let mut instances = Vec::new();
+    let nodes = net.decoder.nodes;
     for chunk in windows.chunks(batch.max(1)) {
         let (inputs, targets) = batch_tensors(net, data, chunk, device, &mut buf);
         let out = model.forward(inputs);
         let l: f64 = task_loss(net.spec.task, &out, targets.clone()).into_scalar::<f32>() as f64;
         loss += l * chunk.len() as f64;
         pred.extend(out.prediction.try_into_vec_as::<f32>().unwrap_or_default());
+        if net.spec.task == Task::Com {
+            instances.extend(out.instances.try_into_vec_as::<f32>().unwrap_or_default());
+        }
         truth.extend(targets.try_into_vec_as::<f32>().unwrap_or_default());
     }
     Predictions {
         pred,
         truth,
         loss: loss / windows.len().max(1) as f64,
+        instances: (instances, nodes),
     }
 }
 
@@ -158,16 +167,22 @@ pub fn metrics(
             })
         }
         Task::Com => {
+            let unstandardise = |x: &mut [f32]| {
+                if let Some(s) = &data.target_std {
+                    s.invert(x);
+                }
+            };
             let (mut pr, mut tr) = (p.pred.clone(), p.truth.clone());
-            if let Some(s) = &data.target_std {
-                s.invert(&mut pr);
-                s.invert(&mut tr);
-            }
+            unstandardise(&mut pr);
+            unstandardise(&mut tr);
+            let (instances, nodes) = &p.instances;
             Metrics::Com(ComMetrics {
                 lin_cos: mean_cosine(&pr, &tr, 6, 0),
                 ang_cos: mean_cosine(&pr, &tr, 6, 3),
                 mse: mse(&p.pred, &p.truth),
                 loss: p.loss,
+                reference: (instances.len() == p.truth.len() * nodes)
+                    .then(|| reference_com_metrics(instances, *nodes, &p.truth, unstandardise)),
             })
         }
     }

@@ -90,6 +90,84 @@ pub struct ComMetrics {
     pub mse: f64,
     /// Mean task loss.
     pub loss: f64,
+    /// The same quantities as the reference computes them, on every base node's output rather
+    /// than their average (absent in results written before they were added).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceComMetrics>,
+}
+
+/// Momentum metrics as the reference's training code computes them (lunarlab-gatech/MorphSym-HGNN,
+/// `gnnLightning_com.py`): every base node's output is compared with the target repeated once per
+/// base node. The MSE is over all of them in standardised units; each cosine is of one sample's
+/// un-standardised linear (or angular) parts of all base nodes, concatenated, against the repeated
+/// target, averaged over samples. (The reference accumulates `CosineEmbeddingLoss`, one minus
+/// this cosine; the paper reports the similarity.) With one base node (MI-HGNN) they equal
+/// [`ComMetrics`]' own figures.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ReferenceComMetrics {
+    /// Mean cosine similarity of the concatenated linear parts.
+    pub lin_cos: f64,
+    /// Mean cosine similarity of the concatenated angular parts.
+    pub ang_cos: f64,
+    /// MSE over every base node's output, standardised.
+    pub mse: f64,
+}
+
+/// [`ReferenceComMetrics`] of base-node outputs `instances` (`[n, nodes, 6]`, standardised, each
+/// carried onto the physical frame by the decoder) against `truth` (`[n, 6]`, standardised);
+/// `unstandardise` undoes the standardisation of one 6-vector row at a time.
+pub fn reference_com_metrics(
+    instances: &[f32],
+    nodes: usize,
+    truth: &[f32],
+    unstandardise: impl Fn(&mut [f32]),
+) -> ReferenceComMetrics {
+    let n = truth.len() / 6;
+    let nodes = nodes.max(1);
+    let mut squared = 0.0;
+    let (mut lin, mut ang) = (0.0, 0.0);
+    for i in 0..n {
+        let mut t = truth[i * 6..(i + 1) * 6].to_vec();
+        let mut dots = [0.0f64; 2];
+        let mut norms = [0.0f64; 2];
+        let mut p_all = instances[i * nodes * 6..(i + 1) * nodes * 6].to_vec();
+        for p in p_all.chunks(6) {
+            for (a, b) in p.iter().zip(&t) {
+                squared += (f64::from(*a) - f64::from(*b)).powi(2);
+            }
+        }
+        unstandardise(&mut t);
+        for p in p_all.chunks_mut(6) {
+            unstandardise(p);
+            for part in 0..2 {
+                for c in 3 * part..3 * part + 3 {
+                    dots[part] += f64::from(p[c]) * f64::from(t[c]);
+                    norms[part] += f64::from(p[c]).powi(2);
+                }
+            }
+        }
+        let cos = |part: usize| {
+            let nt: f64 = t[3 * part..3 * part + 3]
+                .iter()
+                .map(|v| f64::from(*v).powi(2))
+                .sum::<f64>()
+                * nodes as f64;
+            let d = (norms[part] * nt).sqrt();
+            if d > 0.0 {
+                dots[part] / d
+            } else {
+                0.0
+            }
+        };
+        lin += cos(0);
+        ang += cos(1);
+    }
+    let n_f = n.max(1) as f64;
+    ReferenceComMetrics {
+        lin_cos: lin / n_f,
+        ang_cos: ang / n_f,
+        mse: squared / (n_f * nodes as f64 * 6.0),
+    }
 }
 
 /// The paper's metrics of one task.
@@ -263,12 +341,52 @@ mod tests {
             ang_cos: 0.2,
             mse: 0.3,
             loss: 0.4,
+            reference: None,
         });
         assert_eq!(
             serde_json::to_value(&com).unwrap(),
             serde_json::json!({"lin_cos": 0.1, "ang_cos": 0.2, "mse": 0.3, "loss": 0.4})
         );
         assert_eq!(com.primary(), 0.2);
+    }
+
+    #[test]
+    fn reference_metrics_concatenate_base_nodes_and_equal_ours_with_one_node() {
+        // Two samples, two base nodes; standardisation x * 2 + 1.
+        let unstd = |x: &mut [f32]| x.iter_mut().for_each(|v| *v = *v * 2.0 + 1.0);
+        let truth = [0.5, 0.0, 0.0, 0.0, 0.5, 0.0, 1.0, 1.0, -0.5, -0.5, 0.0, 0.0];
+        // Sample 0: node 0 exact, node 1 off by +1 in every component.
+        // Sample 1: both nodes exact.
+        let mut inst = Vec::new();
+        inst.extend_from_slice(&truth[..6]);
+        inst.extend(truth[..6].iter().map(|v| v + 1.0));
+        inst.extend_from_slice(&truth[6..]);
+        inst.extend_from_slice(&truth[6..]);
+        let r = reference_com_metrics(&inst, 2, &truth, unstd);
+        assert!((r.mse - 6.0 / 24.0).abs() < 1e-12, "{r:?}");
+        // Sample 0 linear, un-standardised: truth (2, 1, 1), node 1 (4, 3, 3).
+        let t = [2.0f64, 1.0, 1.0];
+        let q = [4.0f64, 3.0, 3.0];
+        let dot = t.iter().map(|v| v * v).sum::<f64>()
+            + t.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>();
+        let np =
+            (t.iter().map(|v| v * v).sum::<f64>() + q.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        let nt = (2.0 * t.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        let expected_lin = (dot / (np * nt) + 1.0) / 2.0;
+        assert!(
+            (r.lin_cos - expected_lin).abs() < 1e-6,
+            "{} vs {expected_lin}",
+            r.lin_cos
+        );
+        assert!(r.lin_cos < 1.0);
+        // One node: the reference's figures are ours.
+        let one = reference_com_metrics(&inst[..6], 1, &truth[..6], unstd);
+        let (mut p, mut tt) = (inst[..6].to_vec(), truth[..6].to_vec());
+        unstd(&mut p);
+        unstd(&mut tt);
+        assert!((one.lin_cos - mean_cosine(&p, &tt, 6, 0)).abs() < 1e-12);
+        assert!((one.ang_cos - mean_cosine(&p, &tt, 6, 3)).abs() < 1e-12);
+        assert!((one.mse - mse(&inst[..6], &truth[..6])).abs() < 1e-12);
     }
 
     #[test]

@@ -201,6 +201,8 @@ fn grf(out: &mut String, rows: &[Row]) {
     out.push('\n');
 }
 
+/// Our averaged figures, then the reference's per-base-node ones
+/// ([`crate::metrics::ReferenceComMetrics`]) where the runs recorded them.
 fn com(out: &mut String, rows: &[Row]) {
     let (size, ratio, data) = varying(rows);
     let _ = writeln!(out, "## Centroidal momentum\n");
@@ -210,27 +212,49 @@ fn com(out: &mut String, rows: &[Row]) {
         "lin cos".into(),
         "ang cos".into(),
         "test MSE".into(),
+        "lin cos (ref)".into(),
+        "ang cos (ref)".into(),
+        "test MSE (ref)".into(),
         "runs".into(),
     ]);
     header(out, &h);
+    type Pick = fn(&Metrics) -> Option<f64>;
+    let picks: [Pick; 6] = [
+        |m| match m {
+            Metrics::Com(m) => Some(m.lin_cos),
+            _ => None,
+        },
+        |m| match m {
+            Metrics::Com(m) => Some(m.ang_cos),
+            _ => None,
+        },
+        |m| match m {
+            Metrics::Com(m) => Some(m.mse),
+            _ => None,
+        },
+        |m| match m {
+            Metrics::Com(m) => m.reference.as_ref().map(|r| r.lin_cos),
+            _ => None,
+        },
+        |m| match m {
+            Metrics::Com(m) => m.reference.as_ref().map(|r| r.ang_cos),
+            _ => None,
+        },
+        |m| match m {
+            Metrics::Com(m) => m.reference.as_ref().map(|r| r.mse),
+            _ => None,
+        },
+    ];
     for r in rows {
         let mut c = lead(r, size, ratio, data);
         c.push(r.params());
-        for f in [
-            |m: &Metrics| match m {
-                Metrics::Com(m) => Some(m.lin_cos),
-                _ => None,
-            },
-            |m: &Metrics| match m {
-                Metrics::Com(m) => Some(m.ang_cos),
-                _ => None,
-            },
-            |m: &Metrics| match m {
-                Metrics::Com(m) => Some(m.mse),
-                _ => None,
-            },
-        ] {
-            c.push(show(&r.values(f), 4));
+        for f in picks {
+            let v = r.values(f);
+            c.push(if v.is_empty() {
+                "-".into()
+            } else {
+                show(&v, 4)
+            });
         }
         c.push(r.runs.len().to_string());
         line(out, &c);
