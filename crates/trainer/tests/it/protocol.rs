@@ -38,6 +38,16 @@ fn a_finished_run_records_both_weights_results_and_eval_picks_either() {
         );
         assert_eq!(v["mse"], results[weights]["mse"], "{weights}");
         assert_eq!(v["lin_cos"], results[weights]["lin_cos"], "{weights}");
+        assert_eq!(v["reference"], results[weights]["reference"], "{weights}");
+        // The reference's MSE is over both C2 base nodes' outputs; ours is of their average,
+        // which can only be closer to the target (Jensen).
+        let (ours, theirs) = (
+            v["mse"].as_f64().unwrap(),
+            v["reference"]["mse"].as_f64().unwrap(),
+        );
+        assert!(theirs >= ours - 1e-9, "{weights}: {theirs} < {ours}");
+        let cos = v["reference"]["lin_cos"].as_f64().unwrap();
+        assert!((-1.0..=1.0).contains(&cos), "{weights}: {cos}");
     }
     // The run folder alone means its best weights.
     let v = eval_json(&["--checkpoint", run_s]);
