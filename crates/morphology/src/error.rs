@@ -95,6 +95,22 @@ pub enum MorphologyError {
     /// A symmetry defect over no sampled states would report a perfect symmetry it never measured.
     #[error("the symmetry defect needs at least one sampled state (0 given)")]
     NoSamples,
+    /// A URDF has no body where two or more branches meet, so no symmetry can be detected.
+    #[error("{path}: no detectable base: {problem}")]
+    NoBase {
+        /// The URDF.
+        path: PathBuf,
+        /// Why, naming the root link and its actuated joints.
+        problem: String,
+    },
+    /// Symmetry detection was asked something it cannot do (e.g. a tolerance that is not positive).
+    #[error("{path}: symmetry detection: {problem}")]
+    Detection {
+        /// The URDF.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
     /// A state vector has the wrong length for the robot.
     #[error("state has {got} entries, the robot has {expected} joints")]
     StateLength {

@@ -7,6 +7,7 @@
 
 mod defect;
 mod description;
+pub mod detect;
 mod error;
 mod group;
 mod inertia;

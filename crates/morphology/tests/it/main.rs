@@ -3,6 +3,7 @@
 
 mod corpus;
 mod defect_errors;
+mod detect;
 mod file_limits;
 mod fuzz;
 mod shipped_robots;
