@@ -23,6 +23,8 @@ pub enum Command {
     Params(commands::params::ParamsArgs),
     /// Check f(g.x) = g.f(x) for every group element on random inputs.
     CheckEquivariance(commands::check::CheckArgs),
+    /// Detect a robot's symmetry group from its URDF alone and write its symmetry file.
+    DetectSymmetry(commands::detect_symmetry::DetectArgs),
     /// Turn raw data files into a preprocessed store.
     Preprocess(commands::preprocess::PreprocessArgs),
     /// Train an experiment.
@@ -48,6 +50,7 @@ impl Cli {
             Command::Graph(a) => commands::graph::run(a),
             Command::Params(a) => commands::params::run(a),
             Command::CheckEquivariance(a) => commands::check::run(a),
+            Command::DetectSymmetry(a) => commands::detect_symmetry::run(a),
             Command::Preprocess(a) => commands::preprocess::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),

@@ -617,8 +617,8 @@ impl Detection {
 }
 
 /// `target` relative to the folder `from` (both as given, made absolute against the current
-/// folder): what a symmetry file in `from` writes as its `urdf`. Falls back to the absolute path
-/// when the two share no root.
+/// folder): what a symmetry file in `from` writes as its `urdf`. The absolute path when the two
+/// share nothing below the file system's root (a `../../..` chain would break when either moves).
 pub fn relative_path(target: &Path, from: &Path) -> PathBuf {
     let absolute = |p: &Path| {
         std::fs::canonicalize(p).unwrap_or_else(|_| {
@@ -631,7 +631,7 @@ pub fn relative_path(target: &Path, from: &Path) -> PathBuf {
     let tc: Vec<_> = t.components().collect();
     let fc: Vec<_> = f.components().collect();
     let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
-    if common == 0 {
+    if common <= 1 {
         return t;
     }
     let mut out = PathBuf::new();

@@ -206,7 +206,7 @@ pub fn branch_words(shape: &Shape, perm: &[usize], names: &[String]) -> String {
         parts.push(format!("{lead}{}", cycles.join(", ")));
     }
     if !kept.is_empty() {
-        parts.push(format!("keeps {} on itself", kept.join(", ")));
+        parts.push(format!("keeps {} (each onto itself)", kept.join(", ")));
     }
     parts.join("; ")
 }

@@ -112,3 +112,282 @@ fn detection_contains_each_shipped_robots_largest_group_as_the_same_actions() {
         }
     }
 }
+
+/// The text of the `<{tag} name="{name}" ...> ... </{tag}>` element, edited by `f`.
+fn edit(text: &str, tag: &str, name: &str, f: impl Fn(&str) -> String) -> String {
+    let open = format!("<{tag} name=\"{name}\"");
+    let start = text.find(&open).unwrap_or_else(|| panic!("no {open}"));
+    let close = format!("</{tag}>");
+    let end = start + text[start..].find(&close).expect("closing tag") + close.len();
+    format!("{}{}{}", &text[..start], f(&text[start..end]), &text[end..])
+}
+
+/// `block` with the numbers of the first attribute written `{attr}="` (e.g. ` ixx`, `<axis xyz`;
+/// one or several numbers, space separated) mapped by `f`.
+fn map_attr(block: &str, attr: &str, f: impl Fn(f64) -> f64) -> String {
+    let key = format!("{attr}=\"");
+    let at = block.find(&key).unwrap_or_else(|| panic!("no {attr} in {block}")) + key.len();
+    let len = block[at..].find('"').expect("closing quote");
+    let values: Vec<String> = block[at..at + len]
+        .split_whitespace()
+        .map(|v| format!("{:?}", f(v.parse::<f64>().expect("a number"))))
+        .collect();
+    format!("{}{}{}", &block[..at], values.join(" "), &block[at + len..])
+}
+
+/// One leg 20 % heavier: every link whose name starts with `leg` gets 1.2 times its mass and
+/// inertia.
+fn heavier_leg(text: &str, links: &[&str]) -> String {
+    links.iter().fold(text.to_string(), |t, link| {
+        edit(&t, "link", link, |block| {
+            [" value", " ixx", " ixy", " ixz", " iyy", " iyz", " izz"]
+                .iter()
+                .fold(block.to_string(), |b, a| map_attr(&b, a, |v| 1.2 * v))
+        })
+    })
+}
+
+fn read(name: &str) -> String {
+    std::fs::read_to_string(urdf(name)).expect("shipped URDF")
+}
+
+fn accepted_words(d: &Detection) -> Vec<String> {
+    d.candidates
+        .iter()
+        .filter(|c| c.verdict.accepted())
+        .map(|c| c.words.clone())
+        .collect()
+}
+
+/// The candidates accepted on `original` and rejected on `mutated`, each with its reason.
+fn broken_by(original: &Detection, mutated: &Detection) -> Vec<(String, String)> {
+    let before = accepted_words(original);
+    mutated
+        .candidates
+        .iter()
+        .filter(|c| before.contains(&c.words) && !c.verdict.accepted())
+        .map(|c| (c.words.clone(), c.reason.clone()))
+        .collect()
+}
+
+const MC_FL: [&str; 4] = ["FL_hip", "FL_thigh", "FL_calf", "FL_foot"];
+const HEX_LM: [&str; 4] = ["LM_coxa", "LM_femur", "LM_tibia", "LM_foot"];
+
+#[test]
+fn a_heavier_quadruped_leg_removes_every_symmetry_that_moves_it_naming_the_leg() {
+    let original = detect_file(&urdf("mini_cheetah"), None);
+    let mutated = detect_text(&heavier_leg(&read("mini_cheetah"), &MC_FL), None);
+    // Every non-identity element of K4 moves FL, so nothing is left.
+    assert_eq!(mutated.group.order(), 1, "{}", summary(&mutated));
+    let broken = broken_by(&original, &mutated);
+    assert_eq!(broken.len(), 3, "{broken:?}");
+    for (what, reason) in &broken {
+        assert!(reason.contains("above the tolerance"), "{what}: {reason}");
+        assert!(reason.contains("FL"), "{what}: {reason}");
+    }
+}
+
+#[test]
+fn a_heavier_middle_leg_keeps_only_the_reflection_that_maps_it_onto_itself() {
+    let original = detect_file(&urdf("hexapod"), None);
+    assert_eq!(original.group.name, "K4");
+    let mutated = detect_text(&heavier_leg(&read("hexapod"), &HEX_LM), None);
+    assert_eq!(mutated.group.order(), 2, "{}", summary(&mutated));
+    assert_eq!(mutated.generators[0].entry.name, "gt");
+    let broken = broken_by(&original, &mutated);
+    let words: Vec<&str> = broken.iter().map(|(w, _)| w.as_str()).collect();
+    assert_eq!(
+        words,
+        [
+            "sagittal reflection (y -> -y)",
+            "rotation by 180 degrees about the base z axis"
+        ],
+        "{broken:?}"
+    );
+    for (what, reason) in &broken {
+        assert!(reason.contains("LM"), "{what}: {reason}");
+    }
+}
+
+#[test]
+fn a_shorter_link_breaks_the_kinematic_match_of_its_leg_only() {
+    // Mini-Cheetah: FL's thigh 10 % shorter; no element keeps FL, so the group is trivial.
+    let short = edit(&read("mini_cheetah"), "joint", "FL_calf_joint", |b| {
+        map_attr(b, "<origin xyz", |v| 0.9 * v)
+    });
+    let original = detect_file(&urdf("mini_cheetah"), None);
+    let mutated = detect_text(&short, None);
+    assert_eq!(mutated.group.order(), 1, "{}", summary(&mutated));
+    let broken = broken_by(&original, &mutated);
+    assert_eq!(broken.len(), 3, "{broken:?}");
+    for (what, reason) in &broken {
+        assert!(reason.contains("has no image"), "{what}: {reason}");
+        assert!(reason.contains("FL"), "{what}: {reason}");
+    }
+    // Hexapod: LM's femur shorter; the transversal reflection still carries LM onto itself.
+    let short = edit(&read("hexapod"), "joint", "LM_tibia_joint", |b| {
+        map_attr(b, "<origin xyz", |v| 0.9 * v)
+    });
+    let original = detect_file(&urdf("hexapod"), None);
+    let mutated = detect_text(&short, None);
+    assert_eq!(mutated.group.order(), 2, "{}", summary(&mutated));
+    assert_eq!(mutated.generators[0].entry.name, "gt");
+    let broken = broken_by(&original, &mutated);
+    assert_eq!(broken.len(), 2, "{broken:?}");
+    for (what, reason) in &broken {
+        assert!(reason.contains("branch LM has no image") || reason.contains("branch RM has no image"), "{what}: {reason}");
+        assert!(reason.contains("LM"), "{what}: {reason}");
+    }
+}
+
+#[test]
+fn a_flipped_joint_axis_flips_that_joints_sign_and_the_hand_written_file_no_longer_fits() {
+    let text = edit(&read("mini_cheetah"), "joint", "FL_calf_joint", |b| {
+        map_attr(b, "<axis xyz", |v| -v)
+    });
+    let original = detect_file(&urdf("mini_cheetah"), None);
+    let mutated = detect_text(&text, None);
+    // q -> -q on one joint is a reparametrisation: the robot keeps its symmetry ...
+    assert_eq!(mutated.group.name, "K4", "{}", summary(&mutated));
+    for (element, defect) in &mutated.element_defects {
+        assert!(*defect < EXACT, "{element}: {defect:e}");
+    }
+    // ... with the knee sign flipped wherever FL's knee is moved to or from another knee.
+    let fl = 0;
+    let knee = 2;
+    for (a, b) in original.generators.iter().zip(&mutated.generators) {
+        assert_eq!(a.entry.name, b.entry.name);
+        assert_eq!(a.entry.permutation, b.entry.permutation);
+        for (i, (sa, sb)) in a.entry.joint_signs.iter().zip(&b.entry.joint_signs).enumerate() {
+            let onto_fl = a.entry.permutation[i] == "FL";
+            let touches = (i == fl) != onto_fl;
+            for k in 0..3 {
+                let flipped = touches && k == knee;
+                assert_eq!(sb[k], if flipped { -sa[k] } else { sa[k] }, "{} branch {i} joint {k}", a.entry.name);
+            }
+        }
+    }
+    // The shipped (hand-written) signs now fail the momentum check on the mutated description.
+    let dir = std::env::temp_dir().join(format!("mshgnn-detect-flip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp folder");
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, &text).expect("write");
+    let shipped = Robot::from_symmetry_file(
+        &root().join("configs/robots/mini_cheetah/symmetry.toml"),
+        Some(&path),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let group = shipped.group("k4").unwrap_or_else(|e| panic!("{e}"));
+    let defects = mshgnn_morphology::symmetry_defect(&shipped, &group, 200, 0).expect("defect");
+    let _ = std::fs::remove_dir_all(&dir);
+    for (name, defect) in defects {
+        assert!(defect > 0.1, "shipped {name} on the flipped description: {defect:e}");
+    }
+}
+
+#[test]
+fn the_written_file_reads_back_as_the_detected_generators_and_groups() {
+    for name in ["mini_cheetah", "a1", "solo", "tripod", "hexapod"] {
+        let d = detect_file(&urdf(name), None);
+        let at = root().join("configs/robots").join(name).join("detected.toml");
+        let text = d.render(Path::new("robot.urdf"), &at);
+        let file = SymmetryFile::from_str_at(&text, &at).unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        let expect = d.symmetry_file(Path::new("robot.urdf"), &at);
+        assert_eq!(file.urdf, expect.urdf);
+        assert_eq!(file.base, expect.base);
+        let branches = |f: &SymmetryFile| {
+            f.branches
+                .iter()
+                .flatten()
+                .map(|b| (b.name.clone(), b.foot.clone()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(branches(&file), branches(&expect));
+        assert_eq!(file.groups, expect.groups);
+        assert_eq!(file.generators.len(), d.generators.len());
+        for (read, written) in file.generators.iter().zip(&d.generators) {
+            assert_eq!(read.name, written.entry.name);
+            assert_eq!(read.permutation, written.entry.permutation);
+            assert_eq!(read.rotation, written.entry.rotation, "{name}: exact numbers");
+            assert_eq!(read.joint_signs, written.entry.joint_signs);
+        }
+        // The reader's robot gives the detected group, element for element.
+        let robot = Robot::from_symmetry_file(&urdf(name).with_file_name("symmetry.toml"), None)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let generators = file.group_generators(&d.group.key).unwrap_or_else(|e| panic!("{e}"));
+        let g = mshgnn_morphology::Group::generate(&d.group.key, &generators, &d.tree, &at)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(g.order(), d.group.order(), "{name}");
+        assert!(robot.tree.joints.len() == d.tree.joints.len());
+    }
+}
+
+#[test]
+fn the_hexapods_shipped_symmetry_file_is_what_detection_writes() {
+    let d = detect_file(&urdf("hexapod"), None);
+    let at = urdf("hexapod").with_file_name("symmetry.toml");
+    let text = d.render(Path::new("robot.urdf"), &at);
+    let shipped = std::fs::read_to_string(&at).expect("hexapod symmetry.toml");
+    assert_eq!(text, shipped, "rerun mshgnn detect-symmetry --urdf configs/robots/hexapod/robot.urdf --out configs/robots/hexapod/symmetry.toml");
+    // K4 with the middle legs fixed by gt: orbit completion is needed.
+    let gt = d.generators.iter().find(|g| g.entry.name == "gt").expect("gt");
+    assert_eq!(gt.entry.permutation[1], "LM");
+    assert_eq!(gt.entry.permutation[4], "RM");
+}
+
+#[test]
+fn the_tripod_has_its_rotations_and_no_reflection() {
+    let d = detect_file(&urdf("tripod"), None);
+    assert_eq!(d.group.name, "C3");
+    assert!((1..3).all(|a| d.group.element_order(a) == 3));
+    let reflections: Vec<_> = d
+        .candidates
+        .iter()
+        .filter(|c| c.candidate.rotation.determinant() < 0.0 && c.action.is_some())
+        .collect();
+    assert!(!reflections.is_empty());
+    for c in reflections {
+        assert_eq!(c.verdict, Verdict::Rejected, "{}: {}", c.words, c.reason);
+    }
+}
+
+#[test]
+fn detection_refuses_a_urdf_without_base_or_branches_and_a_bad_tolerance() {
+    let single = r#"<robot name="arm">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let run = |text: &str, tolerance: f64| {
+        let description = Description::from_str_at(text, Path::new("arm.urdf")).expect("parses");
+        detect(
+            description,
+            &DetectOptions {
+                tolerance,
+                ..DetectOptions::default()
+            },
+        )
+        .map(|_| ())
+        .expect_err("refused")
+        .to_string()
+    };
+    let e = run(single, 5e-2);
+    assert!(e.contains("arm.urdf") && e.contains("no detectable base") && e.contains("\"j\""), "{e}");
+    let rigid = r#"<robot name="rock">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>"#;
+    let e = run(rigid, 5e-2);
+    assert!(e.contains("rock") || e.contains("no branches"), "{e}");
+    let e = run(&read("solo"), 0.0);
+    assert!(e.contains("tolerance"), "{e}");
+}
+
+#[test]
+fn branch_names_drop_the_common_foot_suffix_when_names_stay_distinct() {
+    use mshgnn_morphology::detect::branch_names;
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    assert_eq!(branch_names(&s(&["FL_foot", "FR_foot"])), s(&["FL", "FR"]));
+    assert_eq!(branch_names(&s(&["FL_FOOT", "HR_FOOT"])), s(&["FL", "HR"]));
+    assert_eq!(branch_names(&s(&["foot", "left_foot"])), s(&["foot", "left_foot"]));
+    assert_eq!(branch_names(&s(&["a1", "b1"])), s(&["a1", "b1"]));
+}

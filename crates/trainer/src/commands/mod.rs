@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod detect_symmetry;
 pub mod eval;
 pub mod graph;
 pub mod params;
