@@ -5,6 +5,7 @@
 
 mod cli_robot_graph;
 mod data_preprocess;
+mod detect_symmetry;
 /// The data crate's `.mat` fixtures, one copy for both crates.
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
