@@ -18,13 +18,16 @@ pub enum Format {
     UmichContact,
     /// A1 ground reaction forces (Quad-SDK/Gazebo, 500 Hz `.mat` sequences).
     QuadsdkGrf,
-    /// Solo centroidal momentum (synthetic, generated from the robot description).
-    SoloCom,
+    /// Centroidal momentum generated from any robot's description (the paper's Solo set is this
+    /// format on Solo). `solo-com`, its earlier name, is still read, so existing configs, stores
+    /// and run folders keep working.
+    #[serde(alias = "solo-com")]
+    GeneratedCom,
 }
 
 impl Format {
     /// Every format, in the order a command line lists them.
-    pub const ALL: [Format; 3] = [Format::UmichContact, Format::QuadsdkGrf, Format::SoloCom];
+    pub const ALL: [Format; 3] = [Format::UmichContact, Format::QuadsdkGrf, Format::GeneratedCom];
 
     /// One line on what the format holds (for a command line's help).
     pub fn description(self) -> &'static str {
@@ -35,8 +38,8 @@ impl Format {
             Format::QuadsdkGrf => {
                 "A1 ground reaction forces (Quad-SDK/Gazebo, 500 Hz `.mat` sequences)"
             }
-            Format::SoloCom => {
-                "Solo centroidal momentum (synthetic, generated from the robot description)"
+            Format::GeneratedCom => {
+                "centroidal momentum generated from a robot description (any robot; the paper's Solo set on solo)"
             }
         }
     }
@@ -46,16 +49,16 @@ impl Format {
         match self {
             Format::UmichContact => "umich-contact",
             Format::QuadsdkGrf => "quadsdk-grf",
-            Format::SoloCom => "solo-com",
+            Format::GeneratedCom => "generated-com",
         }
     }
 
-    /// The table of a `.mat` format (`None` for the generated `solo-com`).
+    /// The table of a `.mat` format (`None` for the generated `generated-com`).
     pub fn layout(self) -> Option<&'static MatLayout> {
         match self {
             Format::UmichContact => Some(&UMICH_CONTACT),
             Format::QuadsdkGrf => Some(&QUADSDK_GRF),
-            Format::SoloCom => None,
+            Format::GeneratedCom => None,
         }
     }
 
@@ -64,7 +67,7 @@ impl Format {
         match self {
             Format::UmichContact => TargetKind::Contact,
             Format::QuadsdkGrf => TargetKind::Grf,
-            Format::SoloCom => TargetKind::Com,
+            Format::GeneratedCom => TargetKind::Com,
         }
     }
 }
@@ -80,13 +83,17 @@ impl std::str::FromStr for Format {
     fn from_str(s: &str) -> Result<Self, DataError> {
         Format::ALL
             .into_iter()
-            .find(|f| f.name() == s)
+            .find(|f| f.name() == s || (*f == Format::GeneratedCom && s == OLD_GENERATED_COM))
             .ok_or_else(|| DataError::Invalid {
                 what: format!("format \"{s}\""),
-                problem: "unknown (formats: umich-contact, quadsdk-grf, solo-com)".into(),
+                problem: "unknown (formats: umich-contact, quadsdk-grf, generated-com)".into(),
             })
     }
 }
+
+/// The earlier name of [`Format::GeneratedCom`], still accepted on the command line and in
+/// manifests.
+pub const OLD_GENERATED_COM: &str = "solo-com";
 
 /// What a store's targets are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -400,5 +407,23 @@ pub fn target_names(kind: TargetKind, robot: &Robot) -> Vec<String> {
         TargetKind::Com => ["lin_x", "lin_y", "lin_z", "ang_x", "ang_y", "ang_z"]
             .map(String::from)
             .to_vec(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_generated_format_reads_its_earlier_name_and_writes_its_new_one() {
+        assert_eq!("solo-com".parse::<Format>().ok(), Some(Format::GeneratedCom));
+        assert_eq!("generated-com".parse::<Format>().ok(), Some(Format::GeneratedCom));
+        let old: Format = serde_json::from_str("\"solo-com\"").expect("old manifest name");
+        assert_eq!(old, Format::GeneratedCom);
+        assert_eq!(
+            serde_json::to_string(&Format::GeneratedCom).expect("serialises"),
+            "\"generated-com\""
+        );
+        assert!("solo-comm".parse::<Format>().is_err());
     }
 }

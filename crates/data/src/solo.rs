@@ -308,7 +308,7 @@ pub fn build_solo_store_with(
     let n = data.joints;
     let names = target_names(TargetKind::Com, robot);
     let header = StoreHeader {
-        format: Format::SoloCom,
+        format: Format::GeneratedCom,
         robot: robot_label.to_string(),
         rate_hz: None,
         channels: channels(&[("q", n), ("dq", n)]),
@@ -411,11 +411,11 @@ pub fn check_solo_store(
         found,
         wanted,
     };
-    if manifest.format != Format::SoloCom {
+    if manifest.format != Format::GeneratedCom {
         return Err(mismatch(
             "format",
             manifest.format.to_string(),
-            "solo-com".into(),
+            Format::GeneratedCom.to_string(),
         ));
     }
     if manifest.robot != robot_label {

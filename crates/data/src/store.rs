@@ -84,7 +84,7 @@ pub struct Manifest {
     pub format: Format,
     /// The robot, by name or path as given.
     pub robot: String,
-    /// Sample rate; `null` for `solo-com`.
+    /// Sample rate; `null` for `generated-com`.
     pub rate_hz: Option<f64>,
     /// Input channels, in column order.
     pub channels: Vec<Channel>,

@@ -11,7 +11,7 @@
 //! history = 1
 //! [data]
 //! store = "datasets/generated/solo-com-20k"      # a preprocessed store (relative to the current folder)
-//! generate = { samples = 20000, seed = 0 }       # solo-com only: make it on first use
+//! generate = { samples = 20000, seed = 0 }       # generated-com only: make it on first use
 //! [train]
 //! batch_size = 256
 //! lr = 1e-3
@@ -50,7 +50,7 @@ fn one() -> usize {
 pub struct DataConfig {
     /// The preprocessed store folder.
     pub store: PathBuf,
-    /// For `solo-com`: generate the store when it is missing.
+    /// For `generated-com`: generate the store when it is missing.
     #[serde(default)]
     pub generate: Option<Generate>,
     /// Sequences held out for testing (contact and GRF); the others are split train/val.

@@ -70,7 +70,7 @@ pub fn ensure_solo_store(dir: &Path, robot: &str, samples: usize, seed: u64) -> 
     if !store_exists(dir) {
         let loaded = load_robot(robot, None)?;
         eprintln!(
-            "generating the solo-com store in {} ({samples} samples, seed {seed})",
+            "generating the generated-com store in {} ({samples} samples, seed {seed})",
             dir.display()
         );
         let (_, store) = write_solo_store_with(

@@ -76,7 +76,7 @@ fn split_sizes_and_orbit_extension() {
             ("test", 600, Some("test"))
         ]
     );
-    assert_eq!(m.format, Format::SoloCom);
+    assert_eq!(m.format, Format::GeneratedCom);
     assert_eq!(m.rate_hz, None);
     assert_eq!(m.targets.kind, TargetKind::Com);
     assert_eq!(
@@ -171,7 +171,7 @@ fn check_accepts_its_own_store_and_names_what_differs() {
     write_solo_store(&store, &robot, "solo", 100, 2).unwrap();
     assert!(store_exists(&store));
     let m = check_solo_store(&store, "solo", 100, 2).unwrap();
-    assert_eq!(m.format, Format::SoloCom);
+    assert_eq!(m.format, Format::GeneratedCom);
     let e = check_solo_store(&store, "solo", 100, 3).unwrap_err();
     assert!(
         matches!(&e, DataError::StoreMismatch { key, .. } if key == "generator.seed"),

@@ -323,16 +323,25 @@ fn the_written_file_reads_back_as_the_detected_generators_and_groups() {
 }
 
 #[test]
-fn the_hexapods_shipped_symmetry_file_is_what_detection_writes() {
+fn the_committed_detected_files_are_what_detection_writes() {
+    for (name, file) in [("hexapod", "symmetry.toml"), ("tripod", "symmetry.detected.toml")] {
+        let d = detect_file(&urdf(name), None);
+        let at = urdf(name).with_file_name(file);
+        let text = d.render(Path::new("robot.urdf"), &at);
+        let committed = std::fs::read_to_string(&at).expect("committed symmetry file");
+        assert_eq!(
+            text, committed,
+            "rerun mshgnn detect-symmetry --urdf configs/robots/{name}/robot.urdf --out configs/robots/{name}/{file}"
+        );
+    }
+    // The hexapod: K4 with the middle legs kept by gt, so the graph needs orbit completion.
     let d = detect_file(&urdf("hexapod"), None);
-    let at = urdf("hexapod").with_file_name("symmetry.toml");
-    let text = d.render(Path::new("robot.urdf"), &at);
-    let shipped = std::fs::read_to_string(&at).expect("hexapod symmetry.toml");
-    assert_eq!(text, shipped, "rerun mshgnn detect-symmetry --urdf configs/robots/hexapod/robot.urdf --out configs/robots/hexapod/symmetry.toml");
-    // K4 with the middle legs fixed by gt: orbit completion is needed.
+    assert_eq!(d.group.name, "K4");
     let gt = d.generators.iter().find(|g| g.entry.name == "gt").expect("gt");
     assert_eq!(gt.entry.permutation[1], "LM");
     assert_eq!(gt.entry.permutation[4], "RM");
+    let orbits = d.group.branch_orbits();
+    assert_eq!(orbits, [vec![0, 2, 3, 5], vec![1, 4]]);
 }
 
 #[test]

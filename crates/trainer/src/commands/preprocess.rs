@@ -13,7 +13,7 @@ use mshgnn_data::solo::write_solo_store_with;
 use mshgnn_data::store::{write_store, Manifest};
 use std::path::PathBuf;
 
-/// Default number of generated samples for `solo-com` (the size of the paper's Solo set).
+/// Default number of generated samples for `generated-com` (the size of the paper's Solo set).
 pub const DEFAULT_SOLO_SAMPLES: usize = 100_000;
 
 /// Arguments of `mshgnn preprocess`.
@@ -22,20 +22,20 @@ pub struct PreprocessArgs {
     /// Raw data format.
     #[arg(long, value_parser = format_parser())]
     pub format: Format,
-    /// `.mat` files or folders (all `*.mat` inside, sorted); for `solo-com` the robot (NAME|PATH).
+    /// `.mat` files or folders (all `*.mat` inside, sorted); for `generated-com` the robot (NAME|PATH).
     #[arg(long, required = true, num_args = 1..)]
     pub input: Vec<PathBuf>,
     /// Output folder (created; an existing store there is replaced).
     #[arg(long)]
     pub output: PathBuf,
-    /// Samples to generate (`solo-com` only; default 100000).
+    /// Samples to generate (`generated-com` only; default 100000).
     #[arg(long)]
     pub samples: Option<usize>,
-    /// RNG seed (`solo-com` only; default 0).
+    /// RNG seed (`generated-com` only; default 0).
     #[arg(long)]
     pub seed: Option<u64>,
     /// Robot NAME|PATH (default: mini_cheetah for umich-contact, a1 for quadsdk-grf, the --input
-    /// value for solo-com).
+    /// value for generated-com).
     #[arg(long)]
     pub robot: Option<String>,
     /// Compute foot positions and velocities by forward kinematics (`quadsdk-grf`, which has none).
@@ -49,18 +49,24 @@ pub struct PreprocessArgs {
     pub json: bool,
 }
 
-/// `--format`'s parser: the names of [`Format::ALL`], each with its description in `--help`.
+/// `--format`'s parser: the names of [`Format::ALL`], each with its description in `--help`
+/// (`solo-com`, the generated format's earlier name, is accepted and hidden).
 fn format_parser() -> impl TypedValueParser<Value = Format> {
-    PossibleValuesParser::new(
-        Format::ALL.map(|f| PossibleValue::new(f.name()).help(f.description())),
-    )
+    PossibleValuesParser::new(Format::ALL.map(|f| {
+        let value = PossibleValue::new(f.name()).help(f.description());
+        if f == Format::GeneratedCom {
+            value.alias(mshgnn_data::formats::OLD_GENERATED_COM)
+        } else {
+            value
+        }
+    }))
     .try_map(|name| name.parse::<Format>())
 }
 
 /// Runs `mshgnn preprocess`.
 pub fn run(args: &PreprocessArgs) -> Result<()> {
     let manifest = match args.format {
-        Format::SoloCom => run_solo(args)?,
+        Format::GeneratedCom => run_solo(args)?,
         format => run_mat(args, format)?,
     };
     report(args, &manifest)
@@ -71,7 +77,7 @@ fn run_mat(args: &PreprocessArgs, format: Format) -> Result<Manifest> {
         bail!("--format {format}: not a .mat format");
     };
     if args.samples.is_some() || args.seed.is_some() {
-        bail!("--samples and --seed apply only to --format solo-com");
+        bail!("--samples and --seed apply only to --format generated-com");
     }
     if args.fk && format != Format::QuadsdkGrf {
         bail!("--fk applies only to --format quadsdk-grf ({format} files hold p and v)");
@@ -105,15 +111,15 @@ fn run_mat(args: &PreprocessArgs, format: Format) -> Result<Manifest> {
 
 fn run_solo(args: &PreprocessArgs) -> Result<Manifest> {
     if args.fk {
-        bail!("--fk does not apply to --format solo-com");
+        bail!("--fk does not apply to --format generated-com");
     }
     if args.input.len() != 1 {
-        bail!("--format solo-com takes one --input: the robot (e.g. --input solo)");
+        bail!("--format generated-com takes one --input: the robot (e.g. --input solo)");
     }
     let from_input = args.input[0].to_string_lossy().into_owned();
     let label = match &args.robot {
         Some(r) if *r != from_input => bail!(
-            "--format solo-com: --input {from_input} names the robot, and --robot {r} disagrees"
+            "--format generated-com: --input {from_input} names the robot, and --robot {r} disagrees"
         ),
         Some(r) => r.clone(),
         None => from_input,

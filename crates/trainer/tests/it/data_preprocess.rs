@@ -77,7 +77,7 @@ fn solo_generation() {
     let out = dir.path().join("solo");
     let args = parse(&[
         "--format",
-        "solo-com",
+        "generated-com",
         "--input",
         "solo",
         "--output",
@@ -136,7 +136,7 @@ fn argument_errors() {
     assert!(e.unwrap_err().to_string().contains("--fk applies only"));
     let e = preprocess::run(
         &parse(&[
-            "--format", "solo-com", "--input", "solo", "--robot", "a1", "--output", o,
+            "--format", "generated-com", "--input", "solo", "--robot", "a1", "--output", o,
         ])
         .unwrap(),
     );
@@ -195,7 +195,8 @@ fn binary_json_is_one_object_on_stdout() {
         .success();
     let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_eq!(v["format"], "solo-com");
+    // `solo-com`, the format's earlier name, is still accepted; stores record the new one.
+    assert_eq!(v["format"], "generated-com");
     assert_eq!(v["samples"], 28 + 6 + 6 * 4);
     assert_eq!(v["sequences"][2]["split"], "test");
     // Bad input: non-zero exit and one message on stderr naming the file.
