@@ -400,3 +400,53 @@ fn branch_names_drop_the_common_foot_suffix_when_names_stay_distinct() {
     assert_eq!(branch_names(&s(&["foot", "left_foot"])), s(&["foot", "left_foot"]));
     assert_eq!(branch_names(&s(&["a1", "b1"])), s(&["a1", "b1"]));
 }
+
+#[test]
+fn a_base_frame_turned_against_the_symmetry_planes_is_found_from_the_hips_and_inertia() {
+    // The hexapod with its URDF base frame turned by -30 degrees about z: the body and legs are
+    // where they were, but the symmetry planes are no longer the base frame's coordinate planes.
+    let theta = std::f64::consts::PI / 6.0;
+    let (c, s) = (theta.cos(), theta.sin());
+    let (a, b) = (0.016, 0.0416);
+    let mut text = read("hexapod").replace(
+        r#"<inertia ixx="0.016" ixy="0" ixz="0" iyy="0.0416" iyz="0" izz="0.0544"/>"#,
+        &format!(
+            r#"<inertia ixx="{:?}" ixy="{:?}" ixz="0" iyy="{:?}" iyz="0" izz="0.0544"/>"#,
+            c * c * a + s * s * b,
+            c * s * (a - b),
+            s * s * a + c * c * b
+        ),
+    );
+    for leg in ["LF", "LM", "LH", "RF", "RM", "RH"] {
+        text = edit(&text, "joint", &format!("{leg}_coxa_joint"), |block| {
+            let xy = block
+                .split("<origin xyz=\"")
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .expect("origin")
+                .split_whitespace()
+                .map(|v| v.parse::<f64>().expect("number"))
+                .collect::<Vec<_>>();
+            let (x, y) = (c * xy[0] - s * xy[1], s * xy[0] + c * xy[1]);
+            let old = format!("<origin xyz=\"{}\" rpy=\"0 0 0\"/>", block.split("<origin xyz=\"").nth(1).and_then(|r| r.split('"').next()).expect("origin"));
+            block.replace(&old, &format!("<origin xyz=\"{x:?} {y:?} 0\" rpy=\"0 0 {theta:?}\"/>"))
+        });
+    }
+    let d = detect_text(&text, None);
+    assert_eq!(d.group.name, "K4", "{}", summary(&d));
+    for (element, defect) in &d.element_defects {
+        assert!(*defect < 1e-9, "{element}: {defect:e}");
+    }
+    // The left-right mirror is the plane normal to the turned y axis, (-sin, cos, 0).
+    let n = nalgebra::Vector3::new(-s, c, 0.0);
+    let mirror = nalgebra::Matrix3::identity() - 2.0 * n * n.transpose();
+    assert!(
+        d.group
+            .elements
+            .iter()
+            .any(|e| (e.action.rotation - mirror).abs().max() < 1e-9),
+        "{}",
+        summary(&d)
+    );
+    assert!(!d.generators.iter().any(|g| g.entry.name == "gs"), "no base-axis mirror holds");
+}
