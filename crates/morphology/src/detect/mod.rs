@@ -36,11 +36,12 @@ use std::path::{Path, PathBuf};
 
 /// The default tolerance on a generator's momentum defect.
 ///
-/// Measured with 200 states, seed 0 (docs in the README's "Adding a robot"): exact descriptions
+/// Measured with 200 states, seed 0 (the README's "Symmetry detection on the published
+/// descriptions"): exact descriptions
 /// give about 1e-15; the published files' near-symmetries give 1.6e-3 (Solo-12 sagittal), 4.1e-3
 /// (A1 sagittal) and 2.2e-2 (Solo-12 transversal, from one link's product of inertia); a wrong
 /// symmetry or a real change is far larger: 0.29 for A1's front-hind reflection (its legs are not
-/// mirror images), 0.7 to 1.1 for one leg 20 % heavier, 0.13 to 0.15 for one link 10 % shorter.
+/// mirror images), 0.69 to 1.05 for one leg 20 % heavier, 0.13 to 0.15 for one link 10 % shorter.
 /// 5e-2 accepts the first group, with its defect reported, and rejects the second.
 pub const DEFAULT_TOLERANCE: f64 = 5e-2;
 
