@@ -27,7 +27,11 @@ pub enum Format {
 
 impl Format {
     /// Every format, in the order a command line lists them.
-    pub const ALL: [Format; 3] = [Format::UmichContact, Format::QuadsdkGrf, Format::GeneratedCom];
+    pub const ALL: [Format; 3] = [
+        Format::UmichContact,
+        Format::QuadsdkGrf,
+        Format::GeneratedCom,
+    ];
 
     /// One line on what the format holds (for a command line's help).
     pub fn description(self) -> &'static str {
@@ -416,8 +420,14 @@ mod tests {
 
     #[test]
     fn the_generated_format_reads_its_earlier_name_and_writes_its_new_one() {
-        assert_eq!("solo-com".parse::<Format>().ok(), Some(Format::GeneratedCom));
-        assert_eq!("generated-com".parse::<Format>().ok(), Some(Format::GeneratedCom));
+        assert_eq!(
+            "solo-com".parse::<Format>().ok(),
+            Some(Format::GeneratedCom)
+        );
+        assert_eq!(
+            "generated-com".parse::<Format>().ok(),
+            Some(Format::GeneratedCom)
+        );
         let old: Format = serde_json::from_str("\"solo-com\"").expect("old manifest name");
         assert_eq!(old, Format::GeneratedCom);
         assert_eq!(

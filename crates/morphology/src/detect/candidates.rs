@@ -59,10 +59,18 @@ const SNAP: f64 = 1e-12;
 /// The candidates for a robot (`names`: its branches, in order) whose largest class of isomorphic branches has `max_class`
 /// branches: rotations and rotoreflections of order `n` permute branches in cycles of `n` (or fix
 /// those on the axis), so `n` runs from 2 to `max_class`.
-pub(crate) fn candidates(geometry: &RobotGeometry, names: &[String], max_class: usize) -> Vec<Candidate> {
+pub(crate) fn candidates(
+    geometry: &RobotGeometry,
+    names: &[String],
+    max_class: usize,
+) -> Vec<Candidate> {
     let mut axes: Vec<(Vector3<f64>, String)> = Vec::new();
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
-        add_axis(&mut axes, Vector3::ith(k, 1.0), format!("base frame {name} axis"));
+        add_axis(
+            &mut axes,
+            Vector3::ith(k, 1.0),
+            format!("base frame {name} axis"),
+        );
     }
     let base = &geometry.base.inertia;
     if base.abs().max() > 0.0 {
@@ -71,7 +79,10 @@ pub(crate) fn candidates(geometry: &RobotGeometry, names: &[String], max_class: 
             add_axis(
                 &mut axes,
                 eigen.eigenvectors.column(k).into_owned(),
-                format!("principal axis of the base inertia ({:.4e} kg m^2)", eigen.eigenvalues[k]),
+                format!(
+                    "principal axis of the base inertia ({:.4e} kg m^2)",
+                    eigen.eigenvalues[k]
+                ),
             );
         }
     }
@@ -86,14 +97,20 @@ pub(crate) fn candidates(geometry: &RobotGeometry, names: &[String], max_class: 
             add_axis(
                 &mut normals,
                 hips[i] - hips[j],
-                format!("hips {} and {} (the plane between them)", names[i], names[j]),
+                format!(
+                    "hips {} and {} (the plane between them)",
+                    names[i], names[j]
+                ),
             );
         }
         if let Some(n) = hip_normal {
             add_axis(
                 &mut normals,
                 n.cross(&hips[i]),
-                format!("hip {} (the plane through it and the hips' normal)", names[i]),
+                format!(
+                    "hip {} (the plane through it and the hips' normal)",
+                    names[i]
+                ),
             );
         }
     }
@@ -101,19 +118,34 @@ pub(crate) fn candidates(geometry: &RobotGeometry, names: &[String], max_class: 
     let mut out: Vec<Candidate> = Vec::new();
     for (normal, source) in &normals {
         let r = Matrix3::identity() - 2.0 * normal * normal.transpose();
-        push(&mut out, IsometryKind::Reflection { normal: *normal }, r, source);
+        push(
+            &mut out,
+            IsometryKind::Reflection { normal: *normal },
+            r,
+            source,
+        );
     }
     for order in 2..=max_class.max(2) {
         for (axis, source) in &axes {
             let rot = rotation(axis, order);
-            push(&mut out, IsometryKind::Rotation { axis: *axis, order }, rot, source);
+            push(
+                &mut out,
+                IsometryKind::Rotation { axis: *axis, order },
+                rot,
+                source,
+            );
         }
     }
     for order in 3..=max_class {
         for (axis, source) in &axes {
             let mirror = Matrix3::identity() - 2.0 * axis * axis.transpose();
             let r = mirror * rotation(axis, order);
-            push(&mut out, IsometryKind::RotoReflection { axis: *axis, order }, r, source);
+            push(
+                &mut out,
+                IsometryKind::RotoReflection { axis: *axis, order },
+                r,
+                source,
+            );
         }
     }
     push(
@@ -142,7 +174,10 @@ fn add_axis(axes: &mut Vec<(Vector3<f64>, String)>, v: Vector3<f64>, source: Str
     if a[k] < 0.0 {
         a = -a;
     }
-    if let Some((_, s)) = axes.iter_mut().find(|(b, _)| (a - b).abs().max() < SAME_MATRIX) {
+    if let Some((_, s)) = axes
+        .iter_mut()
+        .find(|(b, _)| (a - b).abs().max() < SAME_MATRIX)
+    {
         s.push_str("; ");
         s.push_str(&source);
     } else {

@@ -67,7 +67,9 @@ impl RobotGeometry {
             let inertia = &tree.bodies[b].inertia;
             let r = pose.rotation.to_rotation_matrix();
             BodyGeometry {
-                name: tree.description.links[tree.bodies[b].frame_link].name.clone(),
+                name: tree.description.links[tree.bodies[b].frame_link]
+                    .name
+                    .clone(),
                 mass: inertia.mass,
                 com: (pose * inertia.com).coords,
                 inertia: r.matrix() * inertia.inertia * r.matrix().transpose(),

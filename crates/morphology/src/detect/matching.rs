@@ -106,7 +106,11 @@ pub(crate) fn match_candidate(
                 .iter()
                 .zip(&geometry.branches[j].joints)
                 .map(|(a, b)| {
-                    let sigma = if b.axis.dot(&(r * a.axis)) >= 0.0 { 1.0 } else { -1.0 };
+                    let sigma = if b.axis.dot(&(r * a.axis)) >= 0.0 {
+                        1.0
+                    } else {
+                        -1.0
+                    };
                     if a.revolute {
                         det * sigma
                     } else {
@@ -165,7 +169,11 @@ fn kinematic_error(
         let pos = (r * ja.position - jb.position).norm() / scale;
         let image = r * ja.axis;
         let axis = (image - jb.axis).norm().min((image + jb.axis).norm());
-        let kind = if ja.revolute == jb.revolute { 0.0 } else { f64::INFINITY };
+        let kind = if ja.revolute == jb.revolute {
+            0.0
+        } else {
+            f64::INFINITY
+        };
         for (err, what) in [
             (pos, format!("joint {} (origin)", ja.name)),
             (axis, format!("joint {} (axis)", ja.name)),
@@ -193,7 +201,10 @@ fn body_mismatch(
     let com = (image_com - b.com).norm() / scale;
     let image_inertia = r * a.inertia * r.transpose();
     let inertia = (image_inertia - b.inertia).norm()
-        / a.inertia.norm().max(b.inertia.norm()).max(f64::MIN_POSITIVE);
+        / a.inertia
+            .norm()
+            .max(b.inertia.norm())
+            .max(f64::MIN_POSITIVE);
     let onto = if a.name == b.name {
         format!("body \"{}\" and its own image", a.name)
     } else {

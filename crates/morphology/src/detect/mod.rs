@@ -29,8 +29,8 @@ use crate::tree::{KinematicTree, TreeOptions};
 use candidates::{Candidate, IsometryKind};
 use geometry::RobotGeometry;
 use matching::{match_candidate, Matching, Mismatch};
-use naming::Shape;
 use nalgebra::Matrix3;
+use naming::Shape;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -191,7 +191,9 @@ pub fn detect(description: Description, options: &DetectOptions) -> Result<Detec
             branches: Some(names.iter().cloned().zip(feet.iter().cloned()).collect()),
         },
     )?;
-    let base = tree.description.links[tree.bodies[0].frame_link].name.clone();
+    let base = tree.description.links[tree.bodies[0].frame_link]
+        .name
+        .clone();
     let geometry = RobotGeometry::of(&tree)?;
     let max_class = (0..tree.branches.len())
         .map(|c| tree.branches.iter().filter(|b| b.class == c).count())
@@ -418,7 +420,9 @@ fn assemble(
     let mut taken: Vec<String> = Vec::new();
     let mut group = Group::trivial(&tree);
     for report in &accepted {
-        let Some(action) = &report.action else { continue };
+        let Some(action) = &report.action else {
+            continue;
+        };
         if group.elements.iter().any(|e| same(&e.action, action)) {
             continue;
         }
@@ -473,7 +477,9 @@ fn assemble(
             let shape = naming::shape(&element.action.rotation);
             let name = match generators.iter().find(|g| {
                 Group::generate("one", &[&g.entry], &tree, &path)
-                    .map(|one| one.elements.len() == 2 && same(&one.elements[1].action, &element.action))
+                    .map(|one| {
+                        one.elements.len() == 2 && same(&one.elements[1].action, &element.action)
+                    })
                     .unwrap_or(false)
             }) {
                 Some(g) => g.entry.name.clone(),
@@ -579,7 +585,11 @@ impl Detection {
     /// The `symmetry.toml` text: [`Detection::symmetry_file`] with comments.
     pub fn render(&self, urdf: &Path, written_at: &Path) -> String {
         let file = self.symmetry_file(urdf, written_at);
-        let accepted = self.candidates.iter().filter(|c| c.verdict.accepted()).count();
+        let accepted = self
+            .candidates
+            .iter()
+            .filter(|c| c.verdict.accepted())
+            .count();
         let comments = write::Comments {
             header: vec![
                 format!(

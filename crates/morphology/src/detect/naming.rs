@@ -122,8 +122,14 @@ pub fn generator_name(shape: &Shape) -> String {
             None => "m".into(),
         },
         Shape::Rotation { axis, angle } | Shape::RotoReflection { axis, angle } => {
-            let letter = if matches!(shape, Shape::Rotation { .. }) { "r" } else { "s" };
-            let n = turn_order(*angle).map(|n| n.to_string()).unwrap_or_default();
+            let letter = if matches!(shape, Shape::Rotation { .. }) {
+                "r"
+            } else {
+                "s"
+            };
+            let n = turn_order(*angle)
+                .map(|n| n.to_string())
+                .unwrap_or_default();
             format!("{letter}{n}{}", axis_letter(axis).unwrap_or(""))
         }
         Shape::Inversion => "inv".into(),
@@ -139,7 +145,10 @@ pub fn isometry_words(shape: &Shape) -> String {
             Some("y") => "sagittal reflection (y -> -y)".into(),
             Some("x") => "transversal reflection (x -> -x)".into(),
             Some(l) => format!("reflection {l} -> -{l}"),
-            None => format!("reflection through the plane normal to {}", axis_words(normal)),
+            None => format!(
+                "reflection through the plane normal to {}",
+                axis_words(normal)
+            ),
         },
         Shape::Rotation { axis, angle } => format!(
             "rotation by {} degrees about {}",

@@ -22,7 +22,10 @@ pub fn render(file: &SymmetryFile, comments: &Comments) -> String {
     for line in &comments.header {
         out.push_str(&comment(line));
     }
-    out.push_str(&format!("urdf = {}\n", string(&file.urdf.to_string_lossy())));
+    out.push_str(&format!(
+        "urdf = {}\n",
+        string(&file.urdf.to_string_lossy())
+    ));
     if let Some(base) = &file.base {
         out.push_str(&format!("base = {}\n", string(base)));
     }

@@ -75,7 +75,15 @@ fn same_action(a: &Action, b: &Action) -> bool {
 fn summary(d: &Detection) -> String {
     d.candidates
         .iter()
-        .map(|c| format!("{} [{}] {}: {}", c.words, c.candidate.sources.join("; "), c.verdict.name(), c.reason))
+        .map(|c| {
+            format!(
+                "{} [{}] {}: {}",
+                c.words,
+                c.candidate.sources.join("; "),
+                c.verdict.name(),
+                c.reason
+            )
+        })
         .collect::<Vec<_>>()
         .join("\n")
 }
@@ -89,7 +97,10 @@ fn detection_contains_each_shipped_robots_largest_group_as_the_same_actions() {
         ("tripod", "c3", "C3"),
     ] {
         let shipped = Robot::from_symmetry_file(
-            &root().join("configs/robots").join(name).join("symmetry.toml"),
+            &root()
+                .join("configs/robots")
+                .join(name)
+                .join("symmetry.toml"),
             None,
         )
         .unwrap_or_else(|e| panic!("{e}"));
@@ -100,7 +111,10 @@ fn detection_contains_each_shipped_robots_largest_group_as_the_same_actions() {
         for element in &group.elements {
             let want = in_detected_order(&element.action, &shipped, &d);
             assert!(
-                d.group.elements.iter().any(|e| same_action(&e.action, &want)),
+                d.group
+                    .elements
+                    .iter()
+                    .any(|e| same_action(&e.action, &want)),
                 "{name}: shipped element {} is not detected:\n{}",
                 element.name,
                 summary(&d)
@@ -126,7 +140,10 @@ fn edit(text: &str, tag: &str, name: &str, f: impl Fn(&str) -> String) -> String
 /// one or several numbers, space separated) mapped by `f`.
 fn map_attr(block: &str, attr: &str, f: impl Fn(f64) -> f64) -> String {
     let key = format!("{attr}=\"");
-    let at = block.find(&key).unwrap_or_else(|| panic!("no {attr} in {block}")) + key.len();
+    let at = block
+        .find(&key)
+        .unwrap_or_else(|| panic!("no {attr} in {block}"))
+        + key.len();
     let len = block[at..].find('"').expect("closing quote");
     let values: Vec<String> = block[at..at + len]
         .split_whitespace()
@@ -235,7 +252,10 @@ fn a_shorter_link_breaks_the_kinematic_match_of_its_leg_only() {
     let broken = broken_by(&original, &mutated);
     assert_eq!(broken.len(), 2, "{broken:?}");
     for (what, reason) in &broken {
-        assert!(reason.contains("branch LM has no image") || reason.contains("branch RM has no image"), "{what}: {reason}");
+        assert!(
+            reason.contains("branch LM has no image") || reason.contains("branch RM has no image"),
+            "{what}: {reason}"
+        );
         assert!(reason.contains("LM"), "{what}: {reason}");
     }
 }
@@ -258,12 +278,23 @@ fn a_flipped_joint_axis_flips_that_joints_sign_and_the_hand_written_file_no_long
     for (a, b) in original.generators.iter().zip(&mutated.generators) {
         assert_eq!(a.entry.name, b.entry.name);
         assert_eq!(a.entry.permutation, b.entry.permutation);
-        for (i, (sa, sb)) in a.entry.joint_signs.iter().zip(&b.entry.joint_signs).enumerate() {
+        for (i, (sa, sb)) in a
+            .entry
+            .joint_signs
+            .iter()
+            .zip(&b.entry.joint_signs)
+            .enumerate()
+        {
             let onto_fl = a.entry.permutation[i] == "FL";
             let touches = (i == fl) != onto_fl;
             for k in 0..3 {
                 let flipped = touches && k == knee;
-                assert_eq!(sb[k], if flipped { -sa[k] } else { sa[k] }, "{} branch {i} joint {k}", a.entry.name);
+                assert_eq!(
+                    sb[k],
+                    if flipped { -sa[k] } else { sa[k] },
+                    "{} branch {i} joint {k}",
+                    a.entry.name
+                );
             }
         }
     }
@@ -281,7 +312,10 @@ fn a_flipped_joint_axis_flips_that_joints_sign_and_the_hand_written_file_no_long
     let defects = mshgnn_morphology::symmetry_defect(&shipped, &group, 200, 0).expect("defect");
     let _ = std::fs::remove_dir_all(&dir);
     for (name, defect) in defects {
-        assert!(defect > 0.1, "shipped {name} on the flipped description: {defect:e}");
+        assert!(
+            defect > 0.1,
+            "shipped {name} on the flipped description: {defect:e}"
+        );
     }
 }
 
@@ -289,9 +323,13 @@ fn a_flipped_joint_axis_flips_that_joints_sign_and_the_hand_written_file_no_long
 fn the_written_file_reads_back_as_the_detected_generators_and_groups() {
     for name in ["mini_cheetah", "a1", "solo", "tripod", "hexapod"] {
         let d = detect_file(&urdf(name), None);
-        let at = root().join("configs/robots").join(name).join("detected.toml");
+        let at = root()
+            .join("configs/robots")
+            .join(name)
+            .join("detected.toml");
         let text = d.render(Path::new("robot.urdf"), &at);
-        let file = SymmetryFile::from_str_at(&text, &at).unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        let file =
+            SymmetryFile::from_str_at(&text, &at).unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
         let expect = d.symmetry_file(Path::new("robot.urdf"), &at);
         assert_eq!(file.urdf, expect.urdf);
         assert_eq!(file.base, expect.base);
@@ -308,13 +346,18 @@ fn the_written_file_reads_back_as_the_detected_generators_and_groups() {
         for (read, written) in file.generators.iter().zip(&d.generators) {
             assert_eq!(read.name, written.entry.name);
             assert_eq!(read.permutation, written.entry.permutation);
-            assert_eq!(read.rotation, written.entry.rotation, "{name}: exact numbers");
+            assert_eq!(
+                read.rotation, written.entry.rotation,
+                "{name}: exact numbers"
+            );
             assert_eq!(read.joint_signs, written.entry.joint_signs);
         }
         // The reader's robot gives the detected group, element for element.
         let robot = Robot::from_symmetry_file(&urdf(name).with_file_name("symmetry.toml"), None)
             .unwrap_or_else(|e| panic!("{e}"));
-        let generators = file.group_generators(&d.group.key).unwrap_or_else(|e| panic!("{e}"));
+        let generators = file
+            .group_generators(&d.group.key)
+            .unwrap_or_else(|e| panic!("{e}"));
         let g = mshgnn_morphology::Group::generate(&d.group.key, &generators, &d.tree, &at)
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(g.order(), d.group.order(), "{name}");
@@ -324,7 +367,10 @@ fn the_written_file_reads_back_as_the_detected_generators_and_groups() {
 
 #[test]
 fn the_committed_detected_files_are_what_detection_writes() {
-    for (name, file) in [("hexapod", "symmetry.toml"), ("tripod", "symmetry.detected.toml")] {
+    for (name, file) in [
+        ("hexapod", "symmetry.toml"),
+        ("tripod", "symmetry.detected.toml"),
+    ] {
         let d = detect_file(&urdf(name), None);
         let at = urdf(name).with_file_name(file);
         let text = d.render(Path::new("robot.urdf"), &at);
@@ -337,7 +383,11 @@ fn the_committed_detected_files_are_what_detection_writes() {
     // The hexapod: K4 with the middle legs kept by gt, so the graph needs orbit completion.
     let d = detect_file(&urdf("hexapod"), None);
     assert_eq!(d.group.name, "K4");
-    let gt = d.generators.iter().find(|g| g.entry.name == "gt").expect("gt");
+    let gt = d
+        .generators
+        .iter()
+        .find(|g| g.entry.name == "gt")
+        .expect("gt");
     assert_eq!(gt.entry.permutation[1], "LM");
     assert_eq!(gt.entry.permutation[4], "RM");
     let orbits = d.group.branch_orbits();
@@ -381,7 +431,10 @@ fn detection_refuses_a_urdf_without_base_or_branches_and_a_bad_tolerance() {
         .to_string()
     };
     let e = run(single, 5e-2);
-    assert!(e.contains("arm.urdf") && e.contains("no detectable base") && e.contains("\"j\""), "{e}");
+    assert!(
+        e.contains("arm.urdf") && e.contains("no detectable base") && e.contains("\"j\""),
+        "{e}"
+    );
     let rigid = r#"<robot name="rock">
   <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 </robot>"#;
@@ -397,7 +450,10 @@ fn branch_names_drop_the_common_foot_suffix_when_names_stay_distinct() {
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
     assert_eq!(branch_names(&s(&["FL_foot", "FR_foot"])), s(&["FL", "FR"]));
     assert_eq!(branch_names(&s(&["FL_FOOT", "HR_FOOT"])), s(&["FL", "HR"]));
-    assert_eq!(branch_names(&s(&["foot", "left_foot"])), s(&["foot", "left_foot"]));
+    assert_eq!(
+        branch_names(&s(&["foot", "left_foot"])),
+        s(&["foot", "left_foot"])
+    );
     assert_eq!(branch_names(&s(&["a1", "b1"])), s(&["a1", "b1"]));
 }
 
@@ -428,8 +484,18 @@ fn a_base_frame_turned_against_the_symmetry_planes_is_found_from_the_hips_and_in
                 .map(|v| v.parse::<f64>().expect("number"))
                 .collect::<Vec<_>>();
             let (x, y) = (c * xy[0] - s * xy[1], s * xy[0] + c * xy[1]);
-            let old = format!("<origin xyz=\"{}\" rpy=\"0 0 0\"/>", block.split("<origin xyz=\"").nth(1).and_then(|r| r.split('"').next()).expect("origin"));
-            block.replace(&old, &format!("<origin xyz=\"{x:?} {y:?} 0\" rpy=\"0 0 {theta:?}\"/>"))
+            let old = format!(
+                "<origin xyz=\"{}\" rpy=\"0 0 0\"/>",
+                block
+                    .split("<origin xyz=\"")
+                    .nth(1)
+                    .and_then(|r| r.split('"').next())
+                    .expect("origin")
+            );
+            block.replace(
+                &old,
+                &format!("<origin xyz=\"{x:?} {y:?} 0\" rpy=\"0 0 {theta:?}\"/>"),
+            )
         });
     }
     let d = detect_text(&text, None);
@@ -448,5 +514,8 @@ fn a_base_frame_turned_against_the_symmetry_planes_is_found_from_the_hips_and_in
         "{}",
         summary(&d)
     );
-    assert!(!d.generators.iter().any(|g| g.entry.name == "gs"), "no base-axis mirror holds");
+    assert!(
+        !d.generators.iter().any(|g| g.entry.name == "gs"),
+        "no base-axis mirror holds"
+    );
 }

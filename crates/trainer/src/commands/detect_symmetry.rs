@@ -2,8 +2,8 @@
 //! by the momentum defect and written as a `symmetry.toml` the other commands take as it is
 //! ([`mshgnn_morphology::detect`] does the work).
 
-use crate::output::print_json;
 use crate::outln;
+use crate::output::print_json;
 use anyhow::{bail, Context, Result};
 use mshgnn_morphology::detect::candidates::IsometryKind;
 use mshgnn_morphology::detect::{
@@ -52,7 +52,11 @@ pub fn run(args: &DetectArgs) -> Result<()> {
                 _ => PathBuf::from("."),
             };
             if !dir.is_dir() {
-                bail!("{}: cannot write: folder {} does not exist", out.display(), dir.display());
+                bail!(
+                    "{}: cannot write: folder {} does not exist",
+                    out.display(),
+                    dir.display()
+                );
             }
             (relative_path(&args.urdf, &dir), out.clone())
         }
@@ -104,7 +108,9 @@ fn vector(v: &Vector3<f64>) -> Value {
 
 fn kind(k: &IsometryKind) -> Value {
     match k {
-        IsometryKind::Reflection { normal } => json!({"type": "reflection", "normal": vector(normal)}),
+        IsometryKind::Reflection { normal } => {
+            json!({"type": "reflection", "normal": vector(normal)})
+        }
         IsometryKind::Rotation { axis, order } => {
             json!({"type": "rotation", "axis": vector(axis), "order": order})
         }
@@ -187,7 +193,12 @@ fn print_summary(d: &Detection, args: &DetectArgs) -> Result<()> {
         d.base
     );
     for g in &d.generators {
-        outln!("  {:<6} {} (defect {:.3e})", g.entry.name, g.words, g.defect);
+        outln!(
+            "  {:<6} {} (defect {:.3e})",
+            g.entry.name,
+            g.words,
+            g.defect
+        );
     }
     for (k, g, _) in &d.groups {
         outln!("  group {k} = [{}]", g.join(", "));

@@ -136,7 +136,14 @@ fn argument_errors() {
     assert!(e.unwrap_err().to_string().contains("--fk applies only"));
     let e = preprocess::run(
         &parse(&[
-            "--format", "generated-com", "--input", "solo", "--robot", "a1", "--output", o,
+            "--format",
+            "generated-com",
+            "--input",
+            "solo",
+            "--robot",
+            "a1",
+            "--output",
+            o,
         ])
         .unwrap(),
     );

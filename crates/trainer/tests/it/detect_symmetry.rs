@@ -29,7 +29,11 @@ fn json(args: &[&str]) -> Value {
 fn refused(args: &[&str]) -> String {
     let out = mshgnn().args(args).output().unwrap();
     assert!(!out.status.success(), "{args:?} succeeded");
-    assert!(out.stdout.is_empty(), "{args:?}: stdout {:?}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?}: stdout {:?}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!err.contains("panicked"), "{err}");
     err
@@ -59,7 +63,10 @@ fn detect_symmetry_json_lists_every_candidate_with_its_verdict_defect_and_reason
     for (element, d) in v["element_defects"].as_object().unwrap() {
         assert!(d.as_f64().unwrap() < 1e-9, "{element}");
     }
-    assert!(v["symmetry_toml"].as_str().unwrap().contains("[[generators]]"));
+    assert!(v["symmetry_toml"]
+        .as_str()
+        .unwrap()
+        .contains("[[generators]]"));
 }
 
 #[test]
@@ -67,12 +74,21 @@ fn detect_symmetry_writes_a_file_that_robot_and_graph_read_as_it_is() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("hexapod.toml");
     let o = mshgnn()
-        .args(["detect-symmetry", "--urdf", &urdf("hexapod"), "--out", out.to_str().unwrap()])
+        .args([
+            "detect-symmetry",
+            "--urdf",
+            &urdf("hexapod"),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary = String::from_utf8_lossy(&o.stdout);
-    assert!(summary.contains("group K4") && summary.contains("swaps left and right"), "{summary}");
+    assert!(
+        summary.contains("group K4") && summary.contains("swaps left and right"),
+        "{summary}"
+    );
     // Only the file: the temporary it was written to is gone.
     let names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
@@ -108,13 +124,26 @@ fn detect_symmetry_without_out_prints_the_file() {
 fn detect_symmetry_refuses_bad_input_with_one_clear_message() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("missing.urdf");
-    let e = refused(&["detect-symmetry", "--urdf", missing.to_str().unwrap(), "--json"]);
+    let e = refused(&[
+        "detect-symmetry",
+        "--urdf",
+        missing.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(e.contains("missing.urdf"), "{e}");
 
     let broken = dir.path().join("broken.urdf");
     std::fs::write(&broken, "<robot name=\"x\"><link name=\"a\"></robot>").unwrap();
-    let e = refused(&["detect-symmetry", "--urdf", broken.to_str().unwrap(), "--json"]);
-    assert!(e.contains("broken.urdf") && e.contains("malformed URDF"), "{e}");
+    let e = refused(&[
+        "detect-symmetry",
+        "--urdf",
+        broken.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        e.contains("broken.urdf") && e.contains("malformed URDF"),
+        "{e}"
+    );
 
     let arm = dir.path().join("arm.urdf");
     std::fs::write(
@@ -127,19 +156,40 @@ fn detect_symmetry_refuses_bad_input_with_one_clear_message() {
     )
     .unwrap();
     let e = refused(&["detect-symmetry", "--urdf", arm.to_str().unwrap()]);
-    assert!(e.contains("arm.urdf") && e.contains("no detectable base") && e.contains("shoulder"), "{e}");
+    assert!(
+        e.contains("arm.urdf") && e.contains("no detectable base") && e.contains("shoulder"),
+        "{e}"
+    );
 
     let rock = dir.path().join("rock.urdf");
     std::fs::write(&rock, r#"<robot name="rock"><link name="base"/></robot>"#).unwrap();
     let e = refused(&["detect-symmetry", "--urdf", rock.to_str().unwrap()]);
     assert!(e.contains("rock.urdf") && e.contains("no branches"), "{e}");
 
-    let e = refused(&["detect-symmetry", "--urdf", &urdf("solo"), "--base", "nowhere"]);
+    let e = refused(&[
+        "detect-symmetry",
+        "--urdf",
+        &urdf("solo"),
+        "--base",
+        "nowhere",
+    ]);
     assert!(e.contains("nowhere") && e.contains("does not exist"), "{e}");
-    let e = refused(&["detect-symmetry", "--urdf", &urdf("solo"), "--tolerance", "0"]);
+    let e = refused(&[
+        "detect-symmetry",
+        "--urdf",
+        &urdf("solo"),
+        "--tolerance",
+        "0",
+    ]);
     assert!(e.contains("tolerance"), "{e}");
     let out = dir.path().join("no/such/folder/s.toml");
-    let e = refused(&["detect-symmetry", "--urdf", &urdf("solo"), "--out", out.to_str().unwrap()]);
+    let e = refused(&[
+        "detect-symmetry",
+        "--urdf",
+        &urdf("solo"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(e.contains("does not exist"), "{e}");
 }
 
@@ -179,12 +229,23 @@ fn a_robot_known_only_by_its_urdf_checks_and_trains_from_the_detected_file() {
     let dir = tempfile::tempdir().unwrap();
     let symmetry = dir.path().join("tripod.toml");
     let o = mshgnn()
-        .args(["detect-symmetry", "--urdf", &urdf("tripod"), "--out", symmetry.to_str().unwrap()])
+        .args([
+            "detect-symmetry",
+            "--urdf",
+            &urdf("tripod"),
+            "--out",
+            symmetry.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let config = detected_config(dir.path(), &symmetry, "c3");
-    let check = json(&["check-equivariance", "--config", config.to_str().unwrap(), "--json"]);
+    let check = json(&[
+        "check-equivariance",
+        "--config",
+        config.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(check["ok"], true, "{check}");
     assert_eq!(check["group"], "C3");
     let run = dir.path().join("run");
