@@ -48,9 +48,10 @@ pub fn shape(r: &Matrix3<f64>) -> Shape {
         match rotation_of(&-r) {
             None => Shape::Inversion,
             Some((axis, phi)) if (phi - PI).abs() < 1e-7 => Shape::Reflection { normal: axis },
+            // phi + pi about a is pi - phi about -a, in (0, pi); the mirror plane is the same.
             Some((axis, phi)) => Shape::RotoReflection {
-                axis,
-                angle: phi - PI,
+                axis: -axis,
+                angle: PI - phi,
             },
         }
     }
@@ -218,4 +219,54 @@ pub fn branch_words(shape: &Shape, perm: &[usize], names: &[String]) -> String {
         parts.push(format!("keeps {} (each onto itself)", kept.join(", ")));
     }
     parts.join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    fn rz(angle: f64) -> Matrix3<f64> {
+        Rotation3::from_axis_angle(&Vector3::z_axis(), angle).into_inner()
+    }
+
+    #[test]
+    fn shapes_and_names_of_the_usual_isometries() {
+        let sagittal = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
+        let transversal = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
+        assert_eq!(generator_name(&shape(&sagittal)), "gs");
+        assert_eq!(generator_name(&shape(&transversal)), "gt");
+        assert_eq!(generator_name(&shape(&(sagittal * transversal))), "r2z");
+        assert_eq!(generator_name(&shape(&rz(2.0 * PI / 3.0))), "r3z");
+        assert_eq!(generator_name(&shape(&-Matrix3::identity())), "inv");
+        assert_eq!(shape(&Matrix3::identity()), Shape::Identity);
+        // A mirror off the base axes, and a rotoreflection (S4 about z).
+        let n = Vector3::new(1.0, 1.0, 0.0).normalize();
+        let m = Matrix3::identity() - 2.0 * n * n.transpose();
+        assert_eq!(generator_name(&shape(&m)), "m");
+        let s4 = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)) * rz(PI / 2.0);
+        assert_eq!(generator_name(&shape(&s4)), "s4z");
+        assert_eq!(
+            isometry_words(&shape(&rz(2.0 * PI / 3.0))),
+            "rotation by 120 degrees about the base z axis"
+        );
+    }
+
+    #[test]
+    fn branch_words_name_swaps_cycles_and_fixed_branches() {
+        let names: Vec<String> = ["LF", "LM", "LH", "RF", "RM", "RH"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let transversal = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
+        assert_eq!(
+            branch_words(&shape(&transversal), &[2, 1, 0, 5, 4, 3], &names),
+            "swaps front and hind: LF <-> LH, RF <-> RH; keeps LM, RM (each onto itself)"
+        );
+        let three: Vec<String> = ["L0", "L1", "L2"].iter().map(|s| s.to_string()).collect();
+        assert_eq!(
+            branch_words(&shape(&rz(2.0 * PI / 3.0)), &[1, 2, 0], &three),
+            "L0 -> L1 -> L2 -> L0"
+        );
+    }
 }

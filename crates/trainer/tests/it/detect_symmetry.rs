@@ -253,3 +253,18 @@ fn a_robot_known_only_by_its_urdf_checks_and_trains_from_the_detected_file() {
     let v = eval(&run);
     assert!(v["mse"].as_f64().unwrap().is_finite());
 }
+
+#[test]
+fn the_shipped_experiments_on_detected_files_pass_the_equivariance_check() {
+    for (config, group, params) in [
+        ("com-hexapod-k4", "K4", 46_310),
+        ("com-tripod-detected-c3", "C3", 27_590),
+    ] {
+        let path = format!("configs/experiments/{config}.toml");
+        let check = json(&["check-equivariance", "--config", &path, "--json"]);
+        assert_eq!(check["ok"], true, "{config}: {check}");
+        assert_eq!(check["group"], group, "{config}");
+        let p = json(&["params", "--config", &path, "--json"]);
+        assert_eq!(p["params"], params, "{config}: the README's count");
+    }
+}
