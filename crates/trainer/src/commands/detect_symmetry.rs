@@ -26,7 +26,8 @@ pub struct DetectArgs {
     /// Largest momentum defect a generator may have (relative; default 5e-2, see the README).
     #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
     pub tolerance: f64,
-    /// Write the symmetry file here (atomically); without it the file goes to stdout.
+    /// Write the symmetry file here (atomically; its `urdf` relative to it); without it the file
+    /// goes to stdout with the URDF's absolute path.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print one JSON object: every candidate tried, the group and the file's text.
@@ -60,7 +61,11 @@ pub fn run(args: &DetectArgs) -> Result<()> {
             }
             (relative_path(&args.urdf, &dir), out.clone())
         }
-        None => (args.urdf.clone(), PathBuf::from("symmetry.toml")),
+        // Printed, the file may be saved anywhere: an absolute path finds the URDF from there.
+        None => (
+            std::fs::canonicalize(&args.urdf).unwrap_or_else(|_| args.urdf.clone()),
+            PathBuf::from("symmetry.toml"),
+        ),
     };
     let text = detection.render(&urdf_field, &written_at);
     check_round_trip(&text, &written_at, &detection)?;

@@ -118,6 +118,19 @@ fn detect_symmetry_without_out_prints_the_file() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.starts_with("# Symmetry of \"tripod\""), "{text}");
     assert!(text.contains("c3 = [\"r3z\"]"), "{text}");
+    // Saved anywhere, it still finds its URDF.
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("tripod.toml");
+    std::fs::write(&saved, text.as_bytes()).unwrap();
+    let robot = json(&[
+        "robot",
+        "--robot",
+        saved.to_str().unwrap(),
+        "--group",
+        "c3",
+        "--json",
+    ]);
+    assert_eq!(robot["group"]["name"], "C3");
 }
 
 #[test]
