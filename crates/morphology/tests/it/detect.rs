@@ -519,3 +519,45 @@ fn a_base_frame_turned_against_the_symmetry_planes_is_found_from_the_hips_and_in
         "no base-axis mirror holds"
     );
 }
+
+#[test]
+fn the_published_descriptions_give_the_readmes_groups_and_near_symmetries() {
+    let shared = root().join("../shared/robots");
+    if !shared.is_dir() {
+        return; // reference material, not part of the repository
+    }
+    for (file, group, verdict, worst) in [
+        ("mini_cheetah.urdf", "K4", Verdict::Exact, 1e-15),
+        ("a1.urdf", "C2", Verdict::AcceptedWithDefect, 5e-3),
+        ("solo12.urdf", "K4", Verdict::AcceptedWithDefect, 2.3e-2),
+    ] {
+        let d = detect_file(&shared.join(file), None);
+        assert_eq!(d.group.name, group, "{file}:\n{}", summary(&d));
+        let max = d
+            .element_defects
+            .iter()
+            .map(|(_, v)| *v)
+            .fold(0.0, f64::max);
+        assert!(max < worst, "{file}: {max:e}");
+        assert!(
+            d.candidates.iter().any(|c| c.verdict == verdict),
+            "{file}: no {} candidate",
+            verdict.name()
+        );
+        // At 1e-6 only exact symmetries stay.
+        let strict = detect(
+            Description::from_file(&shared.join(file)).expect("parses"),
+            &DetectOptions {
+                tolerance: 1e-6,
+                ..DetectOptions::default()
+            },
+        )
+        .expect("detects");
+        let expect = if verdict == Verdict::Exact {
+            group
+        } else {
+            "C1"
+        };
+        assert_eq!(strict.group.name, expect, "{file} at 1e-6");
+    }
+}
