@@ -123,6 +123,8 @@ pub struct CandidateReport {
 pub struct DetectedGenerator {
     /// The entry.
     pub entry: GeneratorEntry,
+    /// Its action on the robot.
+    pub action: Action,
     /// What it does, in words (the file's comment).
     pub words: String,
     /// Its momentum defect.
@@ -431,6 +433,7 @@ fn assemble(
         taken.push(name.clone());
         generators.push(DetectedGenerator {
             entry: entry(&name, action, &tree),
+            action: action.clone(),
             words: describe(&shape, action, &names),
             defect: report.defect.unwrap_or(f64::INFINITY),
         });
@@ -475,13 +478,7 @@ fn assemble(
                 continue;
             }
             let shape = naming::shape(&element.action.rotation);
-            let name = match generators.iter().find(|g| {
-                Group::generate("one", &[&g.entry], &tree, &path)
-                    .map(|one| {
-                        one.elements.len() == 2 && same(&one.elements[1].action, &element.action)
-                    })
-                    .unwrap_or(false)
-            }) {
+            let name = match generators.iter().find(|g| same(&g.action, &element.action)) {
                 Some(g) => g.entry.name.clone(),
                 None => {
                     let name = unique(naming::generator_name(&shape), &taken);
@@ -493,6 +490,7 @@ fn assemble(
                         .unwrap_or(f64::INFINITY);
                     generators.push(DetectedGenerator {
                         entry: entry(&name, &element.action, &tree),
+                        action: element.action.clone(),
                         words: format!(
                             "{} (= {})",
                             describe(&shape, &element.action, &names),
