@@ -319,7 +319,9 @@ mod tests {
     use crate::equivariant_layers::representation::Cayley;
 
     fn cyclic(n: usize) -> Cayley {
-        (0..n).map(|a| (0..n).map(|b| (a + b) % n).collect()).collect()
+        (0..n)
+            .map(|a| (0..n).map(|b| (a + b) % n).collect())
+            .collect()
     }
 
     fn klein() -> Cayley {

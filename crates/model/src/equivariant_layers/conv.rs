@@ -94,11 +94,6 @@ impl EquivariantConv1d {
             None => Tensor::zeros(shape, &device),
         };
         let b = self.bias.as_ref().map(CoefficientMap::assemble);
-        conv1d(
-            x,
-            w,
-            b,
-            ConvOptions::new([1], [self.padding], [1], 1),
-        )
+        conv1d(x, w, b, ConvOptions::new([1], [self.padding], [1], 1))
     }
 }

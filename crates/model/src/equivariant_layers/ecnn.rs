@@ -106,7 +106,12 @@ impl Ecnn {
         }
         let [c1, c2, f1, f2] = WIDTHS.map(|w| regular_width(cayley, w));
         let conv = |i: &GroupRep, o: &GroupRep| EquivariantConv1d::new(i, o, 3, 1, device);
-        let convs = vec![conv(input, &c1), conv(&c1, &c1), conv(&c1, &c2), conv(&c2, &c2)];
+        let convs = vec![
+            conv(input, &c1),
+            conv(&c1, &c1),
+            conv(&c1, &c2),
+            conv(&c2, &c2),
+        ];
         let flat = c2.kron_identity_left(time);
         let fcs = vec![
             EquivariantLinear::new(&flat, &f1, true, device),

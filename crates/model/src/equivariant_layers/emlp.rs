@@ -50,7 +50,14 @@ impl Emlp {
         device: &Device,
     ) -> Result<Emlp, ModelError> {
         let reps = NetworkReps::new(net)?;
-        Self::from_reps(&reps.input, &reps.output, &reps.cayley, hidden, layers, device)
+        Self::from_reps(
+            &reps.input,
+            &reps.output,
+            &reps.cayley,
+            hidden,
+            layers,
+            device,
+        )
     }
 
     /// The EMLP between explicit representations of the group of `cayley`.
@@ -88,7 +95,11 @@ impl Emlp {
                 device,
             ));
         }
-        linears.push(EquivariantLinear::from_bases(&last, Some(&out_bias), device));
+        linears.push(EquivariantLinear::from_bases(
+            &last,
+            Some(&out_bias),
+            device,
+        ));
         Ok(Emlp { linears })
     }
 
@@ -99,7 +110,10 @@ impl Emlp {
 
     /// Parameters of the plain MLP of the same widths, which the equivariant one stands for.
     pub fn dense_params(&self) -> usize {
-        self.linears.iter().map(EquivariantLinear::dense_params).sum()
+        self.linears
+            .iter()
+            .map(EquivariantLinear::dense_params)
+            .sum()
     }
 
     /// # Shapes

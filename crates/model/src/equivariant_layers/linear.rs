@@ -113,7 +113,11 @@ impl EquivariantLinear {
     /// Solves the constraint for `rho_in -> rho_out` and draws the coefficients on `device`.
     pub fn new(rho_in: &GroupRep, rho_out: &GroupRep, bias: bool, device: &Device) -> Self {
         let w = EquivariantBasis::new(rho_out, rho_in);
-        Self::from_bases(&w, bias.then(|| EquivariantBasis::bias(rho_out)).as_ref(), device)
+        Self::from_bases(
+            &w,
+            bias.then(|| EquivariantBasis::bias(rho_out)).as_ref(),
+            device,
+        )
     }
 
     /// The layer of solved bases (`weight`: `rho_in -> rho_out`, `bias`: invariants of `rho_out`).

@@ -1,0 +1,416 @@
+//! The equivariant baselines (EMLP, ECNN) built from the symmetry files: `f(g . x) = g . f(x)`
+//! for every group element on random inputs through random weights, their free-parameter counts
+//! against counts derived here from characters alone, a wrong representation that breaks
+//! equivariance, gradients through the assembled weights, and their training-step times.
+
+use burn::tensor::{Device, Tensor, TensorData};
+use mshgnn_model::equivariant_layers::{GroupRep, NetworkReps};
+use mshgnn_model::{Channel, Ecnn, Emlp, ModelKind, ModelSpec, Network, Task, WindowNorm};
+use mshgnn_morphology::Robot;
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn robot(name: &str) -> Robot {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/robots")
+        .join(name)
+        .join("symmetry.toml");
+    Robot::from_symmetry_file(&p, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The momentum net of a robot: joint positions and velocities of one step (the MS-HGNN spec
+/// stands in for the `emlp` kind; the baselines read only its layout, decoder and symmetries).
+fn com_net(robot_name: &str, group: &str) -> Network {
+    let spec = ModelSpec {
+        task: Task::Com,
+        robot: robot_name.into(),
+        kind: ModelKind::MsHgnn,
+        group: Some(group.into()),
+        inputs: vec![Channel::JointPos, Channel::JointVel],
+        history: 1,
+        hidden: 16,
+        layers: 2,
+        grf_dims: 3,
+        window_norm: WindowNorm::None,
+        paper_literal_encoder: false,
+    };
+    Network::new(&spec, &robot(robot_name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The contact net of `configs/experiments/sim-contact-mini_cheetah-k4.toml` (IMU, joints,
+/// feet) over `history` steps.
+fn contact_net(robot_name: &str, group: &str, history: usize) -> Network {
+    let spec = ModelSpec {
+        task: Task::Contact,
+        robot: robot_name.into(),
+        kind: ModelKind::MsHgnn,
+        group: Some(group.into()),
+        inputs: vec![
+            Channel::ImuAcc,
+            Channel::ImuOmega,
+            Channel::JointPos,
+            Channel::JointVel,
+            Channel::FootPos,
+            Channel::FootVel,
+        ],
+        history,
+        hidden: 16,
+        layers: 2,
+        grf_dims: 3,
+        window_norm: WindowNorm::PerVector,
+        paper_literal_encoder: false,
+    };
+    Network::new(&spec, &robot(robot_name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn device() -> Device {
+    let d = mshgnn_model::backend::ndarray();
+    d.seed(7);
+    d
+}
+
+fn random(n: usize, seed: u64) -> Vec<f32> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n).map(|_| rng.gen_range(-2.0f32..2.0)).collect()
+}
+
+/// `rows` rows of width `m.ncols()`, each multiplied by `m`.
+fn act(m: &DMatrix<f64>, x: &[f32]) -> Vec<f32> {
+    let n = m.ncols();
+    x.chunks(n)
+        .flat_map(|row| {
+            (0..m.nrows())
+                .map(move |r| (0..n).map(|c| m[(r, c)] * f64::from(row[c])).sum::<f64>() as f32)
+        })
+        .collect()
+}
+
+fn max_abs(x: &[f32]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(f64::from(v.abs())))
+}
+
+fn to_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.try_into_vec_as::<f32>().unwrap()
+}
+
+/// Largest `max |f(g.x) - g.f(x)| / max |f(x)|` over the elements; `f` maps rows of the input
+/// representation's width (stacked `steps` per sample) to rows of the output's.
+fn equivariance_error(
+    input: &GroupRep,
+    output: &GroupRep,
+    samples: usize,
+    steps: usize,
+    f: impl Fn(&[f32]) -> Vec<f32>,
+) -> f64 {
+    let x = random(samples * steps * input.dim, 11);
+    let fx = f(&x);
+    assert!(fx.iter().all(|v| v.is_finite()));
+    let scale = max_abs(&fx).max(1e-12);
+    assert!(scale > 1e-3, "the outputs are all (nearly) zero: {scale:e}");
+    input
+        .matrices
+        .iter()
+        .zip(&output.matrices)
+        .map(|(a, b)| {
+            let fgx = f(&act(a, &x));
+            let gfx = act(b, &fx);
+            fgx.iter()
+                .zip(&gfx)
+                .fold(0.0f64, |m, (p, q)| m.max(f64::from((p - q).abs())))
+                / scale
+        })
+        .fold(0.0, f64::max)
+}
+
+fn emlp_error(net: &Network, model: &Emlp, input: &GroupRep, dev: &Device) -> f64 {
+    let reps = NetworkReps::new(net).unwrap();
+    let w = net.encoder.layout.width;
+    equivariance_error(input, &reps.output, 8, 1, |x| {
+        let t = Tensor::<2>::from_data(TensorData::new(x.to_vec(), [x.len() / w, w]), dev);
+        to_vec(model.forward(t))
+    })
+}
+
+fn assert_emlp_equivariant(robot_name: &str, group: &str, hidden: usize) {
+    let dev = device();
+    let net = com_net(robot_name, group);
+    let model = Emlp::new(&net, hidden, 3, &dev).unwrap();
+    let reps = NetworkReps::new(&net).unwrap();
+    assert_eq!(reps.input.order(), net.symmetries.len());
+    let e = emlp_error(&net, &model, &reps.input, &dev);
+    assert!(e < 1e-5, "{robot_name} {group}: relative error {e:e}");
+}
+
+#[test]
+fn emlp_is_equivariant_under_solo_c2() {
+    assert_emlp_equivariant("solo", "c2", 64);
+}
+
+#[test]
+fn emlp_is_equivariant_under_solo_k4() {
+    assert_emlp_equivariant("solo", "k4", 64);
+}
+
+#[test]
+fn emlp_is_equivariant_under_tripod_c3() {
+    // C3 rotates the momentum by 120 degrees: the output layer takes the general (SVD) path.
+    assert_emlp_equivariant("tripod", "c3", 48);
+}
+
+#[test]
+fn emlp_refuses_a_hidden_width_that_is_not_a_multiple_of_the_order() {
+    let net = com_net("solo", "k4");
+    let err = Emlp::new(&net, 126, 3, &device()).unwrap_err().to_string();
+    assert!(err.contains("126") && err.contains("multiple"), "{err}");
+}
+
+/// `(1/|G|) sum_g chi_a(g) chi_b(g)` from traces alone.
+fn char_dim(a: &[f64], b: &[f64]) -> usize {
+    let s: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() / a.len() as f64;
+    assert!((s - s.round()).abs() < 1e-9);
+    s.round() as usize
+}
+
+/// Traces of the input and output actions read straight from the network's layout and decoder.
+fn traces(net: &Network) -> (Vec<f64>, Vec<f64>) {
+    let trace = |m: Vec<f64>, n: usize| (0..n).map(|i| m[i * n + i]).sum::<f64>();
+    let w = net.encoder.layout.width;
+    let n = net.decoder.n_out;
+    net.symmetries
+        .iter()
+        .map(|(_, r)| {
+            (
+                trace(net.encoder.layout.action(r), w),
+                trace(net.decoder.action(r), n),
+            )
+        })
+        .unzip()
+}
+
+/// The regular character of `copies` copies: `copies |G|` at the identity, 0 elsewhere.
+fn regular_char(order: usize, width: usize) -> Vec<f64> {
+    (0..order)
+        .map(|g| if g == 0 { width as f64 } else { 0.0 })
+        .collect()
+}
+
+/// Free parameters of the EMLP by characters: weights `in -> h`, `(L-1) h -> h`, `h -> out`, and
+/// the biases in the invariants of `h` (L of them) and of the output.
+fn emlp_expected(net: &Network, h: usize, layers: usize) -> usize {
+    let (tin, tout) = traces(net);
+    let order = tin.len();
+    let reg = regular_char(order, h);
+    let one = vec![1.0; order];
+    char_dim(&reg, &tin)
+        + (layers - 1) * char_dim(&reg, &reg)
+        + char_dim(&tout, &reg)
+        + layers * char_dim(&reg, &one)
+        + char_dim(&tout, &one)
+}
+
+#[test]
+fn emlp_free_parameters_match_the_character_count_at_the_paper_widths() {
+    let dev = device();
+    for group in ["c2", "k4"] {
+        let net = com_net("solo", group);
+        for h in [128, 256, 512] {
+            let model = Emlp::new(&net, h, 3, &dev).unwrap();
+            let free = model.num_params();
+            assert_eq!(free, emlp_expected(&net, h, 3), "solo {group} h {h}");
+            // The MLP of the same widths: 24 -> h -> h -> h -> 6 with biases.
+            assert_eq!(model.dense_params(), 2 * h * h + 33 * h + 6);
+            println!(
+                "EMLP solo {group} h={h}: {free} free parameters; dense equivalent {}; \
+                 |G| x (free - output-bias coefficients) = {}",
+                model.dense_params(),
+                net.symmetries.len() * (free - emlp_expected_out_bias(&net))
+            );
+        }
+    }
+}
+
+fn emlp_expected_out_bias(net: &Network) -> usize {
+    let (_, tout) = traces(net);
+    char_dim(&tout, &vec![1.0; tout.len()])
+}
+
+#[test]
+fn emlp_of_a_wrong_input_sign_is_not_equivariant() {
+    let dev = device();
+    let net = com_net("solo", "c2");
+    let reps = NetworkReps::new(&net).unwrap();
+    // One joint coordinate's sign convention flipped: D rho(g) D is still a representation (so
+    // it is not refused), but a different one, which C2 moves coordinate 0 through.
+    let mut d = DMatrix::<f64>::identity(reps.input.dim, reps.input.dim);
+    d[(0, 0)] = -1.0;
+    let wrong = GroupRep::new(
+        "wrong",
+        reps.input.dim,
+        reps.input.matrices.iter().map(|m| &d * m * &d).collect(),
+        &reps.cayley,
+    )
+    .unwrap();
+    let model = Emlp::from_reps(&wrong, &reps.output, &reps.cayley, 64, 3, &dev).unwrap();
+    assert!(emlp_error(&net, &model, &wrong, &dev) < 1e-5);
+    let e = emlp_error(&net, &model, &reps.input, &dev);
+    assert!(e > 1e-2, "the wrong representation passed: {e:e}");
+}
+
+/// The contact-state permutation representation of a net.
+fn states_rep(net: &Network, reps: &NetworkReps) -> GroupRep {
+    let perms: Vec<Vec<usize>> = net
+        .symmetries
+        .iter()
+        .map(|(_, r)| r.contact_states())
+        .collect();
+    GroupRep::new(
+        "states",
+        1 << net.encoder.layout.n_feet,
+        GroupRep::permutation(&perms).matrices,
+        &reps.cayley,
+    )
+    .unwrap()
+}
+
+fn assert_ecnn_equivariant(robot_name: &str, group: &str, history: usize) {
+    let dev = device();
+    let net = contact_net(robot_name, group, history);
+    let model = Ecnn::new(&net, &dev).unwrap();
+    let reps = NetworkReps::new(&net).unwrap();
+    let out = states_rep(&net, &reps);
+    let w = net.encoder.layout.width;
+    // The plain device: dropout is off, as in evaluation.
+    let e = equivariance_error(&reps.input, &out, 3, history, |x| {
+        let b = x.len() / (history * w);
+        let t = Tensor::<3>::from_data(TensorData::new(x.to_vec(), [b, history, w]), &dev);
+        let y = model.forward(t);
+        assert_eq!(y.dims(), [b, 1 << net.encoder.layout.n_feet]);
+        to_vec(y)
+    });
+    assert!(e < 1e-5, "{robot_name} {group}: relative error {e:e}");
+}
+
+#[test]
+fn ecnn_is_equivariant_under_mini_cheetah_c2() {
+    assert_ecnn_equivariant("mini_cheetah", "c2", 16);
+}
+
+#[test]
+fn ecnn_is_equivariant_under_mini_cheetah_k4() {
+    assert_ecnn_equivariant("mini_cheetah", "k4", 16);
+}
+
+#[test]
+fn ecnn_is_equivariant_under_tripod_c3() {
+    // 3 feet, 8 contact states; C3's rotations of the IMU and foot vectors take the general path.
+    assert_ecnn_equivariant("tripod", "c3", 8);
+}
+
+/// Free parameters of the ECNN by characters, for widths that are multiples of `|G|`.
+fn ecnn_expected(net: &Network, history: usize) -> usize {
+    let (tin, _) = traces(net);
+    let order = tin.len();
+    let one = vec![1.0; order];
+    let fixed: Vec<f64> = net
+        .symmetries
+        .iter()
+        .map(|(_, r)| {
+            let p = r.contact_states();
+            p.iter().enumerate().filter(|(s, gs)| s == *gs).count() as f64
+        })
+        .collect();
+    let reg = |w: usize| regular_char(order, w);
+    let conv = |a: &[f64], b: &[f64]| 3 * char_dim(b, a) + char_dim(b, &one);
+    let fc = |a: &[f64], b: &[f64]| char_dim(b, a) + char_dim(b, &one);
+    let time = history / 4;
+    conv(&tin, &reg(64))
+        + conv(&reg(64), &reg(64))
+        + conv(&reg(64), &reg(128))
+        + conv(&reg(128), &reg(128))
+        + fc(&reg(time * 128), &reg(2048))
+        + fc(&reg(2048), &reg(512))
+        + fc(&reg(512), &fixed)
+}
+
+#[test]
+fn ecnn_free_parameters_match_the_character_count() {
+    let dev = device();
+    for (group, history) in [("c2", 150), ("k4", 16)] {
+        let net = contact_net("mini_cheetah", group, history);
+        let model = Ecnn::new(&net, &dev).unwrap();
+        assert_eq!(model.num_params(), ecnn_expected(&net, history), "{group}");
+        if history == 150 {
+            // The CNN of the same widths (the issue's exact count).
+            assert_eq!(model.dense_params(), 10_855_440);
+        }
+        println!(
+            "ECNN mini_cheetah {group} history {history}: {} free parameters, dense equivalent {}",
+            model.num_params(),
+            model.dense_params()
+        );
+    }
+}
+
+#[test]
+fn gradients_reach_every_coefficient_through_the_assembled_weights() {
+    let dev = device().autodiff();
+    let net = com_net("solo", "k4");
+    let model = Emlp::new(&net, 32, 2, &dev).unwrap();
+    let w = net.encoder.layout.width;
+    let x = Tensor::<2>::from_data(TensorData::new(random(4 * w, 3), [4, w]), &dev);
+    let grads = model.forward(x).powi_scalar(2).sum().backward();
+    for (i, l) in model.linears.iter().enumerate() {
+        let m = l.weight.as_ref().unwrap();
+        let g = m.coefficients.grad(&grads).unwrap();
+        assert_eq!(g.dims(), [m.coefficients.dims()[0]]);
+        let g = g.try_into_vec_as::<f32>().unwrap();
+        assert!(g.iter().any(|v| *v != 0.0), "layer {i} got no gradient");
+    }
+}
+
+/// Forward + backward time of one training batch; `cargo test --workspace --test
+/// equivariant_baselines -- --ignored --nocapture training_step_times`.
+#[test]
+#[ignore = "a measurement, not a check"]
+fn training_step_times() {
+    let dev = device().autodiff();
+    let time = |name: &str, step: &dyn Fn()| {
+        step(); // warm-up
+        let reps = 5;
+        let t = Instant::now();
+        for _ in 0..reps {
+            step();
+        }
+        println!(
+            "{name}: {:.1} ms per forward+backward",
+            t.elapsed().as_secs_f64() * 1e3 / reps as f64
+        );
+    };
+    for group in ["c2", "k4"] {
+        let net = com_net("solo", group);
+        let model = Emlp::new(&net, 128, 3, &dev).unwrap();
+        let w = net.encoder.layout.width;
+        time(&format!("EMLP solo {group} h=128 batch 256"), &|| {
+            let x = Tensor::<2>::from_data(TensorData::new(random(256 * w, 1), [256, w]), &dev);
+            let _ = model.forward(x).powi_scalar(2).mean().backward();
+        });
+    }
+    for group in ["c2", "k4"] {
+        let net = contact_net("mini_cheetah", group, 150);
+        let model = Ecnn::new(&net, &dev).unwrap();
+        let w = net.encoder.layout.width;
+        time(
+            &format!("ECNN mini_cheetah {group} history 150 batch 30"),
+            &|| {
+                let x = Tensor::<3>::from_data(
+                    TensorData::new(random(30 * 150 * w, 1), [30, 150, w]),
+                    &dev,
+                );
+                let _ = model.forward(x).powi_scalar(2).mean().backward();
+            },
+        );
+    }
+}
