@@ -376,7 +376,14 @@ fn gradients_reach_every_coefficient_through_the_assembled_weights() {
 #[test]
 #[ignore = "a measurement, not a check"]
 fn training_step_times() {
-    let dev = device().autodiff();
+    for backend in mshgnn_model::Backend::ALL {
+        step_times(backend);
+    }
+}
+
+fn step_times(backend: mshgnn_model::Backend) {
+    let dev = backend.device().autodiff();
+    dev.seed(7);
     let time = |name: &str, step: &dyn Fn()| {
         step(); // warm-up
         let reps = 5;
@@ -385,7 +392,7 @@ fn training_step_times() {
             step();
         }
         println!(
-            "{name}: {:.1} ms per forward+backward",
+            "{backend} {name}: {:.1} ms per forward+backward",
             t.elapsed().as_secs_f64() * 1e3 / reps as f64
         );
     };

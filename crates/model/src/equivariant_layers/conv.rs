@@ -4,7 +4,8 @@
 //! the basis of [`EquivariantBasis`]; the bias is invariant under `rho_out`.
 
 use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::linear::{fan_in_bound, CoefficientMap};
+use crate::equivariant_layers::copies::CopiesMap;
+use crate::equivariant_layers::linear::{copies_bias, fan_in_bound, CoefficientMap};
 use crate::equivariant_layers::representation::GroupRep;
 use burn::module::Module;
 use burn::tensor::module::conv1d;
@@ -17,8 +18,11 @@ use burn::tensor::{Device, Tensor};
 /// `Conv1d` it stands for has `n_out n_in kernel + n_out`.
 #[derive(Module, Debug)]
 pub struct EquivariantConv1d {
-    /// Weight coefficients, assembled into `[n_out, n_in, kernel]` (Burn's `Conv1d` layout).
+    /// Weight coefficients, assembled into `[n_out, n_in, kernel]` (Burn's `Conv1d` layout) by
+    /// a gather.
     pub weight: Option<CoefficientMap>,
+    /// The same between copies of two small representations, by a matrix product.
+    pub copies: Option<CopiesMap>,
     /// Bias coefficients, assembled into `[n_out]`.
     pub bias: Option<CoefficientMap>,
     /// Input channels.
@@ -69,9 +73,33 @@ impl EquivariantConv1d {
         );
         Self {
             weight,
+            copies: None,
             bias,
             n_in,
             n_out,
+            kernel,
+            padding,
+        }
+    }
+
+    /// The convolution from `n` copies of `b` to `m` copies of `a` (hidden channels in copies of
+    /// the regular representation), its taps assembled by one matrix product.
+    pub fn between_copies(
+        a: &GroupRep,
+        m: usize,
+        b: &GroupRep,
+        n: usize,
+        kernel: usize,
+        padding: usize,
+        device: &Device,
+    ) -> Self {
+        let fan_in = n * b.dim * kernel;
+        Self {
+            weight: None,
+            copies: CopiesMap::new(a, m, b, n, kernel, fan_in, device),
+            bias: copies_bias(a, m, fan_in, device),
+            n_in: n * b.dim,
+            n_out: m * a.dim,
             kernel,
             padding,
         }
@@ -89,9 +117,10 @@ impl EquivariantConv1d {
     pub fn forward(&self, x: Tensor<3>) -> Tensor<3> {
         let device = x.device();
         let shape = [self.n_out, self.n_in, self.kernel];
-        let w = match &self.weight {
-            Some(m) => m.assemble().reshape(shape),
-            None => Tensor::zeros(shape, &device),
+        let w = match (&self.copies, &self.weight) {
+            (Some(c), _) => c.conv(),
+            (None, Some(m)) => m.assemble().reshape(shape),
+            (None, None) => Tensor::zeros(shape, &device),
         };
         let b = self.bias.as_ref().map(CoefficientMap::assemble);
         conv1d(x, w, b, ConvOptions::new([1], [self.padding], [1], 1))

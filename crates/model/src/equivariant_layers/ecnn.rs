@@ -47,11 +47,6 @@ pub struct Ecnn {
     pub pool: MaxPool1d,
 }
 
-/// `ceil(width / |G|)` copies of the regular representation.
-fn regular_width(cayley: &Cayley, width: usize) -> GroupRep {
-    GroupRep::regular(cayley).copies(width.div_ceil(cayley.len()))
-}
-
 impl Ecnn {
     /// The ECNN of `net`'s input layout over `net.encoder.history` steps and its symmetries,
     /// predicting the joint contact state of `layout.n_feet` feet.
@@ -104,19 +99,24 @@ impl Ecnn {
                 "model.history = {history}: the ECNN's two max-pools need at least 4 steps"
             )));
         }
-        let [c1, c2, f1, f2] = WIDTHS.map(|w| regular_width(cayley, w));
-        let conv = |i: &GroupRep, o: &GroupRep| EquivariantConv1d::new(i, o, 3, 1, device);
+        let reg = GroupRep::regular(cayley);
+        let [c1, c2, f1, f2] = WIDTHS.map(|w| w.div_ceil(cayley.len()));
+        let conv =
+            |o: usize, i: usize| EquivariantConv1d::between_copies(&reg, o, &reg, i, 3, 1, device);
         let convs = vec![
-            conv(input, &c1),
-            conv(&c1, &c1),
-            conv(&c1, &c2),
-            conv(&c2, &c2),
+            EquivariantConv1d::new(input, &reg.copies(c1), 3, 1, device),
+            conv(c1, c1),
+            conv(c2, c1),
+            conv(c2, c2),
         ];
-        let flat = c2.kron_identity_left(time);
+        // The time-major flatten of `time` steps of `c2` copies: `I_time (x) rho_c2`, that is
+        // `time * c2` copies of the regular representation.
+        let fc =
+            |o: usize, i: usize| EquivariantLinear::between_copies(&reg, o, &reg, i, true, device);
         let fcs = vec![
-            EquivariantLinear::new(&flat, &f1, true, device),
-            EquivariantLinear::new(&f1, &f2, true, device),
-            EquivariantLinear::new(&f2, output, true, device),
+            fc(f1, time * c2),
+            fc(f2, f1),
+            EquivariantLinear::new(&reg.copies(f2), output, true, device),
         ];
         Ok(Ecnn {
             convs,

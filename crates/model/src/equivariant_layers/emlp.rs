@@ -27,7 +27,7 @@ pub struct Emlp {
 /// config names.
 pub fn hidden_rep(cayley: &Cayley, hidden: usize, what: &str) -> Result<GroupRep, ModelError> {
     let order = cayley.len();
-    if hidden == 0 || hidden % order != 0 {
+    if hidden == 0 || !hidden.is_multiple_of(order) {
         return Err(ModelError::Spec(format!(
             "{what} = {hidden} must be a positive multiple of the group's order {order}: hidden \
              features are copies of the regular representation ({order} channels each)"

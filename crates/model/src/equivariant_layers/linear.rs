@@ -5,6 +5,7 @@
 //! `coefficients.matmul(basis)`, since every basis element is supported on one block).
 
 use crate::equivariant_layers::basis::EquivariantBasis;
+use crate::equivariant_layers::copies::CopiesMap;
 use crate::equivariant_layers::representation::GroupRep;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
@@ -89,6 +90,29 @@ pub fn fan_in_bound(basis: &EquivariantBasis, fan_in: usize) -> f64 {
     (entries / (fan_in.max(1) as f64 * norm_sq)).sqrt()
 }
 
+/// The invariant biases of `m` copies of `a`: the invariants of `a`, once per copy, at the
+/// fan-in scale of `fan_in` inputs.
+pub fn copies_bias(
+    a: &GroupRep,
+    m: usize,
+    fan_in: usize,
+    device: &Device,
+) -> Option<CoefficientMap> {
+    let one = EquivariantBasis::bias(a);
+    let da = a.dim;
+    CoefficientMap::new(
+        m * da,
+        one.terms,
+        |e, t| {
+            let (k, v) = one.term(e % da, t);
+            ((e / da) * one.dim + k, v)
+        },
+        m * one.dim,
+        fan_in_bound(&one, fan_in),
+        device,
+    )
+}
+
 /// A linear layer equivariant from `rho_in` to `rho_out`: `rho_out(g) f(x) = f(rho_in(g) x)`.
 ///
 /// Parameters: [`EquivariantBasis::dim`] weight coefficients plus the dimension of the invariant
@@ -96,9 +120,12 @@ pub fn fan_in_bound(basis: &EquivariantBasis, fan_in: usize) -> f64 {
 /// stands for has `n_in n_out + n_out` ([`dense_params`](Self::dense_params)).
 #[derive(Module, Debug)]
 pub struct EquivariantLinear {
-    /// Weight coefficients, assembled into `W^T` `[n_in, n_out]` (None: the only equivariant
-    /// weight is zero).
+    /// Weight coefficients, assembled into `W^T` `[n_in, n_out]` by a gather (None: zero, or
+    /// the weight is in `copies`).
     pub weight: Option<CoefficientMap>,
+    /// Weight coefficients between copies of two small representations, assembled by a matrix
+    /// product (see [`CopiesMap`]).
+    pub copies: Option<CopiesMap>,
     /// Bias coefficients, assembled into `b` `[n_out]` (None: no invariant bias).
     pub bias: Option<CoefficientMap>,
     /// Input width.
@@ -149,6 +176,7 @@ impl EquivariantLinear {
         });
         Self {
             weight: weight_map,
+            copies: None,
             bias: bias_map,
             n_in,
             n_out,
@@ -156,11 +184,37 @@ impl EquivariantLinear {
         }
     }
 
+    /// The layer from `n` copies of `b` to `m` copies of `a` (e.g. between hidden layers in
+    /// copies of the regular representation), assembled by a matrix product.
+    pub fn between_copies(
+        a: &GroupRep,
+        m: usize,
+        b: &GroupRep,
+        n: usize,
+        bias: bool,
+        device: &Device,
+    ) -> Self {
+        let n_in = n * b.dim;
+        Self {
+            weight: None,
+            copies: CopiesMap::new(a, m, b, n, 1, n_in, device),
+            bias: if bias {
+                copies_bias(a, m, n_in, device)
+            } else {
+                None
+            },
+            n_in,
+            n_out: m * a.dim,
+            with_bias: bias,
+        }
+    }
+
     /// `W^T`, `[n_in, n_out]`, assembled from the coefficients.
     pub fn weight_t(&self, device: &Device) -> Tensor<2> {
-        match &self.weight {
-            Some(m) => m.assemble().reshape([self.n_in, self.n_out]),
-            None => Tensor::zeros([self.n_in, self.n_out], device),
+        match (&self.copies, &self.weight) {
+            (Some(c), _) => c.linear_t(),
+            (None, Some(m)) => m.assemble().reshape([self.n_in, self.n_out]),
+            (None, None) => Tensor::zeros([self.n_in, self.n_out], device),
         }
     }
 
