@@ -362,13 +362,60 @@ fn gradients_reach_every_coefficient_through_the_assembled_weights() {
     let w = net.encoder.layout.width;
     let x = Tensor::<2>::from_data(TensorData::new(random(4 * w, 3), [4, w]), &dev);
     let grads = model.forward(x).powi_scalar(2).sum().backward();
+    let mut checked = 0;
     for (i, l) in model.linears.iter().enumerate() {
-        let m = l.weight.as_ref().unwrap();
-        let g = m.coefficients.grad(&grads).unwrap();
-        assert_eq!(g.dims(), [m.coefficients.dims()[0]]);
-        let g = g.try_into_vec_as::<f32>().unwrap();
+        // Gathered weights (input and output layers) and products between copies (hidden).
+        let g = match (&l.weight, &l.copies) {
+            (Some(m), _) => m
+                .coefficients
+                .grad(&grads)
+                .unwrap()
+                .try_into_vec_as::<f32>(),
+            (None, Some(c)) => c
+                .coefficients
+                .grad(&grads)
+                .unwrap()
+                .try_into_vec_as::<f32>(),
+            (None, None) => panic!("layer {i} has no weight"),
+        }
+        .unwrap();
         assert!(g.iter().any(|v| *v != 0.0), "layer {i} got no gradient");
+        checked += 1;
     }
+    assert_eq!(checked, 3);
+    assert!(model.linears[1].copies.is_some());
+}
+
+#[test]
+fn a_hidden_layer_between_copies_applies_its_assembled_weight() {
+    use burn::module::Module;
+    use mshgnn_model::EquivariantLinear;
+    let dev = device();
+    let net = com_net("solo", "k4");
+    let reps = NetworkReps::new(&net).unwrap();
+    let reg = GroupRep::regular(&reps.cayley);
+    let layer = EquivariantLinear::between_copies(&reg, 3, &reg, 5, true, &dev);
+    let x = Tensor::<2>::from_data(TensorData::new(random(2 * 20, 5), [2, 20]), &dev);
+    let direct = to_vec(layer.forward(x.clone()));
+    let bias = layer.bias.as_ref().unwrap().assemble().unsqueeze::<2>();
+    let assembled = to_vec(x.matmul(layer.weight_t(&dev)) + bias);
+    let err = direct
+        .iter()
+        .zip(&assembled)
+        .fold(0.0f32, |m, (p, q)| m.max((p - q).abs()));
+    assert!(err < 1e-5, "{err:e}");
+    // The assembled weight commutes with the regular action.
+    let wt: Vec<f64> = to_vec(layer.weight_t(&dev))
+        .into_iter()
+        .map(f64::from)
+        .collect();
+    let w = DMatrix::from_row_slice(20, 12, &wt).transpose();
+    let (a, b) = (reg.copies(3), reg.copies(5));
+    for (ga, gb) in a.matrices.iter().zip(&b.matrices) {
+        let e = (ga * &w - &w * gb).abs().max();
+        assert!(e < 1e-6, "{e:e}");
+    }
+    assert_eq!(layer.num_params(), 3 * 5 * 4 + 3);
 }
 
 /// Forward + backward time of one training batch; `cargo test --workspace --test

@@ -1,15 +1,107 @@
 //! The weight of an equivariant map between copies of two small representations, assembled by
 //! one matrix product: with `rho_out = I_m (x) A` and `rho_in = I_n (x) B`, every equivariant `W`
 //! has blocks `W_ij = sum_k theta[i, j, k] K_k`, where `K_k` is a basis of the equivariant
-//! `A <- B` maps. Hidden layers in copies of the regular representation are of this form, and
-//! `theta @ K` (backward: two products) is far cheaper than gathering each of the `m a n b`
-//! entries (a 4736 x 2048 layer behind the ECNN's convolutions).
+//! `A <- B` maps. Hidden layers in copies of the regular representation are of this form.
+//!
+//! - [`CopiesMap`] (convolutions): `theta @ K`, one product, assembles the kernel; far cheaper
+//!   than gathering each of its `m a n b taps` entries.
+//! - [`CopiesLinear`] (linear layers): the weight is never assembled. `y = W x` is computed as
+//!   `z[j, k, alpha] = (K_k x_j)[alpha]` (a product with the small stacked `K`) and then
+//!   `y[i, alpha] = sum_{j,k} theta[j k, i] z[j, k, alpha]`, one product with the coefficient
+//!   matrix itself: the FLOPs of the dense layer, with the permutations on activations instead
+//!   of on a `4736 x 2048` weight (the ECNN's first fully connected layer).
 
 use crate::equivariant_layers::basis::EquivariantBasis;
 use crate::equivariant_layers::representation::GroupRep;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
 use burn::tensor::{Device, Tensor, TensorData};
+
+/// Block basis `K_k` of the equivariant `A <- B` maps, and the coefficient bound for PyTorch's
+/// fan-in scale (entries of mean variance `bound^2/3 * ||K||^2 / (a b)` = `1 / (3 fan_in)`).
+fn block_basis(a: &GroupRep, b: &GroupRep, fan_in: usize) -> Option<(EquivariantBasis, f64)> {
+    let k = EquivariantBasis::new(a, b);
+    if k.dim == 0 {
+        return None;
+    }
+    let bound = ((a.dim * b.dim) as f64 / (fan_in.max(1) as f64 * k.norm_sq())).sqrt();
+    Some((k, bound))
+}
+
+/// `I_n (x) B -> I_m (x) A` without assembling the weight (see the module docs).
+#[derive(Module, Debug)]
+pub struct CopiesLinear {
+    /// The free parameters `theta`, `[n * dim, m]`: row `j * dim + k`, column `i`.
+    pub coefficients: Param<Tensor<2>>,
+    /// Stacked basis, `[b, dim * a]`: entry `(beta, k * a + alpha)` is `K_k[alpha, beta]`.
+    stacked: Tensor<2>,
+    /// The basis, `[dim, a b]`, row `k` is `K_k` row-major (for [`CopiesLinear::weight_t`]).
+    basis: Tensor<2>,
+    /// `m`, `n`, `a`, `b`, `dim`.
+    shape: [usize; 5],
+}
+
+impl CopiesLinear {
+    /// The map from `n` copies of `b` to `m` copies of `a`, drawn at the fan-in scale of
+    /// `n b` inputs; `None` when the only equivariant block map is zero.
+    pub fn new(a: &GroupRep, m: usize, b: &GroupRep, n: usize, device: &Device) -> Option<Self> {
+        let (k, bound) = block_basis(a, b, n * b.dim)?;
+        let (da, db, d) = (a.dim, b.dim, k.dim);
+        let mut stacked = vec![0.0f32; db * d * da];
+        let mut rows = vec![0.0f32; d * da * db];
+        for kk in 0..d {
+            let e = k.element(kk);
+            for al in 0..da {
+                for be in 0..db {
+                    stacked[be * d * da + kk * da + al] = e[(al, be)] as f32;
+                    rows[kk * da * db + al * db + be] = e[(al, be)] as f32;
+                }
+            }
+        }
+        Some(Self {
+            coefficients: Initializer::Uniform {
+                min: -bound,
+                max: bound,
+            }
+            .init([n * d, m], device),
+            stacked: Tensor::<2>::from_data(TensorData::new(stacked, [db, d * da]), device),
+            basis: Tensor::<2>::from_data(TensorData::new(rows, [d, da * db]), device),
+            shape: [m, n, da, db, d],
+        })
+    }
+
+    /// `y = W x` for rows `x` of `n b` (copy-major) values.
+    ///
+    /// # Shapes
+    /// `[batch, n b] -> [batch, m a]`.
+    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let [m, n, a, b, d] = self.shape;
+        let [batch, _] = x.dims();
+        x.reshape([batch * n, b])
+            .matmul(self.stacked.clone())
+            .reshape([batch, n, d, a])
+            .permute([0, 3, 1, 2])
+            .reshape([batch * a, n * d])
+            .matmul(self.coefficients.val())
+            .reshape([batch, a, m])
+            .swap_dims(1, 2)
+            .reshape([batch, m * a])
+    }
+
+    /// `W^T`, `[n b, m a]`, assembled (for inspection and tests; the forward does without).
+    pub fn weight_t(&self) -> Tensor<2> {
+        let [m, n, a, b, d] = self.shape;
+        self.coefficients
+            .val()
+            .reshape([n, d, m])
+            .swap_dims(1, 2)
+            .reshape([n * m, d])
+            .matmul(self.basis.clone())
+            .reshape([n, m, a, b])
+            .permute([0, 3, 1, 2])
+            .reshape([n * b, m * a])
+    }
+}
 
 /// Coefficients `theta [taps, m, n, dim]` and the block basis `K [dim, a b]`.
 #[derive(Module, Debug)]
@@ -35,10 +127,7 @@ impl CopiesMap {
         fan_in: usize,
         device: &Device,
     ) -> Option<Self> {
-        let k = EquivariantBasis::new(a, b);
-        if k.dim == 0 {
-            return None;
-        }
+        let (k, bound) = block_basis(a, b, fan_in)?;
         let (da, db) = (a.dim, b.dim);
         let mut rows = vec![0.0f32; k.dim * da * db];
         for i in 0..k.dim {
@@ -49,8 +138,6 @@ impl CopiesMap {
                 }
             }
         }
-        // Entries have mean variance a^2/3 * ||K||^2 / (a b); PyTorch's is 1 / (3 fan_in).
-        let bound = ((da * db) as f64 / (fan_in.max(1) as f64 * k.norm_sq())).sqrt();
         Some(Self {
             coefficients: Initializer::Uniform {
                 min: -bound,
@@ -76,16 +163,6 @@ impl CopiesMap {
             .reshape([taps * m * n, d])
             .matmul(self.basis.clone())
             .reshape([taps, m, n, a, b])
-    }
-
-    /// `W^T`, `[n b, m a]` (Burn's `Linear` layout); tap 0.
-    pub fn linear_t(&self) -> Tensor<2> {
-        let [m, n, a, b, _, _] = self.shape;
-        // [1, m, n, a, b] -> [n, b, m, a] (the leading tap axis has size 1).
-        self.blocks()
-            .reshape([m, n, a, b])
-            .permute([1, 3, 0, 2])
-            .reshape([n * b, m * a])
     }
 
     /// The convolution weight `[m a, n b, taps]` (Burn's `Conv1d` layout).

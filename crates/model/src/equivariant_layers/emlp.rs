@@ -78,8 +78,9 @@ impl Emlp {
             ));
         }
         let h = hidden_rep(cayley, hidden, "model.hidden")?;
+        let reg = GroupRep::regular(cayley);
+        let copies = hidden / cayley.len();
         let first = EquivariantBasis::new(&h, input);
-        let middle = EquivariantBasis::new(&h, &h);
         let last = EquivariantBasis::new(output, &h);
         let hidden_bias = EquivariantBasis::bias(&h);
         let out_bias = EquivariantBasis::bias(output);
@@ -89,10 +90,9 @@ impl Emlp {
             device,
         )];
         for _ in 1..layers {
-            linears.push(EquivariantLinear::from_bases(
-                &middle,
-                Some(&hidden_bias),
-                device,
+            // Hidden to hidden: copies of the regular representation on both sides.
+            linears.push(EquivariantLinear::between_copies(
+                &reg, copies, &reg, copies, true, device,
             ));
         }
         linears.push(EquivariantLinear::from_bases(

@@ -5,7 +5,7 @@
 //! `coefficients.matmul(basis)`, since every basis element is supported on one block).
 
 use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::copies::CopiesMap;
+use crate::equivariant_layers::copies::CopiesLinear;
 use crate::equivariant_layers::representation::GroupRep;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
@@ -123,9 +123,9 @@ pub struct EquivariantLinear {
     /// Weight coefficients, assembled into `W^T` `[n_in, n_out]` by a gather (None: zero, or
     /// the weight is in `copies`).
     pub weight: Option<CoefficientMap>,
-    /// Weight coefficients between copies of two small representations, assembled by a matrix
-    /// product (see [`CopiesMap`]).
-    pub copies: Option<CopiesMap>,
+    /// Weight coefficients between copies of two small representations, applied without
+    /// assembling the weight (see [`CopiesLinear`]).
+    pub copies: Option<CopiesLinear>,
     /// Bias coefficients, assembled into `b` `[n_out]` (None: no invariant bias).
     pub bias: Option<CoefficientMap>,
     /// Input width.
@@ -185,7 +185,8 @@ impl EquivariantLinear {
     }
 
     /// The layer from `n` copies of `b` to `m` copies of `a` (e.g. between hidden layers in
-    /// copies of the regular representation), assembled by a matrix product.
+    /// copies of the regular representation), applied by two matrix products without assembling
+    /// its weight.
     pub fn between_copies(
         a: &GroupRep,
         m: usize,
@@ -197,7 +198,7 @@ impl EquivariantLinear {
         let n_in = n * b.dim;
         Self {
             weight: None,
-            copies: CopiesMap::new(a, m, b, n, 1, n_in, device),
+            copies: CopiesLinear::new(a, m, b, n, device),
             bias: if bias {
                 copies_bias(a, m, n_in, device)
             } else {
@@ -212,7 +213,7 @@ impl EquivariantLinear {
     /// `W^T`, `[n_in, n_out]`, assembled from the coefficients.
     pub fn weight_t(&self, device: &Device) -> Tensor<2> {
         match (&self.copies, &self.weight) {
-            (Some(c), _) => c.linear_t(),
+            (Some(c), _) => c.weight_t(),
             (None, Some(m)) => m.assemble().reshape([self.n_in, self.n_out]),
             (None, None) => Tensor::zeros([self.n_in, self.n_out], device),
         }
@@ -228,7 +229,19 @@ impl EquivariantLinear {
     /// # Shapes
     /// `[batch, n_in] -> [batch, n_out]`.
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let w = self.weight_t(&x.device());
-        linear(x, w, self.bias.as_ref().map(CoefficientMap::assemble))
+        let bias = self.bias.as_ref().map(CoefficientMap::assemble);
+        match &self.copies {
+            Some(c) => {
+                let y = c.forward(x);
+                match bias {
+                    Some(b) => y + b.unsqueeze::<2>(),
+                    None => y,
+                }
+            }
+            None => {
+                let w = self.weight_t(&x.device());
+                linear(x, w, bias)
+            }
+        }
     }
 }

@@ -7,8 +7,8 @@
 //! - [`basis`]: [`EquivariantBasis`], the solutions of `rho_out(g) W = W rho_in(g)`;
 //! - [`linear`]: [`EquivariantLinear`], a linear layer whose free parameters are the basis
 //!   coefficients;
-//! - [`copies`]: [`copies::CopiesMap`], the same between copies of small representations, by one
-//!   matrix product (the hidden layers);
+//! - [`copies`]: the same between copies of small representations (the hidden layers), by
+//!   matrix products on the small block basis;
 //! - [`conv`]: [`EquivariantConv1d`], a 1-D convolution over time whose every tap is such a map;
 //! - [`emlp`]: [`Emlp`]; [`ecnn`]: [`Ecnn`].
 
