@@ -242,17 +242,7 @@ fn emlp_of_a_wrong_input_sign_is_not_equivariant() {
     let dev = device();
     let net = com_net("solo", "c2");
     let reps = NetworkReps::new(&net).unwrap();
-    // One joint coordinate's sign convention flipped: D rho(g) D is still a representation (so
-    // it is not refused), but a different one, which C2 moves coordinate 0 through.
-    let mut d = DMatrix::<f64>::identity(reps.input.dim, reps.input.dim);
-    d[(0, 0)] = -1.0;
-    let wrong = GroupRep::new(
-        "wrong",
-        reps.input.dim,
-        reps.input.matrices.iter().map(|m| &d * m * &d).collect(),
-        &reps.cayley,
-    )
-    .unwrap();
+    let wrong = one_sign_flipped(&reps.input, &reps);
     let model = Emlp::from_reps(&wrong, &reps.output, &reps.cayley, 64, 3, &dev).unwrap();
     assert!(emlp_error(&net, &model, &wrong, &dev) < 1e-5);
     let e = emlp_error(&net, &model, &reps.input, &dev);
@@ -291,6 +281,50 @@ fn assert_ecnn_equivariant(robot_name: &str, group: &str, history: usize) {
         to_vec(y)
     });
     assert!(e < 1e-5, "{robot_name} {group}: relative error {e:e}");
+}
+
+/// `rho` with the sign convention of one coordinate flipped: `D rho(g) D`, still a
+/// representation (so it is not refused) but a different one. The coordinate is the first one
+/// the group moves onto another (a coordinate only ever mapped to itself would give `rho` back).
+fn one_sign_flipped(rho: &GroupRep, reps: &NetworkReps) -> GroupRep {
+    let moved = (0..rho.dim)
+        .find(|&c| {
+            rho.matrices
+                .iter()
+                .any(|m| (0..rho.dim).any(|r| r != c && m[(r, c)] != 0.0))
+        })
+        .expect("the group moves some coordinate");
+    let mut d = DMatrix::<f64>::identity(rho.dim, rho.dim);
+    d[(moved, moved)] = -1.0;
+    GroupRep::new(
+        "wrong",
+        rho.dim,
+        rho.matrices.iter().map(|m| &d * m * &d).collect(),
+        &reps.cayley,
+    )
+    .unwrap()
+}
+
+#[test]
+fn ecnn_of_a_wrong_input_sign_is_not_equivariant() {
+    let dev = device();
+    let history = 8;
+    let net = contact_net("mini_cheetah", "c2", history);
+    let reps = NetworkReps::new(&net).unwrap();
+    let out = states_rep(&net, &reps);
+    let wrong = one_sign_flipped(&reps.input, &reps);
+    let model = Ecnn::from_reps(&wrong, &out, &reps.cayley, history, &dev).unwrap();
+    let w = net.encoder.layout.width;
+    let error = |input: &GroupRep| {
+        equivariance_error(input, &out, 3, history, |x| {
+            let b = x.len() / (history * w);
+            let t = Tensor::<3>::from_data(TensorData::new(x.to_vec(), [b, history, w]), &dev);
+            to_vec(model.forward(t))
+        })
+    };
+    assert!(error(&wrong) < 1e-5);
+    let e = error(&reps.input);
+    assert!(e > 1e-3, "the wrong representation passed: {e:e}");
 }
 
 #[test]
@@ -384,6 +418,49 @@ fn gradients_reach_every_coefficient_through_the_assembled_weights() {
     }
     assert_eq!(checked, 3);
     assert!(model.linears[1].copies.is_some());
+}
+
+/// Variance of a tensor's entries about zero.
+fn mean_square(t: Tensor<2>) -> f64 {
+    let v = to_vec(t);
+    v.iter().map(|x| f64::from(*x).powi(2)).sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn assembled_weights_have_the_fan_in_scale_of_a_pytorch_linear() {
+    // U(-1/sqrt(fan_in), 1/sqrt(fan_in)) has variance 1 / (3 fan_in).
+    let dev = device();
+    let net = com_net("solo", "c2");
+    let model = Emlp::new(&net, 256, 3, &dev).unwrap();
+    for l in &model.linears {
+        let got = mean_square(l.weight_t(&dev));
+        let want = 1.0 / (3.0 * l.n_in as f64);
+        assert!(
+            (0.75..1.33).contains(&(got / want)),
+            "{} -> {}: entry variance {got:e}, PyTorch's {want:e}",
+            l.n_in,
+            l.n_out
+        );
+    }
+}
+
+#[test]
+fn parameters_are_numbered_in_declaration_order() {
+    use burn::module::{Module, ModuleVisitor, Param};
+    struct Ids(Vec<String>);
+    impl ModuleVisitor for Ids {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            self.0.push(param.id.to_string());
+        }
+    }
+    let net = com_net("solo", "k4");
+    let mut ids = Ids(Vec::new());
+    Emlp::new(&net, 32, 3, &device()).unwrap().visit(&mut ids);
+    let want: Vec<String> = (0..ids.0.len() as u64)
+        .map(|i| burn::module::ParamId::from(i).to_string())
+        .collect();
+    assert_eq!(ids.0.len(), 8);
+    assert_eq!(ids.0, want);
 }
 
 #[test]

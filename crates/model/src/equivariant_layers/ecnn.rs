@@ -16,6 +16,7 @@
 
 use crate::equivariant_layers::conv::EquivariantConv1d;
 use crate::equivariant_layers::linear::EquivariantLinear;
+use crate::equivariant_layers::params::settle;
 use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
 use crate::network::Network;
@@ -118,12 +119,12 @@ impl Ecnn {
             fc(f2, f1),
             EquivariantLinear::new(&reg.copies(f2), output, true, device),
         ];
-        Ok(Ecnn {
+        Ok(settle(Ecnn {
             convs,
             fcs,
             dropout: DropoutConfig::new(DROPOUT).init(),
             pool: MaxPool1dConfig::new(2).init(),
-        })
+        }))
     }
 
     /// Free parameters (the basis coefficients; the same as Burn's `Module::num_params`).

@@ -10,7 +10,8 @@
 //! - [`copies`]: the same between copies of small representations (the hidden layers), by
 //!   matrix products on the small block basis;
 //! - [`conv`]: [`EquivariantConv1d`], a 1-D convolution over time whose every tap is such a map;
-//! - [`emlp`]: [`Emlp`]; [`ecnn`]: [`Ecnn`].
+//! - [`emlp`]: [`Emlp`]; [`ecnn`]: [`Ecnn`], their parameters drawn and numbered in
+//!   declaration order ([`params`]), so a seed gives the same weights and record bytes.
 
 pub mod basis;
 pub mod conv;
@@ -18,6 +19,7 @@ pub mod copies;
 pub mod ecnn;
 pub mod emlp;
 pub mod linear;
+pub mod params;
 pub mod representation;
 
 pub use basis::{character_dimension, EquivariantBasis};
