@@ -545,3 +545,18 @@ fn step_times(backend: mshgnn_model::Backend) {
         );
     }
 }
+
+#[test]
+fn emlp_and_ecnn_are_equivariant_on_every_shipped_robot_and_group() {
+    let mut checked = Vec::new();
+    for name in ["a1", "mini_cheetah", "solo", "tripod"] {
+        for group in robot(name).group_keys() {
+            let order = com_net(name, &group).symmetries.len();
+            // Twelve copies of the regular representation, whatever the order.
+            assert_emlp_equivariant(name, &group, 12 * order);
+            assert_ecnn_equivariant(name, &group, 8);
+            checked.push(format!("{name}/{group}"));
+        }
+    }
+    assert!(checked.len() >= 6, "{checked:?}");
+}
