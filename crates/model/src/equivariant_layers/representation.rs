@@ -106,27 +106,22 @@ impl GroupRep {
     }
 
     /// `copies` copies of `self`: `I_copies (x) rho(g)`, channel `k * dim + i` is component `i`
-    /// of copy `k`.
+    /// of copy `k` (also the action on `copies` time steps of `self`, stacked time-major).
     pub fn copies(&self, copies: usize) -> Self {
-        self.kron_identity_left(copies)
-    }
-
-    /// `I_n (x) rho(g)`: the action on `n` stacked copies (e.g. `n` time steps, time-major).
-    pub fn kron_identity_left(&self, n: usize) -> Self {
         let d = self.dim;
         let matrices = self
             .matrices
             .iter()
             .map(|m| {
-                let mut big = DMatrix::zeros(n * d, n * d);
-                for k in 0..n {
+                let mut big = DMatrix::zeros(copies * d, copies * d);
+                for k in 0..copies {
                     big.view_mut((k * d, k * d), (d, d)).copy_from(m);
                 }
                 big
             })
             .collect();
         Self {
-            dim: n * d,
+            dim: copies * d,
             matrices,
         }
     }
