@@ -560,3 +560,35 @@ fn emlp_and_ecnn_are_equivariant_on_every_shipped_robot_and_group() {
     }
     assert!(checked.len() >= 6, "{checked:?}");
 }
+
+#[test]
+fn record_bytes_round_trip_restores_emlp_and_ecnn_outputs() {
+    use burn::module::Module;
+    use burn::store::ModuleRecord;
+    let dev = device();
+    let net = com_net("solo", "k4");
+    let model = Emlp::new(&net, 32, 3, &dev).unwrap();
+    let w = net.encoder.layout.width;
+    let x = Tensor::<2>::from_data(TensorData::new(random(3 * w, 4), [3, w]), &dev);
+    let bytes = model.clone().into_record().into_bytes().unwrap();
+    let fresh = Emlp::new(&net, 32, 3, &dev).unwrap();
+    assert_ne!(
+        to_vec(fresh.forward(x.clone())),
+        to_vec(model.forward(x.clone()))
+    );
+    let loaded = fresh
+        .try_load_record(ModuleRecord::from_bytes(bytes).unwrap())
+        .unwrap();
+    assert_eq!(to_vec(loaded.forward(x.clone())), to_vec(model.forward(x)));
+
+    let net = contact_net("mini_cheetah", "c2", 8);
+    let model = Ecnn::new(&net, &dev).unwrap();
+    let w = net.encoder.layout.width;
+    let x = Tensor::<3>::from_data(TensorData::new(random(2 * 8 * w, 5), [2, 8, w]), &dev);
+    let bytes = model.clone().into_record().into_bytes().unwrap();
+    let loaded = Ecnn::new(&net, &dev)
+        .unwrap()
+        .try_load_record(ModuleRecord::from_bytes(bytes).unwrap())
+        .unwrap();
+    assert_eq!(to_vec(loaded.forward(x.clone())), to_vec(model.forward(x)));
+}
