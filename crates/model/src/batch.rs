@@ -53,6 +53,46 @@ pub fn encode_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostBatch {
     HostBatch { data, shapes }
 }
 
+/// A batch of normalised windows on the host, `[batch, history, width]` row-major: what the
+/// baselines read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HostWindows {
+    /// The values.
+    pub data: Vec<f32>,
+    /// `[batch, history, width]`.
+    pub shape: [usize; 3],
+}
+
+impl HostWindows {
+    /// The `[batch, history, width]` tensor on `device`.
+    pub fn into_tensor(self, device: &Device) -> Tensor<3> {
+        Tensor::<3>::from_data(TensorData::new(self.data, self.shape), device)
+    }
+}
+
+/// Normalises a batch of windows `[history, width]` each, per window as the encoder's spec
+/// says (the same normalisation [`encode_host`] applies before encoding), on the host.
+pub fn normalize_host(encoder: &InputEncoder, windows: &[&[f32]]) -> HostWindows {
+    let (history, width) = (encoder.history, encoder.layout.width);
+    let mut data = Vec::with_capacity(windows.len() * history * width);
+    let mut stats = Vec::new();
+    for w in windows {
+        let start = data.len();
+        data.extend_from_slice(w);
+        normalize_window_with(
+            &mut data[start..],
+            history,
+            &encoder.layout,
+            encoder.window_norm,
+            &mut stats,
+        );
+    }
+    HostWindows {
+        data,
+        shape: [windows.len(), history, width],
+    }
+}
+
 /// [`encode_host`] then [`HostBatch::into_tensors`]: `[batch, n_t, in_width_t]` tensors.
 pub fn encode_batch(encoder: &InputEncoder, windows: &[&[f32]], device: &Device) -> [Tensor<3>; 3] {
     encode_host(encoder, windows).into_tensors(device)

@@ -14,7 +14,9 @@
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
 //!   read back without the trainer.
 
+pub mod any_model;
 pub mod backend;
+pub mod baselines;
 pub mod backprop;
 pub mod batch;
 pub mod channels;
@@ -47,11 +49,14 @@ pub use crate::topology::{Relation, Topology};
 
 pub use crate::backend::Backend;
 pub use crate::backprop::{AdamSettings, Backprop};
-pub use crate::batch::{encode_batch, encode_host, HostBatch};
+pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
+pub use crate::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};
-pub use crate::equivariance::{check_equivariance, check_equivariance_with, EquivarianceReport};
+pub use crate::equivariance::{
+    check_equivariance, check_equivariance_any, check_equivariance_with, EquivarianceReport,
+};
 pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
 pub use crate::host::DecoderMaps;
 pub use crate::loss::task_loss;

@@ -3,7 +3,7 @@
 use crate::model::ModelOutput;
 use crate::spec::Task;
 use burn::tensor::activation::log_softmax;
-use burn::tensor::Tensor;
+use burn::tensor::{Int, Tensor, TensorData};
 
 /// The loss of one batch.
 ///
@@ -11,7 +11,21 @@ use burn::tensor::Tensor;
 /// - grf: mean squared error of the prediction `[batch, n_feet * dims]`;
 /// - com: the mean over base nodes of each node's decoded MSE against `[batch, 6]`, as the
 ///   reference trains it (docs/architecture.md).
+///
+/// A model that predicts the joint contact state (`output.states`, the CNNs) is trained with the
+/// cross-entropy over the `2^feet` states against the state of the labels (bit `f` set when
+/// foot `f` is in contact), as the reference trains its CNN.
 pub fn task_loss(task: Task, output: &ModelOutput, targets: Tensor<2>) -> Tensor<1> {
+    if let (Task::Contact, Some(states)) = (task, &output.states) {
+        let [batch, n] = states.dims();
+        let feet = targets.dims()[1];
+        let device = targets.device();
+        let powers: Vec<f32> = (0..feet).map(|f| (1u32 << f) as f32).collect();
+        let powers = Tensor::<2>::from_data(TensorData::new(powers, [feet, 1]), &device);
+        let state: Tensor<1, Int> = targets.matmul(powers).round().int().reshape([batch]);
+        let onehot: Tensor<2> = state.one_hot::<2>(n).float();
+        return (log_softmax(states.clone(), 1) * onehot).sum().neg() / (batch as f32);
+    }
     match task {
         Task::Contact => {
             let [batch, n_out] = output.prediction.dims();

@@ -34,6 +34,9 @@ pub struct ModelOutput {
     pub instances: Tensor<3>,
     /// The physical prediction (instances of the same target averaged): `[batch, n_out]`.
     pub prediction: Tensor<2>,
+    /// Logits over the joint contact states `[batch, 2^feet]`, for the models that predict the
+    /// joint state (the CNNs); `prediction` then holds the per-foot pairs of its argmax.
+    pub states: Option<Tensor<2>>,
 }
 
 impl MsHgnn {
@@ -87,6 +90,7 @@ impl MsHgnn {
         ModelOutput {
             instances: flat.reshape([batch, self.maps.nodes, self.maps.node_width]),
             prediction,
+            states: None,
         }
     }
 }

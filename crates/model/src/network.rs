@@ -43,7 +43,16 @@ impl Network {
             Some(key) => Some(robot.group(key)?),
             None => None,
         };
-        let graph = match spec.kind {
+        // A baseline keeps the graph of its group (or MI-HGNN's without one): it needs no graph,
+        // but its input layout, output decoder and symmetries are the graph networks', so loss,
+        // metrics, standardisation and the equivariance check are shared.
+        let graph_kind = match spec.kind {
+            ModelKind::MiHgnn => ModelKind::MiHgnn,
+            ModelKind::MsHgnn => ModelKind::MsHgnn,
+            _ if named_group.is_some() => ModelKind::MsHgnn,
+            _ => ModelKind::MiHgnn,
+        };
+        let graph = match graph_kind {
             ModelKind::MsHgnn => {
                 let group = named_group.clone().ok_or_else(|| {
                     ModelError::Spec(format!(
@@ -53,10 +62,10 @@ impl Network {
                 })?;
                 HeteroGraph::ms_hgnn_with(tree, &group, graph_options(spec))?
             }
-            ModelKind::MiHgnn => HeteroGraph::mi_hgnn_with(tree, graph_options(spec))?,
+            _ => HeteroGraph::mi_hgnn_with(tree, graph_options(spec))?,
         };
         let symmetries = match (spec.kind, &named_group) {
-            (ModelKind::MsHgnn, Some(g)) => reps(g, tree, |a| a.clone()),
+            (ModelKind::MiHgnn, None) => reps(&Group::trivial(tree), tree, |a| a.clone()),
             (ModelKind::MiHgnn, Some(g)) => reps(g, tree, |a| {
                 let mut plain = Action::identity(
                     &tree
@@ -68,7 +77,10 @@ impl Network {
                 plain.perm = a.perm.clone();
                 plain
             }),
-            _ => reps(&Group::trivial(tree), tree, |a| a.clone()),
+            // MS-HGNN and the baselines: the group's full action (a baseline that is not
+            // equivariant is checked against it honestly).
+            (_, Some(g)) => reps(g, tree, |a| a.clone()),
+            (_, None) => reps(&Group::trivial(tree), tree, |a| a.clone()),
         };
         let encoder = InputEncoder::new(&graph, tree, spec)?;
         let decoder = OutputDecoder::new(&graph, tree, spec)?;
@@ -87,7 +99,7 @@ impl Network {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let topology = Topology { counts, relations };
-        let ms = spec.kind == ModelKind::MsHgnn;
+        let ms = graph_kind == ModelKind::MsHgnn;
         let core = HgnnCoreConfig::new(encoder.in_widths(), decoder.out_node, decoder.node_width)
             .with_hidden(spec.hidden)
             .with_layers(spec.layers)
@@ -122,9 +134,14 @@ impl Network {
             &self.decoder,
             device,
         )?;
-        model.visit(&mut DrawAll);
-        Ok(model.map(&mut NumberParams::default()))
+        Ok(number_params(model))
     }
+}
+
+/// Draws every parameter of `model` and numbers it in declaration order (see [`Network::init`]).
+pub(crate) fn number_params<M: Module>(model: M) -> M {
+    model.visit(&mut DrawAll);
+    model.map(&mut NumberParams::default())
 }
 
 /// Gives every parameter its position in declaration order as its id. Burn draws ids at random and

@@ -28,7 +28,8 @@ impl Task {
     }
 }
 
-/// Graph construction.
+/// Which network: one of the two graph networks, or one of the paper's baselines (paper,
+/// Experiments: CNN, CNN-Aug and ECNN on contact; MLP, MLP-Aug and EMLP on momentum).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ModelKind {
     /// Morphological-symmetry-equivariant HGNN (|G| base nodes, Cayley edges, encoder/decoder).
@@ -37,6 +38,54 @@ pub enum ModelKind {
     /// Morphology-informed HGNN (one base node, legs in one class, ReLU layers, no residual).
     #[serde(rename = "mi-hgnn")]
     MiHgnn,
+    /// The reference's momentum MLP on one time step ([`crate::baselines::Mlp`]).
+    #[serde(rename = "mlp")]
+    Mlp,
+    /// The MLP with group-equivariant linear layers (needs a group).
+    #[serde(rename = "emlp")]
+    Emlp,
+    /// The reference's contact CNN over the window, 2^feet contact-state logits
+    /// ([`crate::baselines::Cnn`]).
+    #[serde(rename = "cnn")]
+    Cnn,
+    /// The CNN with group-equivariant layers (needs a group).
+    #[serde(rename = "ecnn")]
+    Ecnn,
+}
+
+impl ModelKind {
+    /// Name as in configs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::MsHgnn => "ms-hgnn",
+            Self::MiHgnn => "mi-hgnn",
+            Self::Mlp => "mlp",
+            Self::Emlp => "emlp",
+            Self::Cnn => "cnn",
+            Self::Ecnn => "ecnn",
+        }
+    }
+
+    /// Whether it is one of the graph networks (which the fused training pass and the frozen
+    /// inference path know); the baselines read the normalised windows instead.
+    pub fn is_graph(self) -> bool {
+        matches!(self, Self::MsHgnn | Self::MiHgnn)
+    }
+
+    /// Whether the network is equivariant by construction, so that it needs a group.
+    pub fn needs_group(self) -> bool {
+        matches!(self, Self::MsHgnn | Self::Emlp | Self::Ecnn)
+    }
+
+    /// Whether it reads one time step (the MLPs).
+    pub fn single_step(self) -> bool {
+        matches!(self, Self::Mlp | Self::Emlp)
+    }
+
+    /// Whether it predicts the joint contact state (the CNNs: `2^feet` logits).
+    pub fn predicts_states(self) -> bool {
+        matches!(self, Self::Cnn | Self::Ecnn)
+    }
 }
 
 /// Per-window input normalisation (docs/architecture.md: it must commute with the group).
@@ -77,10 +126,11 @@ pub struct ModelSpec {
     pub task: Task,
     /// Robot: a folder name under `configs/robots/` or a path to a `symmetry.toml`.
     pub robot: String,
-    /// Graph construction.
+    /// Which network.
     pub kind: ModelKind,
-    /// Group key of the symmetry file (MS-HGNN); for MI-HGNN the group whose branch permutations
-    /// the equivariance check uses (optional).
+    /// Group key of the symmetry file (MS-HGNN, EMLP, ECNN); for MI-HGNN the group whose branch
+    /// permutations the equivariance check uses (optional); for MLP and CNN the group the
+    /// equivariance check and `[train] augment` use (optional).
     #[serde(default)]
     pub group: Option<String>,
     /// Input channels.
@@ -88,10 +138,11 @@ pub struct ModelSpec {
     /// Time steps per sample window.
     #[serde(default = "default_history")]
     pub history: usize,
-    /// Hidden width.
+    /// Hidden width (the MLPs: the width of every hidden layer; the CNNs: fixed by the
+    /// reference, must be left at its default).
     #[serde(default = "default_hidden")]
     pub hidden: usize,
-    /// Message-passing layers.
+    /// Message-passing layers (the MLPs: hidden layers; the CNNs: fixed, left at its default).
     #[serde(default = "default_layers")]
     pub layers: usize,
     /// GRF components per foot (1: vertical, 3: full), for the `grf` task.
@@ -143,12 +194,57 @@ impl ModelSpec {
                 "model.inputs is empty: name at least one input channel".into(),
             ));
         }
+        self.validate_kind()?;
         if self.window_norm != WindowNorm::None && self.history == 1 {
             return Err(ModelError::Spec(
                 "model.window_norm centres each window on its mean, which over history = 1 makes \
                  every input zero; use window_norm = \"none\" for single-step windows"
                     .into(),
             ));
+        }
+        Ok(())
+    }
+
+    /// The rules of the baselines' kinds: a group for the equivariant ones, one time step for
+    /// the MLPs, the contact task and the reference's fixed sizes for the CNNs.
+    fn validate_kind(&self) -> Result<(), ModelError> {
+        let kind = self.kind.name();
+        if self.kind.needs_group() && self.group.is_none() && !self.kind.is_graph() {
+            return Err(ModelError::Spec(format!(
+                "model.group is missing: an {kind} model is equivariant to a group; name one of \
+                 the robot's groups (e.g. group = \"c2\")"
+            )));
+        }
+        if self.kind.single_step() && self.history != 1 {
+            return Err(ModelError::Spec(format!(
+                "model.history = {}: an {kind} model reads one time step; set history = 1",
+                self.history
+            )));
+        }
+        if self.kind.predicts_states() {
+            if self.task != Task::Contact {
+                return Err(ModelError::Spec(format!(
+                    "model.task = \"{}\": a {kind} model predicts the joint contact state; \
+                     use task = \"contact\"",
+                    self.task.name()
+                )));
+            }
+            if self.history < crate::baselines::cnn::MIN_HISTORY {
+                return Err(ModelError::Spec(format!(
+                    "model.history = {}: a {kind} model pools the window twice by 2, so it \
+                     needs at least {} steps",
+                    self.history,
+                    crate::baselines::cnn::MIN_HISTORY
+                )));
+            }
+            if self.hidden != default_hidden() || self.layers != default_layers() {
+                return Err(ModelError::Spec(format!(
+                    "model.hidden = {}, model.layers = {}: a {kind} model has the reference \
+                     contact_cnn's sizes (convolutions of 64 and 128 channels, fully connected \
+                     2048 and 512); leave model.hidden and model.layers out",
+                    self.hidden, self.layers
+                )));
+            }
         }
         Ok(())
     }

@@ -6,7 +6,8 @@
 //!
 //! - `config.toml`: the resolved experiment; only its `[model]` table ([`ModelSpec`]) is read
 //!   here, the rest belongs to the trainer;
-//! - `best.bpk` (or any `.bpk` weights file given by path): Burn's record of the [`MsHgnn`];
+//! - `best.bpk` (or any `.bpk` weights file given by path): Burn's record of the model
+//!   ([`AnyModel::record_bytes`]: a graph network's bare [`MsHgnn`](crate::MsHgnn) record);
 //! - `standardization.json`: the training set's [`SavedStandardization`] (absent: none);
 //! - `robot/symmetry.toml` and `robot/robot.urdf`: a copy of the robot the run was trained on
 //!   ([`save_robot`] writes it), so the folder is self-contained. Run folders made before the
@@ -38,7 +39,7 @@ pub use manifest::RunManifest;
 
 use crate::error::ModelError;
 use crate::frozen::FrozenNet;
-use crate::model::MsHgnn;
+use crate::any_model::AnyModel;
 use crate::network::Network;
 use crate::spec::ModelSpec;
 use crate::standardize::SavedStandardization;
@@ -113,7 +114,7 @@ pub struct Checkpoint {
     /// The assembled network.
     pub net: Network,
     /// The model with the checkpoint's weights (inference).
-    pub model: MsHgnn,
+    pub model: AnyModel,
     /// The training standardisation (none when the run saved none).
     pub standardization: SavedStandardization,
     /// Files edited since training ([`Verify::AllowChanged`]), relative to the run folder.
@@ -125,9 +126,16 @@ impl Checkpoint {
     ///
     /// # Errors
     ///
-    /// As [`FrozenNet::new`].
+    /// As [`FrozenNet::new`]; [`ModelError::Spec`] for a baseline (the frozen path knows the
+    /// graph networks only).
     pub fn frozen(&self) -> Result<FrozenNet, ModelError> {
-        FrozenNet::new(&self.model, &self.net.encoder)
+        let graph = self.model.graph().ok_or_else(|| {
+            ModelError::Spec(format!(
+                "the frozen inference path is for the graph networks; this run is an {} model",
+                self.spec.kind.name()
+            ))
+        })?;
+        FrozenNet::new(graph, &self.net.encoder)
     }
 }
 
@@ -259,22 +267,37 @@ pub fn load_checkpoint_with(
         (Some(m), Some(name)) => m.committed(&run_dir, name)?,
         _ => read_limited(&weights)?,
     };
-    let record =
-        ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes)).map_err(|source| {
-            CheckpointError::CorruptWeights {
-                path: weights.clone(),
-                source,
-            }
-        })?;
-    let model = net
-        .init(device)
-        .map_err(model_error)?
-        .try_load_record(record)
-        .map_err(|source| CheckpointError::WeightsMismatch {
-            path: weights.clone(),
-            config: config.clone(),
-            source,
-        })?;
+    let model = net.init_any(device).map_err(model_error)?;
+    let model = match model {
+        AnyModel::Graph(m) => {
+            let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+                .map_err(|source| CheckpointError::CorruptWeights {
+                    path: weights.clone(),
+                    source,
+                })?;
+            AnyModel::Graph(m.try_load_record(record).map_err(|source| {
+                CheckpointError::WeightsMismatch {
+                    path: weights.clone(),
+                    config: config.clone(),
+                    source,
+                }
+            })?)
+        }
+        other => {
+            let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+                .map_err(|source| CheckpointError::CorruptWeights {
+                    path: weights.clone(),
+                    source,
+                })?;
+            other
+                .try_load_record(record)
+                .map_err(|source| CheckpointError::WeightsMismatch {
+                    path: weights.clone(),
+                    config: config.clone(),
+                    source,
+                })?
+        }
+    };
     let mut finite = AllFinite(true);
     model.visit(&mut finite);
     if !finite.0 {
