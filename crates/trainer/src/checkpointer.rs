@@ -6,12 +6,10 @@
 use crate::run_dir::{files, RunDir};
 use crate::run_info::RunInfo;
 use anyhow::{bail, Context, Result};
-use burn::module::Module;
 use burn::optim::{ModuleOptimizer, OptimizerRecord};
-use burn::store::ModuleRecord;
 use mshgnn_data::write_atomic;
 use mshgnn_model::checkpoint::{manifest, RunManifest};
-use mshgnn_model::MsHgnn;
+use mshgnn_model::AnyModel;
 use serde::{Deserialize, Serialize};
 
 /// `metrics.csv`'s header.
@@ -148,16 +146,14 @@ impl<'a> Checkpointer<'a> {
     /// `last.json` and `metrics.csv`, with the manifest naming their checksums.
     pub fn save_epoch(
         &mut self,
-        model: &MsHgnn,
+        model: &AnyModel,
         optim: &ModuleOptimizer,
         progress: &Progress,
         improved: bool,
     ) -> Result<()> {
         let weights = model
-            .clone()
-            .into_record()
-            .into_bytes()
-            .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e:?}"))?;
+            .record_bytes()
+            .map_err(|e| anyhow::anyhow!("cannot serialise the model: {e}"))?;
         let optim_bytes = optimizer_bytes(optim)?;
         let progress_bytes = serde_json::to_vec_pretty(progress)?;
         let csv = progress.csv();
@@ -214,20 +210,18 @@ impl<'a> Checkpointer<'a> {
     /// unchanged at epoch 0.
     pub fn load_last(
         &self,
-        model: MsHgnn,
+        model: AnyModel,
         optim: ModuleOptimizer,
-    ) -> Result<(MsHgnn, ModuleOptimizer)> {
+    ) -> Result<(AnyModel, ModuleOptimizer)> {
         if self.manifest.epoch == 0 {
             return Ok((model, optim));
         }
         let run = self.run;
         // Read into memory: a lazily file-backed record is not accepted by every backend.
         let bytes = self.committed(files::LAST)?;
-        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-            .with_context(|| format!("{}: cannot read {}", run.display(), files::LAST))?;
-        let model = model.try_load_record(record).map_err(|e| {
+        let model = model.load_bytes(bytes).map_err(|e| {
             anyhow::anyhow!(
-                "{}: {} does not fit the model: {e:?}",
+                "{}: {} does not fit the model: {e}",
                 run.display(),
                 files::LAST
             )

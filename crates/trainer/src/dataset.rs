@@ -298,9 +298,11 @@ fn standardisation_group(manifest: &Manifest, net: &Network) -> Result<Vec<Repre
             .map(|e| Representation::new(&e.action, &robot.tree))
             .collect());
     }
+    // MI-HGNN's symmetries are sign-less leg permutations, no symmetry of the data; MS-HGNN's
+    // and a baseline's are the named group's action (the identity alone without a group).
     Ok(match net.spec.kind {
-        mshgnn_model::ModelKind::MsHgnn => net.symmetries.iter().map(|(_, r)| r.clone()).collect(),
         mshgnn_model::ModelKind::MiHgnn => Vec::new(),
+        _ => net.symmetries.iter().map(|(_, r)| r.clone()).collect(),
     })
 }
 

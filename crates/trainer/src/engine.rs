@@ -9,7 +9,7 @@ use crate::evaluate::HostData;
 use anyhow::{bail, Result};
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
-use mshgnn_model::{task_loss, AdamSettings, Backprop, MsHgnn, Task};
+use mshgnn_model::{task_loss, AdamSettings, AnyModel, Backprop, ModelKind, Task};
 
 /// How gradients are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -22,6 +22,16 @@ pub enum Engine {
 }
 
 impl Engine {
+    /// The engine a model of `kind` trains with when `self` is asked for: the fused pass knows
+    /// the graph networks only, so a baseline trains with Burn's autodiff whatever is asked.
+    pub fn for_kind(self, kind: ModelKind) -> Self {
+        if kind.is_graph() {
+            self
+        } else {
+            Self::Autodiff
+        }
+    }
+
     /// Name as on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -61,19 +71,22 @@ impl Stepper {
     pub fn new(
         engine: Engine,
         task: Task,
-        model: &MsHgnn,
+        model: &AnyModel,
         device: &Device,
         threads: usize,
         optim: &ModuleOptimizer,
         settings: AdamSettings,
     ) -> Result<Self> {
-        let pass = match engine {
-            Engine::Fused => {
-                let mut pass = Backprop::new(model, resolve_threads(threads))?.with_adam(settings);
-                pass.import_adam(model, optim.to_record(), device)?;
+        let pass = match (engine, model.graph()) {
+            (Engine::Fused, Some(graph)) => {
+                let mut pass = Backprop::new(graph, resolve_threads(threads))?.with_adam(settings);
+                pass.import_adam(graph, optim.to_record(), device)?;
                 Some(pass)
             }
-            Engine::Autodiff => None,
+            (Engine::Fused, None) => {
+                bail!("the fused engine trains the graph networks only; use --engine autodiff")
+            }
+            (Engine::Autodiff, _) => None,
         };
         Ok(Self {
             task,
@@ -94,11 +107,11 @@ impl Stepper {
     /// step is taken).
     pub fn step(
         &mut self,
-        model: MsHgnn,
+        model: AnyModel,
         optim: &mut ModuleOptimizer,
         lr: f64,
         batch: HostData,
-    ) -> Result<(f64, MsHgnn)> {
+    ) -> Result<(f64, AnyModel)> {
         let finite = |loss: f64| {
             if loss.is_finite() {
                 Ok(loss)
@@ -108,7 +121,10 @@ impl Stepper {
         };
         match &mut self.pass {
             Some(pass) => {
-                let loss = pass.loss_and_grads(self.task, &batch.inputs, &batch.targets)?;
+                let Some(inputs) = batch.inputs.graph() else {
+                    bail!("the fused engine was given a baseline's batch")
+                };
+                let loss = pass.loss_and_grads(self.task, inputs, &batch.targets)?;
                 let loss = finite(f64::from(loss))?;
                 pass.adam_step(lr);
                 Ok((loss, model))
@@ -125,14 +141,14 @@ impl Stepper {
 
     /// The model with every step taken so far, and `optim` holding the Adam state (for
     /// validation, checkpoints and the next stepper). Nothing to do for the autodiff engine.
-    pub fn finish(&self, model: MsHgnn, optim: &mut ModuleOptimizer) -> MsHgnn {
-        match &self.pass {
-            Some(pass) => {
-                let (model, record) = pass.export(model, &self.device);
+    pub fn finish(&self, model: AnyModel, optim: &mut ModuleOptimizer) -> AnyModel {
+        match (&self.pass, model) {
+            (Some(pass), AnyModel::Graph(graph)) => {
+                let (graph, record) = pass.export(graph, &self.device);
                 *optim = self.settings.burn_config().init().load_record(record);
-                model
+                AnyModel::Graph(graph)
             }
-            None => model,
+            (_, model) => model,
         }
     }
 }

@@ -6,7 +6,9 @@ use crate::metrics::{
     Metrics,
 };
 use burn::tensor::{Device, Tensor, TensorData};
-use mshgnn_model::{encode_host, task_loss, HostBatch, MsHgnn, Network, Task};
+use mshgnn_model::baselines::Augmenter;
+use mshgnn_model::{task_loss, AnyModel, HostInputs, ModelInputs, Network, Task};
+use rand_chacha::ChaCha8Rng;
 
 /// Predictions and targets of a set of windows, with the mean loss.
 #[derive(Debug, Clone)]
@@ -19,11 +21,11 @@ pub struct Predictions {
     pub loss: f64,
 }
 
-/// A batch prepared on the host: encoded inputs and `[batch, target_width]` targets.
+/// A batch prepared on the host: the model's inputs and `[batch, target_width]` targets.
 #[derive(Debug, Clone)]
 pub struct HostData {
-    /// Encoded inputs.
-    pub inputs: HostBatch,
+    /// Encoded inputs (graph networks) or normalised windows (baselines).
+    pub inputs: HostInputs,
     /// Targets, row-major.
     pub targets: Vec<f32>,
     /// Target columns.
@@ -32,7 +34,7 @@ pub struct HostData {
 
 impl HostData {
     /// The input and target tensors on `device`.
-    pub fn into_tensors(self, device: &Device) -> ([Tensor<3>; 3], Tensor<2>) {
+    pub fn into_tensors(self, device: &Device) -> (ModelInputs, Tensor<2>) {
         let rows = self.targets.len() / self.target_width.max(1);
         let targets = Tensor::<2>::from_data(
             TensorData::new(self.targets, [rows, self.target_width]),
@@ -50,17 +52,33 @@ pub fn batch_host(
     windows: &[WindowRef],
     buf: &mut Vec<f32>,
 ) -> HostData {
+    batch_host_augmented(net, data, windows, buf, None)
+}
+
+/// [`batch_host`], with the batch's windows and targets transformed by `augment`'s group
+/// elements (drawn from its generator) before they are normalised and encoded: the training
+/// batches of MLP-Aug and CNN-Aug.
+pub fn batch_host_augmented(
+    net: &Network,
+    data: &Dataset,
+    windows: &[WindowRef],
+    buf: &mut Vec<f32>,
+    augment: Option<(&Augmenter, &mut ChaCha8Rng)>,
+) -> HostData {
     buf.clear();
     let per = data.history * data.width();
     for w in windows {
         data.window_into(*w, buf);
     }
-    let refs: Vec<&[f32]> = buf.chunks(per).collect();
-    let inputs = encode_host(&net.encoder, &refs);
     let mut targets = Vec::with_capacity(windows.len() * data.target_width());
     for w in windows {
         data.target_into(*w, &mut targets);
     }
+    if let Some((augmenter, rng)) = augment {
+        augmenter.apply(buf, &mut targets, rng);
+    }
+    let refs: Vec<&[f32]> = buf.chunks(per).collect();
+    let inputs = HostInputs::of(net, &refs);
     HostData {
         inputs,
         targets,
@@ -75,14 +93,14 @@ pub fn batch_tensors(
     windows: &[WindowRef],
     device: &Device,
     buf: &mut Vec<f32>,
-) -> ([Tensor<3>; 3], Tensor<2>) {
+) -> (ModelInputs, Tensor<2>) {
     batch_host(net, data, windows, buf).into_tensors(device)
 }
 
 /// Runs an inference model over `windows` in batches.
 pub fn predict(
     net: &Network,
-    model: &MsHgnn,
+    model: &AnyModel,
     data: &Dataset,
     windows: &[WindowRef],
     batch: usize,

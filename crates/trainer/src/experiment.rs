@@ -111,6 +111,10 @@ pub struct TrainConfig {
     /// Adam's hyperparameters (`[train.optimizer]`).
     #[serde(default, skip_serializing_if = "OptimizerConfig::is_default")]
     pub optimizer: OptimizerConfig,
+    /// Transform training batches by the model's group (MLP-Aug, CNN-Aug; the baselines only,
+    /// [`mshgnn_model::baselines::augment`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub augment: bool,
 }
 
 /// Adam's hyperparameters (`[train.optimizer]`); a value left out is
@@ -210,6 +214,7 @@ impl Default for TrainConfig {
             seed: 0,
             train_fraction: default_fraction(),
             optimizer: OptimizerConfig::default(),
+            augment: false,
         }
     }
 }
@@ -245,6 +250,20 @@ impl Experiment {
         );
         t.optimizer.validate()?;
         self.model.validate()?;
+        if t.augment {
+            let kind = self.model.kind;
+            anyhow::ensure!(
+                !kind.is_graph(),
+                "train.augment = true: augmentation is for the baselines (mlp, cnn); a {} model \
+                 is trained on the data as they are",
+                kind.name()
+            );
+            anyhow::ensure!(
+                self.model.group.is_some(),
+                "train.augment = true needs model.group: the group whose elements transform the \
+                 training batches"
+            );
+        }
         anyhow::ensure!(self.data.stride > 0, "data.stride must be positive");
         anyhow::ensure!(
             (0.0..1.0).contains(&self.data.val_fraction),

@@ -8,7 +8,7 @@
 use crate::checkpointer::{Checkpointer, EpochRecord, FixedFiles, Progress};
 use crate::dataset::Dataset;
 use crate::engine::{Engine, Stepper};
-use crate::evaluate::{batch_host, metrics, predict};
+use crate::evaluate::{batch_host_augmented, metrics, predict};
 use crate::evaluation::RunResults;
 use crate::experiment::Experiment;
 use crate::resume;
@@ -23,7 +23,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mshgnn_data::write_atomic;
 use mshgnn_model::checkpoint::robot_copy_files;
 use mshgnn_model::standardize::SavedStandardization;
-use mshgnn_model::{MsHgnn, Network};
+use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
+use mshgnn_model::{AnyModel, Network};
 use mshgnn_morphology::Robot;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -86,6 +87,24 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     }
     let robot = load_robot(&experiment.model.robot, None)?;
     let net = Network::new(&experiment.model, &robot)?;
+    let engine = opts.engine.for_kind(net.spec.kind);
+    if engine != opts.engine {
+        eprintln!(
+            "note: the {} engine trains the graph networks only; this {} model trains with Burn's {}",
+            opts.engine.name(),
+            net.spec.kind.name(),
+            engine.name()
+        );
+    }
+    let opts = &TrainOptions {
+        engine,
+        ..opts.clone()
+    };
+    let augmenter = if experiment.train.augment {
+        Some(Augmenter::new(&net, AugmentPolicy::for_kind(net.spec.kind))?)
+    } else {
+        None
+    };
     let (data_dir, data) = load_data(&experiment, &net)?;
     let fixed = fixed_files(&experiment, &robot, &data)?;
     let checksum = data.manifest.checksum.clone();
@@ -107,9 +126,13 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     device.seed(experiment.train.seed);
     let (mut model, mut optim) = init_model(&net, &experiment, &device, &checkpointer)?;
     eprintln!(
-        "training {} ({} parameters) on {} train / {} val windows, run folder {}",
+        "training {} ({} {}, {} parameters, {} engine{}) on {} train / {} val windows, run folder {}",
         experiment.name(),
+        crate::report::collect::model_name(&experiment),
+        net.spec.kind.name(),
         info.params,
+        engine.name(),
+        if augmenter.is_some() { ", augmented" } else { "" },
         data.train.len(),
         data.val.len(),
         run.display()
@@ -127,6 +150,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             epoch,
             &device,
             opts,
+            augmenter.as_ref(),
         )?;
         model = trained;
         let inference = model.valid();
@@ -278,7 +302,7 @@ fn run_info(
         git_commit: git_commit(),
         backend: opts.backend,
         engine: Some(opts.engine.name().into()),
-        params: net.num_params()?,
+        params: net.num_params_any()?,
         started: now_utc(),
         finished: None,
         epochs_run: 0,
@@ -295,8 +319,8 @@ fn init_model(
     experiment: &Experiment,
     device: &Device,
     checkpointer: &Checkpointer,
-) -> Result<(MsHgnn, ModuleOptimizer)> {
-    let model: MsHgnn = net.init(&device.clone().autodiff())?;
+) -> Result<(AnyModel, ModuleOptimizer)> {
+    let model = net.init_any(&device.clone().autodiff())?;
     let optim = experiment.train.optimizer.settings().burn_config().init();
     checkpointer.load_last(model, optim)
 }
@@ -307,13 +331,14 @@ fn init_model(
 fn train_epoch(
     net: &Network,
     data: &Dataset,
-    model: MsHgnn,
+    model: AnyModel,
     optim: &mut ModuleOptimizer,
     experiment: &Experiment,
     epoch: usize,
     device: &Device,
     opts: &TrainOptions,
-) -> Result<(MsHgnn, f64, f64)> {
+    augmenter: Option<&Augmenter>,
+) -> Result<(AnyModel, f64, f64)> {
     let t = &experiment.train;
     let mut order = data.train.clone();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(
@@ -329,14 +354,23 @@ fn train_epoch(
     let started = std::time::Instant::now();
     // A second thread assembles, normalises and encodes the next batches while this one
     // trains (docs/architecture.md: data loading must not be the bottleneck).
-    let model = std::thread::scope(|scope| -> Result<MsHgnn> {
+    let model = std::thread::scope(|scope| -> Result<AnyModel> {
         let mut model = model;
         let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH);
         let order = &order;
         scope.spawn(move || {
             let mut buf = Vec::new();
+            // The augmentation's draws: a stream of their own per epoch, so a seed gives the same
+            // batches, and a resumed run the same as an uninterrupted one.
+            let mut rng = ChaCha8Rng::seed_from_u64(
+                t.seed.wrapping_mul(7_919).wrapping_add(epoch as u64) ^ 0xa06_5eed,
+            );
             for chunk in order.chunks(t.batch_size) {
-                if tx.send(batch_host(net, data, chunk, &mut buf)).is_err() {
+                let augment = augmenter.map(|a| (a, &mut rng));
+                if tx
+                    .send(batch_host_augmented(net, data, chunk, &mut buf, augment))
+                    .is_err()
+                {
                     break;
                 }
             }
@@ -392,7 +426,7 @@ fn progress_bar(batches: usize, epoch: usize, epochs: usize, quiet: bool) -> Pro
 /// validation windows, as in tiny data sets).
 fn validate(
     net: &Network,
-    inference: &MsHgnn,
+    inference: &AnyModel,
     data: &Dataset,
     robot: &Robot,
     device: &Device,

@@ -10,7 +10,7 @@ use crate::robots::load_robot;
 use anyhow::Result;
 use mshgnn_model::equivariance::random_windows;
 use mshgnn_model::Backend;
-use mshgnn_model::{encode_batch, encode_host, FrozenNet, Network, Task, Workspace};
+use mshgnn_model::{FrozenNet, HostInputs, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -112,11 +112,14 @@ fn latencies(calls: usize, mut call: impl FnMut() -> bool) -> Latency {
     }
 }
 
-/// Runs `mshgnn bench`.
+/// Runs `mshgnn bench`. A baseline (MLP, CNN) trains with Burn's autodiff whatever `--engine`
+/// says and has no frozen path: its training and inference are measured through Burn, and the
+/// frozen figures are absent (`null` in `--json`).
 pub fn run(args: &BenchArgs) -> Result<()> {
     let e = Experiment::from_file(&args.config)?;
     let robot = load_robot(&e.model.robot, None)?;
     let net = Network::new(&e.model, &robot)?;
+    let engine = args.engine.for_kind(net.spec.kind);
     let device = args.backend.device();
     device.seed(0);
     let batch = args.batch;
@@ -126,18 +129,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     // Training: forward, backward and an Adam step on one fixed batch, as `mshgnn train` takes
     // them (host batch in, stepped weights out).
     let ad = device.clone().autodiff();
-    let mut model = net.init(&ad)?;
+    let mut model = net.init_any(&ad)?;
     let mut optim = e.train.optimizer.settings().burn_config().init();
     let (targets, target_width) = targets(&net, batch);
     let host = HostData {
-        inputs: encode_host(&net.encoder, &refs),
+        inputs: HostInputs::of(&net, &refs),
         targets,
         target_width,
     };
     // The fused pass's workers; Burn's autodiff picks its own (Flex's products use every core).
-    let train_threads = (args.engine == Engine::Fused).then(|| resolve_threads(args.threads));
+    let train_threads = (engine == Engine::Fused).then(|| resolve_threads(args.threads));
     let mut stepper = Stepper::new(
-        args.engine,
+        engine,
         net.spec.task,
         &model,
         &device,
@@ -157,13 +160,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     // The fused engine's weights and Adam state go back to Burn once per epoch, not per step.
     let _trained = stepper.finish(model, &mut optim);
 
-    // Batched inference without autodiff, encoding included: Burn on the backend, then the
-    // frozen path (weights read out and folded, buffers reused).
-    let inference = net.init(&device)?;
+    // Batched inference without autodiff, normalisation and encoding included: Burn on the
+    // backend, then (graph networks) the frozen path (weights read out and folded, buffers
+    // reused).
+    let inference = net.init_any(&device)?;
     let rounds = args.steps;
     let burn_predict = |windows: &[&[f32]]| {
         let _ = inference
-            .forward(encode_batch(&net.encoder, windows, &device))
+            .forward(HostInputs::of(&net, windows).into_tensors(&device))
             .prediction
             .try_into_vec_as::<f32>();
     };
@@ -173,30 +177,37 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         false
     });
 
-    let frozen = FrozenNet::new(&inference, &net.encoder)?;
-    let mut ws = Workspace::with_threads(args.infer_threads);
-    let frozen_infer = batch_rate(rounds, batch, || {
-        let _ = frozen.predict(&refs, &mut ws);
-    });
-    let frozen_lat = latencies(args.calls, || {
-        let before = ws.solo_calls();
-        let _ = frozen.predict(&refs[..1], &mut ws);
-        ws.solo_calls() > before
-    });
+    let frozen = match inference.graph() {
+        Some(graph) => {
+            let frozen = FrozenNet::new(graph, &net.encoder)?;
+            let mut ws = Workspace::with_threads(args.infer_threads);
+            let rate = batch_rate(rounds, batch, || {
+                let _ = frozen.predict(&refs, &mut ws);
+            });
+            let lat = latencies(args.calls, || {
+                let before = ws.solo_calls();
+                let _ = frozen.predict(&refs[..1], &mut ws);
+                ws.solo_calls() > before
+            });
+            Some((rate, lat))
+        }
+        None => None,
+    };
 
     let report = json!({
         "experiment": e.name(),
+        "kind": net.spec.kind.name(),
         "backend": args.backend,
-        "engine": args.engine.name(),
+        "engine": engine.name(),
         "train_threads": train_threads,
         "infer_threads": args.infer_threads,
-        "params": net.num_params()?,
+        "params": net.num_params_any()?,
         "batch": batch,
         "train_samples_per_s": train_rate,
-        "infer_samples_per_s": frozen_infer,
-        "latency_ms_p50": frozen_lat.p50,
-        "latency_ms_p99": frozen_lat.p99,
-        "latency_solo_calls": frozen_lat.solo,
+        "infer_samples_per_s": frozen.as_ref().map(|f| f.0),
+        "latency_ms_p50": frozen.as_ref().map(|f| f.1.p50),
+        "latency_ms_p99": frozen.as_ref().map(|f| f.1.p99),
+        "latency_solo_calls": frozen.as_ref().map(|f| f.1.solo),
         "backend_infer_samples_per_s": backend_infer,
         "backend_latency_ms_p50": backend_lat.p50,
         "backend_latency_ms_p99": backend_lat.p99,
@@ -206,35 +217,46 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         print_json(&report)
     } else {
         outln!(
-            "{} ({} parameters, backend {}):",
+            "{} ({}, {} parameters, backend {}):",
             e.name(),
+            crate::report::collect::model_name(&e),
             report["params"],
             args.backend
         );
         outln!(
-            "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {})",
-            args.engine.name(),
-            train_threads.map_or("Burn's threads".to_string(), |n| format!("{n} thread(s)"))
+            "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {}{})",
+            engine.name(),
+            train_threads.map_or("Burn's threads".to_string(), |n| format!("{n} thread(s)")),
+            if engine == args.engine {
+                ""
+            } else {
+                "; the fused engine is graph-only"
+            }
         );
-        outln!(
-            "  inference, frozen    {frozen_infer:8.0} samples/s (batch {batch}, {} thread(s))",
-            args.infer_threads
-        );
+        match &frozen {
+            Some((rate, _)) => outln!(
+                "  inference, frozen    {rate:8.0} samples/s (batch {batch}, {} thread(s))",
+                args.infer_threads
+            ),
+            None => outln!("  inference, frozen    -        (the frozen path is graph-only)"),
+        }
         outln!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",
             args.backend
         );
-        outln!(
-            "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
-            frozen_lat.p50,
-            frozen_lat.p99,
-            args.calls,
-            if args.infer_threads > 1 {
-                format!(", {} finished on one thread: helper late", frozen_lat.solo)
-            } else {
-                String::new()
-            }
-        );
+        if let Some((_, lat)) = &frozen {
+            outln!(
+                "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
+                lat.p50,
+                lat.p99,
+                args.calls,
+                if args.infer_threads > 1 {
+                    format!(", {} finished on one thread: helper late", lat.solo)
+                } else {
+                    String::new()
+                }
+            );
+        }
         outln!(
             "  latency, {:<11} p50 {:.3} ms, p99 {:.3} ms (batch 1, Burn)",
             args.backend,

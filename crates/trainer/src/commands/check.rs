@@ -8,7 +8,7 @@ use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{bail, Result};
 use mshgnn_model::Backend;
-use mshgnn_model::{check_equivariance, Network};
+use mshgnn_model::{check_equivariance_any, Network};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -63,12 +63,14 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             let e = Experiment::from_file(config)?;
             let robot = load_robot(&e.model.robot, None)?;
             let net = Network::new(&e.model, &robot)?;
-            let model = net.init(&device)?;
+            let model = net.init_any(&device)?;
             (net, model)
         }
         (None, None) => bail!("give --config FILE or --checkpoint DIR"),
     };
-    let report = check_equivariance(&net, &model, args.samples, args.seed, &device);
+    // Every kind is checked the same way; a baseline that is not equivariant by construction
+    // (MLP, CNN, augmented or not) reports its true errors and fails the tolerance.
+    let report = check_equivariance_any(&net, &model, args.samples, args.seed, &device);
     let ok = report.finite && report.max_rel_error <= TOLERANCE;
     if args.json {
         print_json(&json!({
@@ -78,7 +80,7 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             "finite": report.finite,
             "tolerance": TOLERANCE,
             "group": net.graph.group.name,
-            "kind": net.graph.kind.name(),
+            "kind": net.spec.kind.name(),
             "task": net.spec.task.name(),
         }))?;
     } else {
@@ -86,9 +88,14 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             outln!("{name:>12}: max relative error {e:.3e}");
         }
         outln!(
-            "{}: max relative error {:.3e} (tolerance {TOLERANCE:e})",
+            "{}: max relative error {:.3e} (tolerance {TOLERANCE:e}){}",
             if ok { "equivariant" } else { "NOT equivariant" },
-            report.max_rel_error
+            report.max_rel_error,
+            if net.spec.kind.needs_group() {
+                ""
+            } else {
+                " (this kind is not equivariant by construction)"
+            }
         );
     }
     if !report.finite {

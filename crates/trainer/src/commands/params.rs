@@ -25,13 +25,15 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
     let e = Experiment::from_file(&args.config)?;
     let robot = load_robot(&e.model.robot, None)?;
     let net = Network::new(&e.model, &robot)?;
-    let params = net.num_params()?;
+    let params = net.num_params_any()?;
     let [nb, nj, nf] = net.graph.counts();
     if args.json {
         print_json(&json!({
             "params": params,
             "experiment": e.name(),
-            "kind": net.graph.kind.name(),
+            "kind": net.spec.kind.name(),
+            "model": crate::report::collect::model_name(&e),
+            "graph": net.graph.kind.name(),
             "group": net.graph.group.name,
             "nodes": {"base": nb, "joint": nj, "foot": nf},
             "edge_types": net.graph.edge_types.len(),
@@ -39,6 +41,16 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
             "hidden": e.model.hidden,
             "layers": e.model.layers,
         }))
+    } else if !net.spec.kind.is_graph() {
+        outln!(
+            "{}: {params} parameters ({} on {}, {} inputs x {} steps)",
+            e.name(),
+            crate::report::collect::model_name(&e),
+            robot.name(),
+            net.encoder.layout.width,
+            net.spec.history
+        );
+        Ok(())
     } else {
         outln!(
             "{}: {params} parameters ({} on {}, group {}, {} edge types)",

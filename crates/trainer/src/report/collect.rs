@@ -33,16 +33,10 @@ impl RunEntry {
         self.experiment.model.task
     }
 
-    /// The model's name as the paper writes it: `MS-HGNN K4`, `MI-HGNN`.
+    /// The model's name as the paper writes it: `MS-HGNN K4`, `MI-HGNN`, `MLP`,
+    /// `MLP-Aug (C2)`, `EMLP K4`, `CNN`, `CNN-Aug (K4)`, `ECNN C2`.
     pub fn model(&self) -> String {
-        let m = &self.experiment.model;
-        match m.kind {
-            ModelKind::MsHgnn => format!(
-                "MS-HGNN {}",
-                m.group.as_deref().unwrap_or("?").to_uppercase()
-            ),
-            ModelKind::MiHgnn => "MI-HGNN".to_string(),
-        }
+        model_name(&self.experiment)
     }
 
     /// The run's folder name, for figure files.
@@ -50,6 +44,25 @@ impl RunEntry {
         self.dir
             .file_name()
             .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned())
+    }
+}
+
+/// An experiment's model as the paper writes it (see [`RunEntry::model`]).
+pub fn model_name(e: &Experiment) -> String {
+    let m = &e.model;
+    let group = || m.group.as_deref().unwrap_or("?").to_uppercase();
+    let base = match m.kind {
+        ModelKind::MsHgnn => return format!("MS-HGNN {}", group()),
+        ModelKind::MiHgnn => return "MI-HGNN".to_string(),
+        ModelKind::Emlp => return format!("EMLP {}", group()),
+        ModelKind::Ecnn => return format!("ECNN {}", group()),
+        ModelKind::Mlp => "MLP",
+        ModelKind::Cnn => "CNN",
+    };
+    if e.train.augment {
+        format!("{base}-Aug ({})", group())
+    } else {
+        base.to_string()
     }
 }
 
