@@ -3,6 +3,7 @@
 
 mod backends;
 mod backprop;
+mod baselines;
 mod checkpoint;
 mod common;
 mod equivariance;
