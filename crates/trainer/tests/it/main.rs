@@ -13,5 +13,6 @@ mod protocol;
 mod run_folder;
 mod sim_command;
 mod solo_store;
+mod baselines;
 mod train_eval;
 mod train_windows;

@@ -1,0 +1,163 @@
+//! The baselines through the same commands as the graph networks: an MLP (augmented) trains,
+//! evaluates, resumes to the bytes of an uninterrupted run and fails the equivariance check
+//! honestly; a CNN trains on contact windows and reports per-leg metrics from its predicted
+//! state.
+
+use crate::fixtures_data::{umich_arrays, write};
+use crate::train_eval::{eval, mshgnn, tiny_config, train};
+use serde_json::Value;
+use std::path::Path;
+
+fn json_of(args: &[&str]) -> (bool, Value) {
+    let o = mshgnn().args(args).output().unwrap();
+    let v = serde_json::from_slice(&o.stdout).unwrap_or(Value::Null);
+    (o.status.success(), v)
+}
+
+/// The tiny momentum config as an augmented MLP (hidden 8, 2 hidden layers).
+fn tiny_mlp(dir: &Path, epochs: usize) -> std::path::PathBuf {
+    let config = tiny_config(dir, "mlp", "k4", epochs);
+    let mut text = std::fs::read_to_string(&config).unwrap();
+    text.push_str("augment = true\n");
+    std::fs::write(&config, text).unwrap();
+    config
+}
+
+#[test]
+fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_mlp(dir.path(), 2);
+    let (ok, params) = json_of(&["params", "--json", "--config", config.to_str().unwrap()]);
+    assert!(ok);
+    // 24 -> 8 -> 8 -> 6 with biases.
+    assert_eq!(params["params"], 24 * 8 + 8 + 8 * 8 + 8 + 8 * 6 + 6);
+    assert_eq!(params["model"], "MLP-Aug (K4)");
+
+    let whole = dir.path().join("whole");
+    train(&config, &whole, &[]);
+    let info: Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["params"], params["params"]);
+    // The fused engine is graph-only: the baseline trained with autodiff, and says so.
+    assert_eq!(info["engine"], "autodiff");
+    let v = eval(&whole);
+    for key in ["lin_cos", "ang_cos", "mse", "loss"] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+    }
+    let o = mshgnn()
+        .args(["eval", "--json", "--weights", "last", "--checkpoint"])
+        .arg(&whole)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+
+    // One epoch, then resumed to two: the same bytes as two at once (augmentation included).
+    let resumed = dir.path().join("resumed");
+    train(&config, &resumed, &["--epochs", "1"]);
+    train(&config, &resumed, &["--resume", "--epochs", "2"]);
+    assert_eq!(
+        std::fs::read(resumed.join("last.bpk")).unwrap(),
+        std::fs::read(whole.join("last.bpk")).unwrap()
+    );
+
+    let (ok, check) = json_of(&[
+        "check-equivariance",
+        "--json",
+        "--checkpoint",
+        whole.to_str().unwrap(),
+    ]);
+    assert!(!ok, "an MLP passed the equivariance check: {check}");
+    assert_eq!(check["ok"], false);
+    assert_eq!(check["kind"], "mlp");
+    assert!(check["max_rel_error"].as_f64().unwrap() > 1e-2, "{check}");
+}
+
+#[test]
+fn augment_without_a_group_or_on_a_graph_network_is_refused_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_mlp(dir.path(), 1);
+    let text = std::fs::read_to_string(&config).unwrap();
+    std::fs::write(&config, text.replace("group = \"k4\"\n", "")).unwrap();
+    let o = mshgnn()
+        .args(["params", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("train.augment"), "{err}");
+    std::fs::write(&config, text.replace("kind = \"mlp\"", "kind = \"ms-hgnn\"")).unwrap();
+    let o = mshgnn()
+        .args(["params", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("train.augment"), "{err}");
+}
+
+#[test]
+fn a_cnn_trains_on_contact_windows_and_reports_per_leg_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = dir.path().join("raw");
+    std::fs::create_dir(&raw).unwrap();
+    for (name, rows) in [("grass", 60), ("rock", 50), ("forest", 40)] {
+        write(&raw.join(format!("{name}.mat")), &umich_arrays(rows));
+    }
+    let store = dir.path().join("store");
+    let o = mshgnn()
+        .args(["preprocess", "--format", "umich-contact", "--input"])
+        .arg(&raw)
+        .arg("--output")
+        .arg(&store)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let config = dir.path().join("cnn.toml");
+    std::fs::write(
+        &config,
+        format!(
+            r#"[model]
+task = "contact"
+robot = "mini_cheetah"
+kind = "cnn"
+group = "c2"
+inputs = ["imu_acc", "imu_omega", "q", "dq", "p", "v"]
+history = 8
+window_norm = "per-channel"
+[data]
+store = {store:?}
+test_sequences = ["forest"]
+[train]
+batch_size = 16
+lr = 1e-4
+epochs = 1
+augment = true
+"#
+        ),
+    )
+    .unwrap();
+    let run = dir.path().join("run");
+    train(&config, &run, &[]);
+    let v = eval(&run);
+    let legs = v["f1_per_leg"].as_object().unwrap();
+    assert_eq!(legs.len(), 4);
+    assert!((0.0..=1.0).contains(&v["state_acc"].as_f64().unwrap()));
+    assert!(v["loss"].as_f64().is_some_and(|l| l.is_finite() && l > 0.0));
+    // forest: 40 rows, windows of 8 -> 33 test windows.
+    assert_eq!(v["test_windows"], 33);
+    // 54 channels, 8 steps -> 128 x 2 after the pools; 16 states.
+    let info: Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("run.json")).unwrap()).unwrap();
+    let conv = 54 * 64 * 3 + 64 + 64 * 64 * 3 + 64 + 64 * 128 * 3 + 128 + 128 * 128 * 3 + 128;
+    let fc = 256 * 2048 + 2048 + 2048 * 512 + 512 + 512 * 16 + 16;
+    assert_eq!(info["params"], conv + fc);
+    let (ok, check) = json_of(&[
+        "check-equivariance",
+        "--json",
+        "--samples",
+        "2",
+        "--checkpoint",
+        run.to_str().unwrap(),
+    ]);
+    assert!(!ok && check["ok"] == false, "{check}");
+}
