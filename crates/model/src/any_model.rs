@@ -21,6 +21,9 @@ use burn::tensor::{Device, Int, Tensor, TensorData};
 /// Burn's derive gives the enum every `Module` method (the optimiser steps it, `valid()` drops
 /// autodiff); a graph network's record is written as the bare [`MsHgnn`]'s
 /// ([`AnyModel::record_bytes`]), so run folders of graph networks keep their format.
+// One value per training run, moved once per step: its size is of no account, and Burn's
+// derive wants the modules themselves as the variants' fields.
+#[allow(clippy::large_enum_variant)]
 #[derive(Module, Debug)]
 pub enum AnyModel {
     /// MS-HGNN or MI-HGNN.
@@ -41,6 +44,8 @@ pub enum HostInputs {
 }
 
 /// A batch's inputs on a device.
+// Tensor handles (no data), one value per batch.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum ModelInputs {
     /// Per node type `[batch, n_t, in_width_t]`.
@@ -85,7 +90,9 @@ impl Network {
     /// [`ModelError::Spec`] for a kind this build cannot construct, or sizes that do not fit.
     pub fn init_any(&self, device: &Device) -> Result<AnyModel, ModelError> {
         let model = match self.spec.kind {
-            ModelKind::MsHgnn | ModelKind::MiHgnn => return Ok(AnyModel::Graph(self.init(device)?)),
+            ModelKind::MsHgnn | ModelKind::MiHgnn => {
+                return Ok(AnyModel::Graph(self.init(device)?))
+            }
             ModelKind::Mlp => AnyModel::Mlp(Mlp::new(&MlpConfig::of(self), device)),
             ModelKind::Cnn => AnyModel::Cnn(Cnn::new(&CnnConfig::of(self)?, device)),
             kind @ (ModelKind::Emlp | ModelKind::Ecnn) => {
@@ -163,10 +170,9 @@ impl AnyModel {
     /// # Errors
     /// When the bytes are no record, or not one of this model.
     pub fn load_bytes(self, bytes: Vec<u8>) -> Result<Self, String> {
-        let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(
-            bytes,
-        ))
-        .map_err(|e| format!("not a weights record: {e:?}"))?;
+        let record =
+            burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+                .map_err(|e| format!("not a weights record: {e:?}"))?;
         match self {
             Self::Graph(m) => m
                 .try_load_record(record)

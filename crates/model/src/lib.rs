@@ -16,8 +16,8 @@
 
 pub mod any_model;
 pub mod backend;
-pub mod baselines;
 pub mod backprop;
+pub mod baselines;
 pub mod batch;
 pub mod channels;
 pub mod checkpoint;
@@ -47,9 +47,9 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
+pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::backend::Backend;
 pub use crate::backprop::{AdamSettings, Backprop};
-pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;

@@ -21,9 +21,9 @@ use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
 use mshgnn_data::write_atomic;
+use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
 use mshgnn_model::checkpoint::robot_copy_files;
 use mshgnn_model::standardize::SavedStandardization;
-use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
 use mshgnn_model::{AnyModel, Network};
 use mshgnn_morphology::Robot;
 use rand::seq::SliceRandom;
@@ -101,7 +101,10 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         ..opts.clone()
     };
     let augmenter = if experiment.train.augment {
-        Some(Augmenter::new(&net, AugmentPolicy::for_kind(net.spec.kind))?)
+        Some(Augmenter::new(
+            &net,
+            AugmentPolicy::for_kind(net.spec.kind),
+        )?)
     } else {
         None
     };

@@ -99,7 +99,12 @@ impl Augmenter {
     /// Transforms a batch in place: `windows` `[batch, history, width]` and `targets`
     /// `[batch, target_width]`, row-major. Returns the element applied to each sample (0 is the
     /// identity), drawn from `rng`, so a seeded `rng` gives the same batch.
-    pub fn apply(&self, windows: &mut [f32], targets: &mut [f32], rng: &mut impl Rng) -> Vec<usize> {
+    pub fn apply(
+        &self,
+        windows: &mut [f32],
+        targets: &mut [f32],
+        rng: &mut impl Rng,
+    ) -> Vec<usize> {
         let per = self.history * self.width;
         let batch = windows.len() / per.max(1);
         let n = self.elements.len();
@@ -146,10 +151,6 @@ impl Augmenter {
 fn act(m: &[f64], x: &mut [f32], buf: &mut Vec<f32>) {
     let n = x.len();
     buf.clear();
-    buf.extend((0..n).map(|r| {
-        (0..n)
-            .map(|c| m[r * n + c] * f64::from(x[c]))
-            .sum::<f64>() as f32
-    }));
+    buf.extend((0..n).map(|r| (0..n).map(|c| m[r * n + c] * f64::from(x[c])).sum::<f64>() as f32));
     x.copy_from_slice(buf);
 }

@@ -37,9 +37,9 @@ pub mod manifest;
 pub use error::CheckpointError;
 pub use manifest::RunManifest;
 
+use crate::any_model::AnyModel;
 use crate::error::ModelError;
 use crate::frozen::FrozenNet;
-use crate::any_model::AnyModel;
 use crate::network::Network;
 use crate::spec::ModelSpec;
 use crate::standardize::SavedStandardization;

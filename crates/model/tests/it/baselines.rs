@@ -5,7 +5,9 @@
 use crate::common::{contact_inputs, shipped_robot};
 use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
 use mshgnn_model::equivariance::{random_windows, state_action};
-use mshgnn_model::{check_equivariance_any, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm};
+use mshgnn_model::{
+    check_equivariance_any, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -49,7 +51,11 @@ fn mlp_counts_are_the_papers_on_solo_momentum() {
             let net = Network::new(&mlp_spec(group, hidden), &robot).unwrap();
             assert_eq!(net.encoder.layout.width, 24);
             assert_eq!(net.decoder.n_out, 6);
-            assert_eq!(net.num_params_any().unwrap(), want, "h = {hidden} {group:?}");
+            assert_eq!(
+                net.num_params_any().unwrap(),
+                want,
+                "h = {hidden} {group:?}"
+            );
         }
     }
     // The count is the built module's.
@@ -133,7 +139,11 @@ fn augmented_momentum_samples_are_the_group_action_by_hand() {
     }
     // The same seed, the same batch.
     let (mut again_x, mut again_y) = (x.clone(), y.clone());
-    aug.apply(&mut again_x, &mut again_y, &mut ChaCha8Rng::seed_from_u64(9));
+    aug.apply(
+        &mut again_x,
+        &mut again_y,
+        &mut ChaCha8Rng::seed_from_u64(9),
+    );
     assert_eq!((again_x, again_y), (gx, gy));
 }
 
@@ -144,7 +154,9 @@ fn augmented_contact_batches_move_every_step_and_permute_the_feet() {
     let aug = Augmenter::new(&net, AugmentPolicy::HalfOfBatches).unwrap();
     let (batch, w) = (5, net.encoder.layout.width);
     let x: Vec<f32> = random_windows(&net, batch, 2).concat();
-    let y: Vec<f32> = (0..batch * 4).map(|i| ((i * 7 + i / 3) % 2) as f32).collect();
+    let y: Vec<f32> = (0..batch * 4)
+        .map(|i| ((i * 7 + i / 3) % 2) as f32)
+        .collect();
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     let mut transformed = 0;
     for _ in 0..20 {
@@ -170,10 +182,17 @@ fn augmented_contact_batches_move_every_step_and_permute_the_feet() {
                         .sum()
                 })
                 .collect();
-            assert_eq!(&gy[i * 4..(i + 1) * 4], labels.as_slice(), "sample {i}, element {g}");
+            assert_eq!(
+                &gy[i * 4..(i + 1) * 4],
+                labels.as_slice(),
+                "sample {i}, element {g}"
+            );
         }
     }
-    assert!((4..=16).contains(&transformed), "{transformed} of 20 batches moved");
+    assert!(
+        (4..=16).contains(&transformed),
+        "{transformed} of 20 batches moved"
+    );
 }
 
 #[test]

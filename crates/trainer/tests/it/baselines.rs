@@ -84,15 +84,25 @@ fn augment_without_a_group_or_on_a_graph_network_is_refused_naming_the_field() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("train.augment"), "{err}");
-    std::fs::write(&config, text.replace("kind = \"mlp\"", "kind = \"ms-hgnn\"")).unwrap();
+    assert!(
+        !o.status.success() && err.contains("train.augment"),
+        "{err}"
+    );
+    std::fs::write(
+        &config,
+        text.replace("kind = \"mlp\"", "kind = \"ms-hgnn\""),
+    )
+    .unwrap();
     let o = mshgnn()
         .args(["params", "--config"])
         .arg(&config)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("train.augment"), "{err}");
+    assert!(
+        !o.status.success() && err.contains("train.augment"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! The data and simulator libraries test themselves (`crates/data/tests`, `crates/sim/tests`);
 //! these are the command line's tests.
 
+mod baselines;
 mod cli_robot_graph;
 mod data_preprocess;
 /// The data crate's `.mat` fixtures, one copy for both crates.
@@ -13,6 +14,5 @@ mod protocol;
 mod run_folder;
 mod sim_command;
 mod solo_store;
-mod baselines;
 mod train_eval;
 mod train_windows;
