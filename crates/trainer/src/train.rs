@@ -129,10 +129,9 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     device.seed(experiment.train.seed);
     let (mut model, mut optim) = init_model(&net, &experiment, &device, &checkpointer)?;
     eprintln!(
-        "training {} ({} {}, {} parameters, {} engine{}) on {} train / {} val windows, run folder {}",
+        "training {} ({}, {} parameters, {} engine{}) on {} train / {} val windows, run folder {}",
         experiment.name(),
         crate::report::collect::model_name(&experiment),
-        net.spec.kind.name(),
         info.params,
         engine.name(),
         if augmenter.is_some() { ", augmented" } else { "" },
