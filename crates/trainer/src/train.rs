@@ -143,6 +143,9 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let mut stopped = "epochs";
     for epoch in progress.epoch..t.epochs {
         let started = std::time::Instant::now();
+        // Dropout (the CNN's) draws from the device's generator: seeded per epoch, a resumed run
+        // draws what the uninterrupted one drew. The graph networks draw nothing here.
+        device.seed(t.seed.wrapping_mul(1_000_033).wrapping_add(epoch as u64));
         let (trained, train_loss, windows_per_second) = train_epoch(
             &net,
             &data,

@@ -140,7 +140,7 @@ test_sequences = ["forest"]
 [train]
 batch_size = 16
 lr = 1e-4
-epochs = 1
+epochs = 2
 augment = true
 "#
         ),
@@ -161,6 +161,15 @@ augment = true
     let conv = 54 * 64 * 3 + 64 + 64 * 64 * 3 + 64 + 64 * 128 * 3 + 128 + 128 * 128 * 3 + 128;
     let fc = 256 * 2048 + 2048 + 2048 * 512 + 512 + 512 * 16 + 16;
     assert_eq!(info["params"], conv + fc);
+    // Dropout and augmentation draws are seeded per epoch: one epoch resumed to two gives the
+    // bytes of two at once.
+    let resumed = dir.path().join("resumed");
+    train(&config, &resumed, &["--epochs", "1"]);
+    train(&config, &resumed, &["--resume", "--epochs", "2"]);
+    assert_eq!(
+        std::fs::read(resumed.join("last.bpk")).unwrap(),
+        std::fs::read(run.join("last.bpk")).unwrap()
+    );
     let (ok, check) = json_of(&[
         "check-equivariance",
         "--json",
