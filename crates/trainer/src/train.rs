@@ -134,7 +134,11 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         crate::report::collect::model_name(&experiment),
         info.params,
         engine.name(),
-        if augmenter.is_some() { ", augmented" } else { "" },
+        if augmenter.is_some() {
+            ", augmented"
+        } else {
+            ""
+        },
         data.train.len(),
         data.val.len(),
         run.display()

@@ -60,6 +60,26 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
         std::fs::read(whole.join("last.bpk")).unwrap()
     );
 
+    // bench measures it through Burn: autodiff training, no frozen path.
+    let (ok, bench) = json_of(&[
+        "bench",
+        "--json",
+        "--steps",
+        "2",
+        "--calls",
+        "5",
+        "--config",
+        config.to_str().unwrap(),
+    ]);
+    assert!(ok, "{bench}");
+    assert_eq!(
+        (&bench["kind"], &bench["engine"]),
+        (&"mlp".into(), &"autodiff".into())
+    );
+    assert!(bench["train_samples_per_s"].as_f64().unwrap() > 0.0);
+    assert!(bench["backend_infer_samples_per_s"].as_f64().unwrap() > 0.0);
+    assert!(bench["infer_samples_per_s"].is_null());
+
     let (ok, check) = json_of(&[
         "check-equivariance",
         "--json",
