@@ -137,3 +137,35 @@ fn expand(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn baseline_names_read_as_the_paper_writes_them() {
+        let experiment = |kind: &str, group: &str, augment: bool| -> Experiment {
+            let text = format!(
+                "[model]\ntask = \"com\"\nrobot = \"solo\"\nkind = \"{kind}\"\n{group}\n\
+                 inputs = [\"q\", \"dq\"]\nhistory = 1\nwindow_norm = \"none\"\n\
+                 [data]\nstore = \"x\"\n[train]\naugment = {augment}\n"
+            );
+            toml::from_str(&text).unwrap()
+        };
+        for (kind, group, augment, name) in [
+            ("mlp", "", false, "MLP"),
+            ("mlp", "group = \"k4\"", false, "MLP"),
+            ("mlp", "group = \"c2\"", true, "MLP-Aug (C2)"),
+            ("emlp", "group = \"k4\"", false, "EMLP K4"),
+            ("ms-hgnn", "group = \"k4\"", false, "MS-HGNN K4"),
+            ("mi-hgnn", "", false, "MI-HGNN"),
+        ] {
+            assert_eq!(model_name(&experiment(kind, group, augment)), name);
+        }
+        let mut cnn = experiment("cnn", "group = \"k4\"", true);
+        cnn.model.task = Task::Contact;
+        assert_eq!(model_name(&cnn), "CNN-Aug (K4)");
+        cnn.train.augment = false;
+        assert_eq!(model_name(&cnn), "CNN");
+    }
+}
