@@ -267,36 +267,22 @@ pub fn load_checkpoint_with(
         (Some(m), Some(name)) => m.committed(&run_dir, name)?,
         _ => read_limited(&weights)?,
     };
-    let model = net.init_any(device).map_err(model_error)?;
-    let model = match model {
-        AnyModel::Graph(m) => {
-            let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-                .map_err(|source| CheckpointError::CorruptWeights {
-                    path: weights.clone(),
-                    source,
-                })?;
-            AnyModel::Graph(m.try_load_record(record).map_err(|source| {
-                CheckpointError::WeightsMismatch {
-                    path: weights.clone(),
-                    config: config.clone(),
-                    source,
-                }
-            })?)
-        }
-        other => {
-            let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-                .map_err(|source| CheckpointError::CorruptWeights {
-                    path: weights.clone(),
-                    source,
-                })?;
-            other
-                .try_load_record(record)
-                .map_err(|source| CheckpointError::WeightsMismatch {
-                    path: weights.clone(),
-                    config: config.clone(),
-                    source,
-                })?
-        }
+    let record =
+        ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes)).map_err(|source| {
+            CheckpointError::CorruptWeights {
+                path: weights.clone(),
+                source,
+            }
+        })?;
+    let mismatch = |source| CheckpointError::WeightsMismatch {
+        path: weights.clone(),
+        config: config.clone(),
+        source,
+    };
+    // A graph network's record is its bare MsHgnn's (AnyModel::record_bytes).
+    let model = match net.init_any(device).map_err(model_error)? {
+        AnyModel::Graph(m) => AnyModel::Graph(m.try_load_record(record).map_err(mismatch)?),
+        other => other.try_load_record(record).map_err(mismatch)?,
     };
     let mut finite = AllFinite(true);
     model.visit(&mut finite);
