@@ -14,8 +14,10 @@
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
 //!   read back without the trainer.
 
+pub mod any_model;
 pub mod backend;
 pub mod backprop;
+pub mod baselines;
 pub mod batch;
 pub mod channels;
 pub mod checkpoint;
@@ -46,13 +48,16 @@ pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::topology::{Relation, Topology};
 
+pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::backend::Backend;
 pub use crate::backprop::{AdamSettings, Backprop};
-pub use crate::batch::{encode_batch, encode_host, HostBatch};
+pub use crate::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;
 pub use crate::encoder::{InputEncoder, InputLayout};
-pub use crate::equivariance::{check_equivariance, check_equivariance_with, EquivarianceReport};
+pub use crate::equivariance::{
+    check_equivariance, check_equivariance_any, check_equivariance_with, EquivarianceReport,
+};
 pub use crate::equivariant_layers::{Ecnn, Emlp, EquivariantConv1d, EquivariantLinear};
 pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
 pub use crate::host::DecoderMaps;

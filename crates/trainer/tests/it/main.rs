@@ -3,6 +3,7 @@
 //! The data and simulator libraries test themselves (`crates/data/tests`, `crates/sim/tests`);
 //! these are the command line's tests.
 
+mod baselines;
 mod cli_robot_graph;
 mod data_preprocess;
 mod detect_symmetry;
