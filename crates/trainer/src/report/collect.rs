@@ -39,11 +39,15 @@ impl RunEntry {
         model_name(&self.experiment)
     }
 
-    /// The run's folder name, for figure files.
+    /// The run's figure-file name: its folder's name after its parent's (`sim-contact-k4-s0`), so
+    /// that the same point name in two sweeps (`s0` of every model) names two files.
     pub fn name(&self) -> String {
-        self.dir
-            .file_name()
-            .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned())
+        let part = |p: Option<&std::ffi::OsStr>| p.map(|n| n.to_string_lossy().into_owned());
+        let own = part(self.dir.file_name()).unwrap_or_else(|| "run".into());
+        match part(self.dir.parent().and_then(|p| p.file_name())) {
+            Some(parent) => format!("{parent}-{own}"),
+            None => own,
+        }
     }
 }
 

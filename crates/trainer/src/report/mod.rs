@@ -37,6 +37,14 @@ pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
         );
     }
     let figures = figures::figures(&runs)?;
+    let mut names: Vec<&str> = figures.iter().map(|(n, _)| n.as_str()).collect();
+    names.sort_unstable();
+    if let Some(twice) = names.windows(2).find(|w| w[0] == w[1]) {
+        bail!(
+            "two runs would write the same figure {}: give their folders different names",
+            twice[0]
+        );
+    }
     let mut md = String::from("# Results\n\n");
     let _ = writeln!(
         md,
