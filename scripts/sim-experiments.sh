@@ -5,8 +5,12 @@
 # last the full-size K4 contact run on every window. Resumable: run it again after an interruption
 # and finished points are skipped, a killed run resumes. Wall times on 2 cores are in the README.
 #
-#   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios full (default: all)
-# MSHGNN=path/to/mshgnn skips the release build.
+#   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios baselines full
+#                                                (default: all; baselines is not in the default)
+# MSHGNN=path/to/mshgnn skips the release build. The baselines step trains the CNN, CNN-Aug and
+# ECNN on the contact set with seeds $BASELINE_SEEDS (default 0,5,42,3407) and at most
+# $BASELINE_EPOCHS epochs (default: the configs'), on Burn's Flex backend (its convolutions are
+# far faster than NdArray's; README, Baselines).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ -z "${MSHGNN:-}" ]]; then
@@ -53,6 +57,18 @@ for step in "${steps[@]}"; do
         done
         "$bin" report "${contact[@]/#/runs/sim-ratios-}" --out runs/report-sim-ratios
         ;;
+    baselines)
+        cnns=(cnn cnn-aug-c2 ecnn-c2)
+        epochs=()
+        [[ -n "${BASELINE_EPOCHS:-}" ]] && epochs=(--epochs "$BASELINE_EPOCHS")
+        for m in "${cnns[@]}"; do
+            timed "baselines-$m" "$bin" sweep --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/sim-contact-$m" --seeds "${BASELINE_SEEDS:-0,5,42,3407}" --backend flex \
+                "${epochs[@]}"
+        done
+        "$bin" report "${contact[@]/#/runs/sim-contact-}" "${cnns[@]/#/runs/sim-contact-}" \
+            --out runs/report-sim-contact-baselines
+        ;;
     full)
         run=runs/sim-contact-full-k4
         config=configs/experiments/sim-contact-mini_cheetah-k4-full.toml
@@ -66,7 +82,7 @@ for step in "${steps[@]}"; do
         "$bin" report "$run" --out runs/report-sim-full
         ;;
     *)
-        echo "sim-experiments: unknown step $step (contact grf ratios full)" >&2
+        echo "sim-experiments: unknown step $step (contact grf ratios baselines full)" >&2
         exit 2
         ;;
     esac

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The paper's Solo momentum baselines (Experiments, centroidal momentum): MLP, MLP-Aug C2 and K4,
+# EMLP C2 and K4 at the main table's width (128 x 3 hidden layers) over the four seeds, then one
+# report beside the graph models of scripts/solo-momentum.sh; with `sizes`, the MLP and EMLP at the
+# widths 64, 128, 256 and 512 (one seed) for the model-efficiency figure. Resumable like the other
+# scripts. Wall times on 2 cores are in the README.
+#
+#   bash scripts/solo-baselines.sh [main] [sizes]   (default: main)
+# MSHGNN=path/to/mshgnn skips the release build; SIZE_EPOCHS (default 10) for the sizes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [[ -z "${MSHGNN:-}" ]]; then
+    cargo build --release --workspace --bin mshgnn
+fi
+bin="${MSHGNN:-${CARGO_TARGET_DIR:-target}/release/mshgnn}"
+steps=("$@")
+[[ ${#steps[@]} -eq 0 ]] && steps=(main)
+models=(mlp mlp-aug-c2 mlp-aug-k4 emlp-c2 emlp-k4)
+timed() { # name command...: runs the command and appends its wall time to runs/solo-times.txt
+    local name=$1 start rc=0
+    shift
+    start=$(date +%s)
+    "$@" || rc=$?
+    mkdir -p runs
+    echo "$name rc=$rc $(( $(date +%s) - start )) s" >> runs/solo-times.txt
+    return $rc
+}
+for step in "${steps[@]}"; do
+    case $step in
+    main)
+        for m in "${models[@]}"; do
+            timed "main-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+                --out "runs/sweep-com-solo-$m" --seeds 0,5,42,3407 --backend flex
+        done
+        graphs=(runs/sweep-com-solo-c2 runs/sweep-com-solo-k4 runs/sweep-com-solo-mi-hgnn)
+        "$bin" report "${graphs[@]}" "${models[@]/#/runs/sweep-com-solo-}" \
+            --out runs/report-solo-baselines
+        ;;
+    sizes)
+        for m in mlp emlp-c2 emlp-k4; do
+            timed "sizes-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+                --out "runs/sizes-com-solo-$m" --seeds 0 --epochs "${SIZE_EPOCHS:-10}" \
+                --sizes 64:3,128:3,256:3,512:3 --backend flex
+        done
+        ;;
+    *)
+        echo "solo-baselines: unknown step $step (main sizes)" >&2
+        exit 2
+        ;;
+    esac
+done
