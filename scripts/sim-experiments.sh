@@ -22,15 +22,9 @@ steps=("$@")
 if [[ ! -d datasets/generated/mini_cheetah-contact-sim || ! -d datasets/generated/a1-grf-sim ]]; then
     MSHGNN="$bin" bash scripts/make-sim-datasets.sh
 fi
-timed() { # name command...: runs the command and appends its wall time to runs/sim-times.txt
-    local name=$1 start rc=0
-    shift
-    start=$(date +%s)
-    "$@" || rc=$?
-    mkdir -p runs
-    echo "$name rc=$rc $(( $(date +%s) - start )) s" >> runs/sim-times.txt
-    return $rc
-}
+TIMES=runs/sim-times.txt
+# shellcheck source=scripts/timed.sh
+source scripts/timed.sh
 contact=(c2 k4 mi-hgnn)
 grf=(c2-1d c2-3d mi-hgnn-1d mi-hgnn-3d)
 for step in "${steps[@]}"; do

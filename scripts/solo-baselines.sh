@@ -16,15 +16,9 @@ bin="${MSHGNN:-${CARGO_TARGET_DIR:-target}/release/mshgnn}"
 steps=("$@")
 [[ ${#steps[@]} -eq 0 ]] && steps=(main)
 models=(mlp mlp-aug-c2 mlp-aug-k4 emlp-c2 emlp-k4)
-timed() { # name command...: runs the command and appends its wall time to runs/solo-times.txt
-    local name=$1 start rc=0
-    shift
-    start=$(date +%s)
-    "$@" || rc=$?
-    mkdir -p runs
-    echo "$name rc=$rc $(( $(date +%s) - start )) s" >> runs/solo-times.txt
-    return $rc
-}
+TIMES=runs/solo-times.txt
+# shellcheck source=scripts/timed.sh
+source scripts/timed.sh
 for step in "${steps[@]}"; do
     case $step in
     main)

@@ -16,7 +16,7 @@
 
 use crate::equivariant_layers::conv::EquivariantConv1d;
 use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::equivariant_layers::params::settle;
+use crate::network::number_params;
 use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
 use crate::network::Network;
@@ -119,7 +119,7 @@ impl Ecnn {
             fc(f2, f1),
             EquivariantLinear::new(&reg.copies(f2), output, true, device),
         ];
-        Ok(settle(Ecnn {
+        Ok(number_params(Ecnn {
             convs,
             fcs,
             dropout: DropoutConfig::new(DROPOUT).init(),

@@ -5,7 +5,7 @@
 
 use crate::equivariant_layers::basis::EquivariantBasis;
 use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::equivariant_layers::params::settle;
+use crate::network::number_params;
 use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
 use crate::network::Network;
@@ -101,7 +101,7 @@ impl Emlp {
             Some(&out_bias),
             device,
         ));
-        Ok(settle(Emlp { linears }))
+        Ok(number_params(Emlp { linears }))
     }
 
     /// Free parameters (the basis coefficients; the same as Burn's `Module::num_params`).

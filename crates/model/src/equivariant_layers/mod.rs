@@ -11,7 +11,7 @@
 //!   matrix products on the small block basis;
 //! - [`conv`]: [`EquivariantConv1d`], a 1-D convolution over time whose every tap is such a map;
 //! - [`emlp`]: [`Emlp`]; [`ecnn`]: [`Ecnn`], their parameters drawn and numbered in
-//!   declaration order ([`params`]), so a seed gives the same weights and record bytes.
+//!   declaration order as [`crate::Network::init`] does, so a seed gives the same weights and record bytes.
 
 pub mod basis;
 pub mod conv;
@@ -19,7 +19,6 @@ pub mod copies;
 pub mod ecnn;
 pub mod emlp;
 pub mod linear;
-pub mod params;
 pub mod representation;
 
 pub use basis::{character_dimension, EquivariantBasis};
