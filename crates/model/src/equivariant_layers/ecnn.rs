@@ -16,9 +16,9 @@
 
 use crate::equivariant_layers::conv::EquivariantConv1d;
 use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::network::number_params;
 use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
+use crate::network::number_params;
 use crate::network::Network;
 use burn::module::Module;
 use burn::nn::pool::{MaxPool1d, MaxPool1dConfig};

@@ -5,9 +5,9 @@
 
 use crate::equivariant_layers::basis::EquivariantBasis;
 use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::network::number_params;
 use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
+use crate::network::number_params;
 use crate::network::Network;
 use burn::module::Module;
 use burn::tensor::activation::elu;

@@ -63,12 +63,28 @@ fn bars(runs: &[RunEntry], task: &str) -> Result<Option<Figure>> {
         .map(|(k, rs)| {
             let v: Vec<f64> = rs.iter().map(|r| r.metrics().primary()).collect();
             let (m, s) = mean_std(&v);
-            let label = if rows.len() > 1 && rows.iter().any(|(o, _)| o.model == k.model && o != k)
+            // The model's name, and of its settings only those another bar of it differs in.
+            let others: Vec<_> = rows
+                .iter()
+                .map(|(o, _)| o)
+                .filter(|o| o.model == k.model && *o != k)
+                .collect();
+            let mut label = k.model.clone();
+            if others
+                .iter()
+                .any(|o| (o.hidden, o.layers) != (k.hidden, k.layers))
             {
-                format!("{} {}x{} r{}", k.model, k.hidden, k.layers, k.train_ratio)
-            } else {
-                k.model.clone()
-            };
+                label.push_str(&format!(" {}x{}", k.hidden, k.layers));
+            }
+            if others.iter().any(|o| o.grf_dims != k.grf_dims) {
+                label.push_str(&format!(" {}-D", k.grf_dims));
+            }
+            if others.iter().any(|o| o.train_ratio != k.train_ratio) {
+                label.push_str(&format!(" r{}", k.train_ratio));
+            }
+            if others.iter().any(|o| o.store != k.store) {
+                label.push_str(&format!(" ({})", k.store));
+            }
             (label, m, s.unwrap_or(0.0))
         })
         .collect();
