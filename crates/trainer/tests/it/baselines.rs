@@ -14,6 +14,18 @@ fn json_of(args: &[&str]) -> (bool, Value) {
     (o.status.success(), v)
 }
 
+/// Trains `config` one epoch into `dir/resumed`, resumes it to two, and checks its `last.bpk`
+/// is the bytes of `whole`, the same config trained two epochs at once.
+fn assert_resume_gives_the_bytes_of(config: &Path, dir: &Path, whole: &Path) {
+    let resumed = dir.join("resumed");
+    train(config, &resumed, &["--epochs", "1"]);
+    train(config, &resumed, &["--resume", "--epochs", "2"]);
+    assert_eq!(
+        std::fs::read(resumed.join("last.bpk")).unwrap(),
+        std::fs::read(whole.join("last.bpk")).unwrap()
+    );
+}
+
 /// The tiny momentum config as an augmented MLP (hidden 8, 2 hidden layers).
 fn tiny_mlp(dir: &Path, epochs: usize) -> std::path::PathBuf {
     let config = tiny_config(dir, "mlp", "k4", epochs);
@@ -52,13 +64,7 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     assert!(o.status.success());
 
     // One epoch, then resumed to two: the same bytes as two at once (augmentation included).
-    let resumed = dir.path().join("resumed");
-    train(&config, &resumed, &["--epochs", "1"]);
-    train(&config, &resumed, &["--resume", "--epochs", "2"]);
-    assert_eq!(
-        std::fs::read(resumed.join("last.bpk")).unwrap(),
-        std::fs::read(whole.join("last.bpk")).unwrap()
-    );
+    assert_resume_gives_the_bytes_of(&config, dir.path(), &whole);
 
     // bench measures it through Burn: autodiff training, no frozen path.
     let (ok, bench) = json_of(&[
@@ -146,13 +152,7 @@ fn a_cnn_trains_on_contact_windows_and_reports_per_leg_metrics() {
     assert_eq!(info["params"], conv + fc);
     // Dropout and augmentation draws are seeded per epoch: one epoch resumed to two gives the
     // bytes of two at once.
-    let resumed = dir.path().join("resumed");
-    train(&config, &resumed, &["--epochs", "1"]);
-    train(&config, &resumed, &["--resume", "--epochs", "2"]);
-    assert_eq!(
-        std::fs::read(resumed.join("last.bpk")).unwrap(),
-        std::fs::read(run.join("last.bpk")).unwrap()
-    );
+    assert_resume_gives_the_bytes_of(&config, dir.path(), &run);
     let (ok, check) = json_of(&[
         "check-equivariance",
         "--json",
@@ -224,13 +224,7 @@ fn a_trained_emlp_passes_the_equivariance_check_and_resumes_to_the_same_bytes() 
     train(&config, &whole, &[]);
     let v = eval(&whole);
     assert!(v["lin_cos"].as_f64().is_some_and(f64::is_finite), "{v}");
-    let resumed = dir.path().join("resumed");
-    train(&config, &resumed, &["--epochs", "1"]);
-    train(&config, &resumed, &["--resume", "--epochs", "2"]);
-    assert_eq!(
-        std::fs::read(resumed.join("last.bpk")).unwrap(),
-        std::fs::read(whole.join("last.bpk")).unwrap()
-    );
+    assert_resume_gives_the_bytes_of(&config, dir.path(), &whole);
     let (ok, check) = json_of(&[
         "check-equivariance",
         "--json",
