@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The paper's Solo momentum baselines (Experiments, centroidal momentum): MLP, MLP-Aug C2 and K4,
 # EMLP C2 and K4 at the main table's width (128 x 3 hidden layers) over the four seeds, then one
-# report beside the graph models of scripts/solo-momentum.sh; with `sizes`, the MLP and EMLP at the
-# widths 64, 128, 256 and 512 (one seed) for the model-efficiency figure. Resumable like the other
+# report beside the graph models of scripts/solo-momentum.sh; with `sizes`, the MLP and MLP-Aug at the
+# widths 64, 128, 256 and 512 and the EMLP at 128, 256 and 512 (one seed, as the appendix's table),
+# and a report of every size sweep for the model-efficiency figure. Resumable like the other
 # scripts. Wall times on 2 cores are in the README.
 #
 #   bash scripts/solo-baselines.sh [main] [sizes]   (default: main)
@@ -31,11 +32,17 @@ for step in "${steps[@]}"; do
             --out runs/report-solo-baselines
         ;;
     sizes)
-        for m in mlp emlp-c2 emlp-k4; do
+        # The appendix's second model-efficiency table: the MLPs at 64 to 512, the EMLPs from 128.
+        for m in "${models[@]}"; do
+            sizes=64:3,128:3,256:3,512:3
+            [[ $m == emlp-* ]] && sizes=128:3,256:3,512:3
             timed "sizes-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
                 --out "runs/sizes-com-solo-$m" --seeds 0 --epochs "${SIZE_EPOCHS:-10}" \
-                --sizes 64:3,128:3,256:3,512:3 --backend flex
+                --sizes "$sizes" --backend flex
         done
+        graphs=(runs/sizes-com-solo-c2 runs/sizes-com-solo-k4 runs/sizes-com-solo-mi-hgnn)
+        "$bin" report "${graphs[@]}" "${models[@]/#/runs/sizes-com-solo-}" \
+            --out runs/report-solo-sizes-baselines
         ;;
     *)
         echo "solo-baselines: unknown step $step (main sizes)" >&2

@@ -6,14 +6,20 @@
 # README.
 #
 #   bash scripts/solo-momentum.sh [SIZE_EPOCHS]    (default 10 epochs per size-sweep point)
+# MSHGNN=path/to/mshgnn skips the release build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --workspace --bin mshgnn
-bin="${CARGO_TARGET_DIR:-target}/release/mshgnn"
+if [[ -z "${MSHGNN:-}" ]]; then
+    cargo build --release --workspace --bin mshgnn
+fi
+bin="${MSHGNN:-${CARGO_TARGET_DIR:-target}/release/mshgnn}"
 size_epochs=${1:-10}
+TIMES=runs/solo-times.txt
+# shellcheck source=scripts/timed.sh
+source scripts/timed.sh
 for m in c2 k4 mi-hgnn; do
-    "$bin" sweep --config "configs/experiments/com-solo-$m.toml" --out "runs/sweep-com-solo-$m" \
-        --seeds 0,5,42,3407
+    timed "main-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+        --out "runs/sweep-com-solo-$m" --seeds 0,5,42,3407
 done
 "$bin" report runs/sweep-com-solo-c2 runs/sweep-com-solo-k4 runs/sweep-com-solo-mi-hgnn \
     --out runs/report-solo
@@ -22,8 +28,8 @@ mi_sizes=16:8,32:4,32:8,64:4,64:8,96:4,128:4,128:8
 for m in c2 k4 mi-hgnn; do
     sizes=$ms_sizes
     [ "$m" = mi-hgnn ] && sizes=$mi_sizes
-    "$bin" sweep --config "configs/experiments/com-solo-$m.toml" --out "runs/sizes-com-solo-$m" \
-        --seeds 0 --epochs "$size_epochs" --sizes "$sizes"
+    timed "sizes-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+        --out "runs/sizes-com-solo-$m" --seeds 0 --epochs "$size_epochs" --sizes "$sizes"
 done
 "$bin" report runs/sizes-com-solo-c2 runs/sizes-com-solo-k4 runs/sizes-com-solo-mi-hgnn \
     --out runs/report-solo-sizes

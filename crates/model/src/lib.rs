@@ -50,7 +50,7 @@ pub use crate::topology::{Relation, Topology};
 
 pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::backend::Backend;
-pub use crate::backprop::{AdamSettings, Backprop};
+pub use crate::backprop::{AdamSettings, Backprop, HostAdam};
 pub use crate::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::decoder::OutputDecoder;

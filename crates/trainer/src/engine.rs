@@ -62,8 +62,8 @@ pub struct Stepper {
 
 impl Stepper {
     /// A stepper for `model` (on `device` with autodiff) whose Adam continues from `optim`'s
-    /// state; `optim` must be [`AdamSettings::burn_config`]'s, which the fused pass steps with. The fused pass runs on `threads` threads, each on a
-    /// share of every batch (0: one per core).
+    /// state; `optim` must be [`AdamSettings::optimizer`]'s, whose Adam the fused pass steps with.
+    /// The fused pass runs on `threads` threads, each on a share of every batch (0: one per core).
     ///
     /// # Errors
     ///
@@ -145,7 +145,7 @@ impl Stepper {
         match (&self.pass, model) {
             (Some(pass), AnyModel::Graph(graph)) => {
                 let (graph, record) = pass.export(graph, &self.device);
-                *optim = self.settings.burn_config().init().load_record(record);
+                *optim = self.settings.optimizer().load_record(record);
                 AnyModel::Graph(graph)
             }
             (_, model) => model,

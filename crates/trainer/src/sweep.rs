@@ -258,8 +258,10 @@ pub fn run_sweep(
     Ok(done)
 }
 
-/// Refuses a sweep folder that holds another sweep (another config or other axes): its points
-/// would mix with this one's.
+/// Refuses a sweep folder that holds another sweep (another config, or a point this sweep does
+/// not have): its points would mix with this one's. A sweep extended along its axes (more seeds,
+/// ratios or sizes, every earlier point still one of its own under the same name) takes the folder
+/// over, and its finished points are skipped: four seeds can follow a first one.
 fn check_record(out: &Path, record: &SweepRecord) -> Result<()> {
     let path = out.join(SWEEP_RECORD);
     let Ok(text) = std::fs::read_to_string(&path) else {
@@ -267,7 +269,9 @@ fn check_record(out: &Path, record: &SweepRecord) -> Result<()> {
     };
     let old: SweepRecord = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a sweep record", path.display()))?;
-    if old.axes != record.axes || old.config != record.config {
+    let extends =
+        old.config == record.config && old.points.iter().all(|p| record.points.contains(p));
+    if !extends {
         bail!(
             "{}: holds another sweep (config {}, {} points); give --out another folder",
             out.display(),
@@ -300,6 +304,37 @@ mod tests {
             ]
         );
         assert_eq!(points(&SweepAxes::default())[0].name, "run");
+    }
+
+    #[test]
+    fn a_sweep_may_extend_its_axes_but_not_drop_or_rename_a_point() {
+        let dir = tempfile::tempdir().unwrap();
+        let record = |seeds: Vec<u64>, ratios: Vec<f64>| {
+            let axes = SweepAxes {
+                seeds,
+                train_ratios: ratios,
+                sizes: vec![],
+            };
+            SweepRecord {
+                config: "c.toml".into(),
+                points: points(&axes),
+                axes,
+            }
+        };
+        let first = record(vec![0], vec![]);
+        std::fs::write(
+            dir.path().join(SWEEP_RECORD),
+            serde_json::to_string(&first).unwrap(),
+        )
+        .unwrap();
+        assert!(check_record(dir.path(), &first).is_ok());
+        assert!(check_record(dir.path(), &record(vec![0, 5, 42, 3407], vec![])).is_ok());
+        // Seed 0 is gone, or renamed once a ratio axis names every point.
+        assert!(check_record(dir.path(), &record(vec![5], vec![])).is_err());
+        assert!(check_record(dir.path(), &record(vec![0], vec![0.1])).is_err());
+        let mut other = record(vec![0, 5], vec![]);
+        other.config = "other.toml".into();
+        assert!(check_record(dir.path(), &other).is_err());
     }
 
     #[test]

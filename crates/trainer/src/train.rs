@@ -330,7 +330,7 @@ fn init_model(
     checkpointer: &Checkpointer,
 ) -> Result<(AnyModel, ModuleOptimizer)> {
     let model = net.init_any(&device.clone().autodiff())?;
-    let optim = experiment.train.optimizer.settings().burn_config().init();
+    let optim = experiment.train.optimizer.settings().optimizer();
     checkpointer.load_last(model, optim)
 }
 

@@ -32,7 +32,7 @@ use burn::optim::{
     AdamState, AdaptiveMomentumState, GradientsParams, LearningRate, ModuleOptimizer, Optimizer,
     OptimizerRecord,
 };
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::tensor::{DType, Device, Tensor, TensorData};
 use std::collections::HashMap;
 
 /// Adam's hyperparameters, as Burn's [`AdamConfig`](burn::optim::AdamConfig) takes them. The
@@ -78,6 +78,88 @@ impl AdamSettings {
             )))
         }
     }
+}
+
+impl AdamSettings {
+    /// The optimiser of the models Burn's autodiff trains (the baselines, `--engine autodiff`):
+    /// [`HostAdam`] with these settings, whose records Burn's Adam reads and writes.
+    pub fn optimizer(self) -> ModuleOptimizer {
+        ModuleOptimizer::from(HostAdam { settings: self })
+    }
+}
+
+/// Burn's Adam with each parameter's update taken in one loop over its values on the host (the
+/// fused pass's [`Moments`] step), for the models Burn's autodiff trains.
+///
+/// # Why
+///
+/// Burn's `Adam` runs about ten element-wise tensor operations per parameter, each allocating a
+/// fresh tensor: on the contact CNN's 10.9 M parameters that is 220-260 ms of a 580 ms step
+/// (batch 30, Flex), against about 60 ms here (README, Baselines: measured 2026-12-17).
+///
+/// # Same function, same records
+///
+/// The arithmetic is Burn's Adam's with [`AdamSettings::burn_config`] (tests check the weights
+/// to 1e-6 after several steps), and the per-parameter state is Burn's own [`AdamState`], so a
+/// record written by either optimiser is read by the other. A parameter held in another float
+/// type than `f32` is stepped by Burn's Adam itself.
+#[derive(Debug, Clone, Copy)]
+pub struct HostAdam {
+    settings: AdamSettings,
+}
+
+impl Optimizer for HostAdam {
+    type State<const D: usize> = AdamState<D>;
+
+    fn step<const D: usize>(
+        &self,
+        lr: LearningRate,
+        tensor: Tensor<D>,
+        grad: Tensor<D>,
+        state: Option<Self::State<D>>,
+    ) -> (Tensor<D>, Option<Self::State<D>>) {
+        if tensor.dtype() != DType::F32 || grad.dtype() != DType::F32 {
+            return self
+                .settings
+                .burn_config()
+                .build()
+                .step(lr, tensor, grad, state);
+        }
+        let device = tensor.device();
+        let shape = tensor.shape();
+        let mut param = host(tensor);
+        let grad = host(grad);
+        let mut moments = state.map(|s| Moments {
+            time: s.momentum.time,
+            m: host(s.momentum.moment_1),
+            v: host(s.momentum.moment_2),
+        });
+        Moments::step_along(
+            &mut moments,
+            &self.settings,
+            lr,
+            &mut param,
+            grad.into_iter(),
+        );
+        let tensor = |values: Vec<f32>| {
+            Tensor::<D>::from_data(TensorData::new(values, shape.clone()), &device)
+        };
+        let state = moments
+            .map(|s| AdamState::new(AdaptiveMomentumState::new(s.time, tensor(s.m), tensor(s.v))));
+        (tensor(param), state)
+    }
+
+    fn to_device<const D: usize>(state: Self::State<D>, device: &Device) -> Self::State<D> {
+        moved(state, device)
+    }
+}
+
+/// An `f32` tensor's values. Reading a CPU backend's tensor back cannot fail; a failure is a
+/// broken backend, as it would be for Burn's own Adam.
+fn host<const D: usize>(tensor: Tensor<D>) -> Vec<f32> {
+    tensor
+        .try_into_vec_as::<f32>()
+        .expect("an f32 tensor of a CPU backend reads back")
 }
 
 /// One parameter tensor's Adam state.

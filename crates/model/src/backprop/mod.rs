@@ -46,7 +46,7 @@ mod linear;
 mod loss;
 mod net;
 
-pub use self::adam::AdamSettings;
+pub use self::adam::{AdamSettings, HostAdam};
 use self::adam::{AdamStates, Moments};
 use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};

@@ -8,6 +8,7 @@ mod checkpoint;
 mod common;
 mod equivariance;
 mod frozen;
+mod host_adam;
 mod morphological_layout;
 mod param_counts;
 mod record;

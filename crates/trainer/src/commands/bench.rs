@@ -130,7 +130,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     // them (host batch in, stepped weights out).
     let ad = device.clone().autodiff();
     let mut model = net.init_any(&ad)?;
-    let mut optim = e.train.optimizer.settings().burn_config().init();
+    let mut optim = e.train.optimizer.settings().optimizer();
     let (targets, target_width) = targets(&net, batch);
     let host = HostData {
         inputs: HostInputs::of(&net, &refs),
