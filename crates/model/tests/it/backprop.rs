@@ -14,7 +14,7 @@ use mshgnn_model::{
     MsHgnn, Network, Task,
 };
 
-use crate::common::HEADS;
+use crate::common::{weights, HEADS};
 
 /// Every float parameter's id and shape, in visiting order.
 #[derive(Default)]
@@ -225,19 +225,6 @@ fn adam_steps_agree_on(device: burn::tensor::Device) -> f64 {
     wa.iter()
         .zip(&wb)
         .fold(0.0f64, |m, (x, y)| m.max(f64::from((x - y).abs())))
-}
-
-fn weights(model: &MsHgnn) -> Vec<f32> {
-    #[derive(Default)]
-    struct All(Vec<f32>);
-    impl ModuleVisitor for All {
-        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-            self.0.extend(param.val().try_into_vec_as::<f32>().unwrap());
-        }
-    }
-    let mut all = All::default();
-    model.visit(&mut all);
-    all.0
 }
 
 #[test]

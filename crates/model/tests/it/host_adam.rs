@@ -1,6 +1,7 @@
 //! `HostAdam`, the optimiser of every model Burn's autodiff trains: the same steps as Burn's Adam,
 //! and records either optimiser reads.
 
+use crate::common::{weights, Rng};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Distribution, Tensor, TensorData};
@@ -8,19 +9,6 @@ use mshgnn_model::baselines::{Cnn, CnnConfig, Mlp, MlpConfig};
 use mshgnn_model::AdamSettings;
 
 const LR: f64 = 1e-2;
-
-fn weights<M: Module>(model: &M) -> Vec<f32> {
-    #[derive(Default)]
-    struct All(Vec<f32>);
-    impl ModuleVisitor for All {
-        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-            self.0.extend(param.val().try_into_vec_as::<f32>().unwrap());
-        }
-    }
-    let mut all = All::default();
-    model.visit(&mut all);
-    all.0
-}
 
 fn largest_difference(a: &[f32], b: &[f32]) -> f64 {
     assert_eq!(a.len(), b.len());
@@ -45,19 +33,6 @@ fn mlp_loss(model: &Mlp, x: &Tensor<3>) -> Tensor<1> {
     model.forward(x.clone()).powf_scalar(2.0).mean()
 }
 
-/// Values in [-1, 1) from a 64-bit LCG: the same for every run, whatever other tests draw.
-fn fixed_values(n: usize, seed: u64) -> Vec<f32> {
-    let mut state = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-        })
-        .collect()
-}
-
 /// A gradient of fixed values for every float parameter of a module, on `device`.
 struct FixedGrads<'a> {
     grads: GradientsParams,
@@ -70,7 +45,7 @@ impl ModuleVisitor for FixedGrads<'_> {
         let dims = param.val().dims();
         let n = dims.iter().product();
         self.seed += 1;
-        let values = fixed_values(n, self.seed);
+        let values = Rng::new(self.seed).vec(n);
         self.grads.register(
             param.id,
             Tensor::<D>::from_data(TensorData::new(values, dims), self.device),

@@ -287,6 +287,20 @@ pub fn random_inputs(
     (host, tensors)
 }
 
+/// Every float parameter's values, in the module's visiting order.
+pub fn weights<M: burn::module::Module>(model: &M) -> Vec<f32> {
+    #[derive(Default)]
+    struct All(Vec<f32>);
+    impl burn::module::ModuleVisitor for All {
+        fn visit_float<const D: usize>(&mut self, param: &burn::module::Param<Tensor<D>>) {
+            self.0.extend(param.val().try_into_vec_as::<f32>().unwrap());
+        }
+    }
+    let mut all = All::default();
+    model.visit(&mut all);
+    all.0
+}
+
 /// Reads a tensor back as `f32`s.
 pub fn to_vec<const D: usize>(tensor: Tensor<D>) -> Vec<f32> {
     tensor.try_into_vec_as::<f32>().unwrap()
