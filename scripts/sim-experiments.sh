@@ -5,12 +5,14 @@
 # last the full-size K4 contact run on every window. Resumable: run it again after an interruption
 # and finished points are skipped, a killed run resumes. Wall times on 2 cores are in the README.
 #
-#   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios baselines full
-#                                                (default: all; baselines is not in the default)
+#   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios baselines
+#                                                baseline-ratios full (default: contact grf
+#                                                ratios full)
 # MSHGNN=path/to/mshgnn skips the release build. The baselines step trains the CNN, CNN-Aug and
 # ECNN on the contact set with seeds $BASELINE_SEEDS (default 0,5,42,3407) and at most
 # $BASELINE_EPOCHS epochs (default: the configs'), on Burn's Flex backend (its convolutions are
-# far faster than NdArray's; README, Baselines).
+# far faster than NdArray's; README, Baselines); baseline-ratios sweeps the CNN's training ratios
+# with the same epochs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ -z "${MSHGNN:-}" ]]; then
@@ -63,6 +65,16 @@ for step in "${steps[@]}"; do
         "$bin" report "${contact[@]/#/runs/sim-contact-}" "${cnns[@]/#/runs/sim-contact-}" \
             --out runs/report-sim-contact-baselines
         ;;
+    baseline-ratios)
+        # The sample-efficiency sweep of the CNN (seed 3407, as the graph models' `ratios`).
+        epochs=()
+        [[ -n "${BASELINE_EPOCHS:-}" ]] && epochs=(--epochs "$BASELINE_EPOCHS")
+        timed ratios-cnn "$bin" sweep --config configs/experiments/sim-contact-mini_cheetah-cnn.toml \
+            --out runs/sim-ratios-cnn --seeds 3407 --backend flex "${epochs[@]}" \
+            --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
+        "$bin" report "${contact[@]/#/runs/sim-ratios-}" runs/sim-ratios-cnn \
+            --out runs/report-sim-ratios-baselines
+        ;;
     full)
         run=runs/sim-contact-full-k4
         config=configs/experiments/sim-contact-mini_cheetah-k4-full.toml
@@ -76,7 +88,7 @@ for step in "${steps[@]}"; do
         "$bin" report "$run" --out runs/report-sim-full
         ;;
     *)
-        echo "sim-experiments: unknown step $step (contact grf ratios baselines full)" >&2
+        echo "sim-experiments: unknown step $step (contact grf ratios baselines baseline-ratios full)" >&2
         exit 2
         ;;
     esac
