@@ -11,7 +11,7 @@
 # MSHGNN=path/to/mshgnn skips the release build. The baselines step trains the CNN, CNN-Aug and
 # ECNN on the contact set with seeds $BASELINE_SEEDS (default 0,5,42,3407) and at most
 # $BASELINE_EPOCHS epochs (default: the configs'), on Burn's Flex backend (its convolutions are
-# far faster than NdArray's; README, Baselines); baseline-ratios sweeps the CNN's training ratios
+# far faster than NdArray's; README, Baselines); baseline-ratios sweeps their training ratios
 # with the same epochs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -66,13 +66,17 @@ for step in "${steps[@]}"; do
             --out runs/report-sim-contact-baselines
         ;;
     baseline-ratios)
-        # The sample-efficiency sweep of the CNN (seed 3407, as the graph models' `ratios`).
+        # The baselines' sample-efficiency sweep (seed 3407, as the graph models' `ratios`).
+        cnns=(cnn cnn-aug-c2 ecnn-c2)
         epochs=()
         [[ -n "${BASELINE_EPOCHS:-}" ]] && epochs=(--epochs "$BASELINE_EPOCHS")
-        timed ratios-cnn "$bin" sweep --config configs/experiments/sim-contact-mini_cheetah-cnn.toml \
-            --out runs/sim-ratios-cnn --seeds 3407 --backend flex "${epochs[@]}" \
-            --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
-        "$bin" report "${contact[@]/#/runs/sim-ratios-}" runs/sim-ratios-cnn \
+        for m in "${cnns[@]}"; do
+            timed "ratios-$m" "$bin" sweep \
+                --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/sim-ratios-$m" --seeds 3407 --backend flex "${epochs[@]}" \
+                --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
+        done
+        "$bin" report "${contact[@]/#/runs/sim-ratios-}" "${cnns[@]/#/runs/sim-ratios-}" \
             --out runs/report-sim-ratios-baselines
         ;;
     full)
