@@ -3,10 +3,12 @@
 # EMLP C2 and K4 at the main table's width (128 x 3 hidden layers) over the four seeds, then one
 # report beside the graph models of scripts/solo-momentum.sh; with `sizes`, the MLP and MLP-Aug at the
 # widths 64, 128, 256 and 512 and the EMLP at 128, 256 and 512 (one seed, as the appendix's table),
-# and a report of every size sweep for the model-efficiency figure. Resumable like the other
-# scripts. Wall times on 2 cores are in the README.
+# and a report of every size sweep for the model-efficiency figure; with `longer`, every model of
+# the main table (graph models included) at seed 0 for LONGER_EPOCHS (default 100) epochs, to see
+# how much of the gap to the paper's figures is training length. Resumable like the other scripts.
+# Wall times on 2 cores are in the README.
 #
-#   bash scripts/solo-baselines.sh [main] [sizes]   (default: main)
+#   bash scripts/solo-baselines.sh [main] [sizes] [longer]   (default: main)
 # MSHGNN=path/to/mshgnn skips the release build; SIZE_EPOCHS (default 10) for the sizes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,8 +46,21 @@ for step in "${steps[@]}"; do
         "$bin" report "${graphs[@]}" "${models[@]/#/runs/sizes-com-solo-}" \
             --out runs/report-solo-sizes-baselines
         ;;
+    longer)
+        # Equal, longer training for all eight models: the graph models on the fused engine, the
+        # baselines on Flex (as in `main`).
+        all=(c2 k4 mi-hgnn "${models[@]}")
+        for m in "${all[@]}"; do
+            backend=()
+            [[ $m == *mlp* ]] && backend=(--backend flex)
+            timed "longer-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+                --out "runs/longer-com-solo-$m" --seeds 0 --epochs "${LONGER_EPOCHS:-100}" \
+                "${backend[@]}"
+        done
+        "$bin" report "${all[@]/#/runs/longer-com-solo-}" --out runs/report-solo-longer
+        ;;
     *)
-        echo "solo-baselines: unknown step $step (main sizes)" >&2
+        echo "solo-baselines: unknown step $step (main sizes longer)" >&2
         exit 2
         ;;
     esac
