@@ -63,8 +63,8 @@ impl Default for AdamSettings {
 }
 
 impl AdamSettings {
-    /// Burn's Adam with these settings: the autodiff engine's optimiser, and the record format of
-    /// both engines.
+    /// Burn's Adam with these settings: the record format of both engines, and the optimiser
+    /// [`HostAdam`] hands a parameter held in another float type than `f32`.
     pub fn burn_config(self) -> burn::optim::AdamConfig {
         let config = burn::optim::AdamConfig::new()
             .with_beta_1(self.beta1)
@@ -78,9 +78,7 @@ impl AdamSettings {
             )))
         }
     }
-}
 
-impl AdamSettings {
     /// The optimiser of the models Burn's autodiff trains (the baselines, `--engine autodiff`):
     /// [`HostAdam`] with these settings, whose records Burn's Adam reads and writes.
     pub fn optimizer(self) -> ModuleOptimizer {
