@@ -29,6 +29,8 @@ TIMES=runs/sim-times.txt
 source scripts/timed.sh
 contact=(c2 k4 mi-hgnn)
 grf=(c2-1d c2-3d mi-hgnn-1d mi-hgnn-3d)
+# The reference's sample-efficiency ratios (0.85 is the whole training part), for every model.
+train_ratios=0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
 for step in "${steps[@]}"; do
     case $step in
     contact)
@@ -49,7 +51,7 @@ for step in "${steps[@]}"; do
         for m in "${contact[@]}"; do
             timed "ratios-$m" "$bin" sweep --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
                 --out "runs/sim-ratios-$m" --seeds 3407 \
-                --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
+                --train-ratios "$train_ratios"
         done
         "$bin" report "${contact[@]/#/runs/sim-ratios-}" --out runs/report-sim-ratios
         ;;
@@ -74,7 +76,7 @@ for step in "${steps[@]}"; do
             timed "ratios-$m" "$bin" sweep \
                 --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
                 --out "runs/sim-ratios-$m" --seeds 3407 --backend flex "${epochs[@]}" \
-                --train-ratios 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85
+                --train-ratios "$train_ratios"
         done
         "$bin" report "${contact[@]/#/runs/sim-ratios-}" "${cnns[@]/#/runs/sim-ratios-}" \
             --out runs/report-sim-ratios-baselines
