@@ -3,7 +3,7 @@
 # MS-HGNN C2, K4 and MI-HGNN on Mini-Cheetah contact with the contact seeds, the four GRF models on
 # A1 with the GRF seeds, the sample-efficiency sweep on contact (seed 3407), a report of each, and
 # last the full-size K4 contact run on every window. Resumable: run it again after an interruption
-# and finished points are skipped, a killed run resumes. Wall times on 2 cores are in the README.
+# and finished points are skipped, a killed run resumes. Wall times on 2 cores are in docs/results.md.
 #
 #   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios baselines
 #                                                baseline-ratios full (default: contact grf
@@ -11,7 +11,7 @@
 # MSHGNN=path/to/mshgnn skips the release build. The baselines step trains the CNN, CNN-Aug and
 # ECNN on the contact set with seeds $BASELINE_SEEDS (default 0,5,42,3407) and at most
 # $BASELINE_EPOCHS epochs (default: the configs'), on Burn's Flex backend (its convolutions are
-# far faster than NdArray's; README, Baselines); baseline-ratios sweeps their training ratios
+# far faster than NdArray's; docs/performance.md); baseline-ratios sweeps their training ratios
 # with the same epochs.
 set -euo pipefail
 cd "$(dirname "$0")/.."

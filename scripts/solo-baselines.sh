@@ -6,7 +6,7 @@
 # and a report of every size sweep for the model-efficiency figure; with `longer`, every model of
 # the main table (graph models included) at seed 0 for LONGER_EPOCHS (default 100) epochs, to see
 # how much of the gap to the paper's figures is training length. Resumable like the other scripts.
-# Wall times on 2 cores are in the README.
+# Wall times on 2 cores are in docs/results.md.
 #
 #   bash scripts/solo-baselines.sh [main] [sizes] [longer]   (default: main)
 # MSHGNN=path/to/mshgnn skips the release build; SIZE_EPOCHS (default 10) for the sizes.

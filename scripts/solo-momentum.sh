@@ -2,8 +2,8 @@
 # The paper's Solo momentum experiment (Experiments, centroidal momentum; Appendix, model
 # efficiency): the main table at hidden 64 x 4 layers for MS-HGNN C2, K4 and MI-HGNN over four
 # seeds, then the appendix's 24 model sizes with one seed, and a report of each. Resumable: run it
-# again after an interruption and finished points are skipped. Wall times on 2 cores are in the
-# README.
+# again after an interruption and finished points are skipped. Wall times on 2 cores are in
+# docs/results.md.
 #
 #   bash scripts/solo-momentum.sh [SIZE_EPOCHS]    (default 10 epochs per size-sweep point)
 # MSHGNN=path/to/mshgnn skips the release build.

@@ -1,5 +1,5 @@
 # Sourced by the experiment scripts. `timed NAME COMMAND...` runs the command and appends
-# "NAME rc=STATUS SECONDS s" to $TIMES (the README's wall times come from these files).
+# "NAME rc=STATUS SECONDS s" to $TIMES (the wall times in docs/results.md come from these files).
 timed() {
     local name=$1 start rc=0
     shift

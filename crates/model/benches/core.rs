@@ -18,7 +18,7 @@ mod common;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::{
     backend, encode_batch, encode_host, task_loss, Backprop, FrozenNet, Network, Task, Workspace,
 };

@@ -1,69 +1,65 @@
 //! Neural-network core of MS-HGNN: a morphological-symmetry-equivariant heterogeneous graph
 //! network for legged robots, on Burn.
 //!
-//! - [`topology`]: the fixed graph as dense per-relation aggregation matrices;
-//! - [`plan`]: [`Plan`], the topology and the core's settings lowered once into the steps every
-//!   compute path below executes;
-//! - [`conv`]: [`RelationConv`], PyG's `GraphConv` for one relation;
-//! - [`core`](mod@core): [`HgnnCore`], encoder, `L` message-passing layers and decoder, batched and
-//!   dense (the Burn 0.22 API notes are at the top of that module);
-//! - [`backprop`]: [`Backprop`], the forward and backward of a training step by hand, for fast
-//!   CPU training with Burn's optimiser;
+//! The crate is in rooms, one job each; a room stands only on the rooms listed before it, and
+//! `scripts/module-graph.py` checks that no file imports back up or in a circle
+//! (docs/architecture.md, "Where things go").
+//!
+//! - shared by every room: [`spec`] (what a model is: [`ModelSpec`], [`Task`], [`ModelKind`]),
+//!   [`error`], [`backend`], [`channels`], [`standardize`] and `kernel` (the host products and
+//!   vector loops the fast paths run on);
+//! - [`hgnn`]: the graph network itself: the topology, the [`Plan`] every compute path executes,
+//!   [`RelationConv`], [`HgnnCore`], the morphological encoder and decoder, the per-window
+//!   normalisation, the Burn model [`MsHgnn`] and the assembled [`Network`];
+//! - [`engine`]: [`Backprop`], the forward and backward of a training step by hand, for fast CPU
+//!   training with Burn's optimiser, and [`HostAdam`];
 //! - [`frozen`]: [`FrozenNet`], the trained network read out of Burn with its weights folded, for
 //!   fast CPU inference (a control loop's path);
+//! - [`baselines`]: the paper's MLP and CNN, their augmentation, and the equivariant layers with
+//!   EMLP and ECNN;
+//! - [`kinds`]: [`AnyModel`], every model kind behind one type, and the equivariance check over
+//!   any of them;
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
 //!   read back without the trainer.
 
-pub mod any_model;
 pub mod backend;
-pub mod backprop;
-pub mod baselines;
-pub mod batch;
 pub mod channels;
-pub mod checkpoint;
-pub mod conv;
-pub mod core;
-pub mod decoder;
-mod dense;
-pub mod encoder;
-pub mod equivariance;
-pub mod equivariant_layers;
 pub mod error;
-pub mod frozen;
-mod host;
-mod kernel;
-mod liveness;
-pub mod loss;
-pub mod model;
-pub mod network;
-pub mod normalize;
-pub mod plan;
-mod sparse;
+pub(crate) mod kernel;
 pub mod spec;
 pub mod standardize;
-pub mod topology;
 
-pub use crate::conv::{RelationConv, RelationConvConfig};
-pub use crate::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
+pub mod hgnn;
+
+pub mod baselines;
+pub mod engine;
+pub mod frozen;
+
+pub mod kinds;
+
+pub mod checkpoint;
+
 pub use crate::error::{ModelError, TopologyError};
-pub use crate::topology::{Relation, Topology};
+pub use crate::hgnn::conv::{RelationConv, RelationConvConfig};
+pub use crate::hgnn::core::{BaseMlp, HgnnCore, HgnnCoreConfig, HgnnLayer};
+pub use crate::hgnn::topology::{Relation, Topology};
 
-pub use crate::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::backend::Backend;
-pub use crate::backprop::{AdamSettings, Backprop, HostAdam};
-pub use crate::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
+pub use crate::baselines::equivariant::{Ecnn, Emlp, EquivariantConv1d, EquivariantLinear};
 pub use crate::channels::{Channel, ChannelKind};
-pub use crate::decoder::OutputDecoder;
-pub use crate::encoder::{InputEncoder, InputLayout};
-pub use crate::equivariance::{
+pub use crate::engine::{AdamSettings, Backprop, HostAdam};
+pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
+pub use crate::hgnn::batch::{encode_batch, encode_host, normalize_host, HostBatch, HostWindows};
+pub use crate::hgnn::decoder::OutputDecoder;
+pub use crate::hgnn::encoder::{InputEncoder, InputLayout};
+pub use crate::hgnn::host::DecoderMaps;
+pub use crate::hgnn::loss::task_loss;
+pub use crate::hgnn::model::{ModelOutput, MsHgnn};
+pub use crate::hgnn::network::Network;
+pub use crate::hgnn::normalize::{normalize_window, normalize_window_with};
+pub use crate::hgnn::plan::Plan;
+pub use crate::kinds::any_model::{AnyModel, HostInputs, ModelInputs};
+pub use crate::kinds::equivariance::{
     check_equivariance, check_equivariance_any, check_equivariance_with, EquivarianceReport,
 };
-pub use crate::equivariant_layers::{Ecnn, Emlp, EquivariantConv1d, EquivariantLinear};
-pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};
-pub use crate::host::DecoderMaps;
-pub use crate::loss::task_loss;
-pub use crate::model::{ModelOutput, MsHgnn};
-pub use crate::network::Network;
-pub use crate::normalize::{normalize_window, normalize_window_with};
-pub use crate::plan::Plan;
 pub use crate::spec::{ModelKind, ModelSpec, Task, WindowNorm};

@@ -5,6 +5,11 @@ use crate::channels::Channel;
 use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
+/// The shortest window a CNN baseline takes: its two pools of 2 must leave a step
+/// ([`crate::baselines::Cnn`]). Held here, where a spec is checked, so the check needs nothing
+/// from the model it checks.
+pub const CNN_MIN_HISTORY: usize = 4;
+
 /// The learning task, which fixes the output head (paper, Experiments).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -229,12 +234,11 @@ impl ModelSpec {
                     self.task.name()
                 )));
             }
-            if self.history < crate::baselines::cnn::MIN_HISTORY {
+            if self.history < CNN_MIN_HISTORY {
                 return Err(ModelError::Spec(format!(
                     "model.history = {}: a {kind} model pools the window twice by 2, so it \
                      needs at least {} steps",
-                    self.history,
-                    crate::baselines::cnn::MIN_HISTORY
+                    self.history, CNN_MIN_HISTORY
                 )));
             }
             if self.hidden != default_hidden() || self.layers != default_layers() {

@@ -4,7 +4,7 @@
 //! equivariance, gradients through the assembled weights, and their training-step times.
 
 use burn::tensor::{Device, Tensor, TensorData};
-use mshgnn_model::equivariant_layers::{GroupRep, NetworkReps};
+use mshgnn_model::baselines::equivariant::{GroupRep, NetworkReps};
 use mshgnn_model::{Channel, Ecnn, Emlp, ModelKind, ModelSpec, Network, Task, WindowNorm};
 use mshgnn_morphology::Robot;
 use nalgebra::DMatrix;

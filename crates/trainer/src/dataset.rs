@@ -11,7 +11,22 @@ use mshgnn_morphology::Representation;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Prepares the data store an experiment names (generating the Solo set on first use).
+pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
+    let dir = experiment.data.store.clone();
+    if let Some(g) = &experiment.data.generate {
+        crate::solo::ensure_solo_store(&dir, &experiment.model.robot, g.samples, g.seed)?;
+    } else if !dir.join("manifest.json").exists() {
+        bail!(
+            "{}: no preprocessed data set here (run `mshgnn preprocess ... --output {}` first)",
+            dir.display(),
+            dir.display()
+        );
+    }
+    Ok(dir)
+}
 
 /// One sample: a window ending at row `end` of sequence `seq`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

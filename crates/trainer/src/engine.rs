@@ -1,6 +1,6 @@
 //! Where a training step's gradients come from, and who takes the step: Burn's autodiff graph
 //! and Burn's Adam, or the hand-written forward, backward and Adam step of
-//! [`mshgnn_model::backprop`] on host buffers (the same gradients to 1e-5 and the same
+//! [`mshgnn_model::engine`] on host buffers (the same gradients to 1e-5 and the same
 //! Adam arithmetic, in a fraction of the time on a CPU). Either way the checkpoints and the
 //! optimiser's record are Burn's: the fused engine takes Burn's Adam state when it starts and
 //! hands the weights and its state back at [`Stepper::finish`].

@@ -3,13 +3,12 @@
 //! finished run (`results.json`), which sweeps and the report read.
 
 use crate::checkpoint::load_checkpoint;
-use crate::dataset::Dataset;
+use crate::dataset::{ensure_data, Dataset};
 use crate::evaluate::{metrics, predict};
 use crate::experiment::Experiment;
 use crate::metrics::Metrics;
 use crate::run_dir::RunDir;
 use crate::run_info::RunInfo;
-use crate::train::ensure_data;
 use anyhow::{bail, Context, Result};
 use mshgnn_data::store::load_store;
 use mshgnn_model::checkpoint::RunManifest;

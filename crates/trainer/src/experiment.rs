@@ -21,7 +21,7 @@
 //! ```
 
 use anyhow::{Context, Result};
-use mshgnn_model::{AdamSettings, ModelSpec};
+use mshgnn_model::{AdamSettings, ModelKind, ModelSpec};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -220,6 +220,26 @@ impl Default for TrainConfig {
 }
 
 impl Experiment {
+    /// The experiment's model as the paper writes it ("MS-HGNN K4", "CNN-Aug (C2)"): the name a
+    /// report's rows, `params` and `bench` print.
+    pub fn model_name(&self) -> String {
+        let m = &self.model;
+        let group = || m.group.as_deref().unwrap_or("?").to_uppercase();
+        let base = match m.kind {
+            ModelKind::MsHgnn => return format!("MS-HGNN {}", group()),
+            ModelKind::MiHgnn => return "MI-HGNN".to_string(),
+            ModelKind::Emlp => return format!("EMLP {}", group()),
+            ModelKind::Ecnn => return format!("ECNN {}", group()),
+            ModelKind::Mlp => "MLP",
+            ModelKind::Cnn => "CNN",
+        };
+        if self.train.augment {
+            format!("{base}-Aug ({})", group())
+        } else {
+            base.to_string()
+        }
+    }
+
     /// Reads an experiment file.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)

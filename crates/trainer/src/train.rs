@@ -6,7 +6,7 @@
 //! per epoch [`train_epoch`], [`validate`] and save through the [`Checkpointer`].
 
 use crate::checkpointer::{Checkpointer, EpochRecord, FixedFiles, Progress};
-use crate::dataset::Dataset;
+use crate::dataset::{ensure_data, Dataset};
 use crate::engine::{Engine, Stepper};
 use crate::evaluate::{batch_host_augmented, metrics, predict};
 use crate::evaluation::RunResults;
@@ -58,21 +58,6 @@ pub struct TrainOptions {
 
 /// Batches prepared ahead of the one training.
 const PREFETCH: usize = 2;
-
-/// Prepares the data store an experiment names (generating the Solo set on first use).
-pub fn ensure_data(experiment: &Experiment) -> Result<PathBuf> {
-    let dir = experiment.data.store.clone();
-    if let Some(g) = &experiment.data.generate {
-        crate::solo::ensure_solo_store(&dir, &experiment.model.robot, g.samples, g.seed)?;
-    } else if !dir.join("manifest.json").exists() {
-        bail!(
-            "{}: no preprocessed data set here (run `mshgnn preprocess ... --output {}` first)",
-            dir.display(),
-            dir.display()
-        );
-    }
-    Ok(dir)
-}
 
 /// Trains an experiment; returns the run folder.
 pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
@@ -131,7 +116,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     eprintln!(
         "training {} ({}, {} parameters, {} engine{}) on {} train / {} val windows, run folder {}",
         experiment.name(),
-        crate::report::collect::model_name(&experiment),
+        experiment.model_name(),
         info.params,
         engine.name(),
         if augmenter.is_some() {

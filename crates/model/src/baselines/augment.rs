@@ -12,7 +12,7 @@
 //! once per batch; here it is drawn per sample, as the issue that specifies MLP-Aug asks.
 
 use crate::error::ModelError;
-use crate::network::Network;
+use crate::hgnn::network::Network;
 use crate::spec::{ModelKind, Task};
 use rand::Rng;
 

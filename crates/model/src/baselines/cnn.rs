@@ -5,15 +5,14 @@
 //! set when foot `f` (the tree's foot order, the decoder's) is in contact.
 
 use crate::error::ModelError;
-use crate::network::Network;
+use crate::hgnn::network::Network;
 use burn::module::Module;
 use burn::nn::conv::{Conv1d, Conv1dConfig};
 use burn::nn::pool::{MaxPool1d, MaxPool1dConfig};
 use burn::nn::{Dropout, DropoutConfig, Linear, LinearConfig, PaddingConfig1d, Relu};
 use burn::tensor::{Device, Tensor};
 
-/// The shortest window the two pools of 2 leave a step of.
-pub const MIN_HISTORY: usize = 4;
+pub use crate::spec::CNN_MIN_HISTORY as MIN_HISTORY;
 
 /// The most feet a state head is built for (`2^feet` logits).
 pub const MAX_FEET: usize = 12;

@@ -1,7 +1,7 @@
 //! The reference's momentum MLP: `width -> h -> ... -> h -> n_out` with `layers` hidden layers,
 //! ELU between them, no batch norm, PyTorch's default fan-in initialisation.
 
-use crate::network::Network;
+use crate::hgnn::network::Network;
 use burn::module::Module;
 use burn::nn::{Elu, EluConfig, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};

@@ -1,7 +1,7 @@
 //! The paper's baselines (paper, Experiments), built from Burn's own modules: the momentum
 //! [`Mlp`] and the contact [`Cnn`], and the group augmentation of their training batches
 //! ([`augment`]) that makes MLP-Aug and CNN-Aug. Their equivariant counterparts (EMLP, ECNN)
-//! are the equivariant layers' (`equivariant_layers`); [`crate::AnyModel`] holds any
+//! are built from the equivariant layers ([`equivariant`]); [`crate::AnyModel`] holds any
 //! kind.
 //!
 //! Every baseline reads the normalised physical windows `[batch, history, width]` in the
@@ -11,6 +11,7 @@
 
 pub mod augment;
 pub mod cnn;
+pub mod equivariant;
 pub mod mlp;
 
 pub use augment::{AugmentPolicy, Augmenter};

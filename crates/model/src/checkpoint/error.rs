@@ -173,7 +173,7 @@ pub enum CheckpointError {
         path: PathBuf,
         /// Its size.
         size: u64,
-        /// The limit ([`super::MAX_FILE_BYTES`]).
+        /// The limit ([`super::files::MAX_FILE_BYTES`]).
         max: u64,
     },
 }

@@ -13,7 +13,8 @@
 //! meanwhile takes whichever of `NAME` and `NAME.pending` matches ([`RunManifest::committed`]).
 
 use super::error::CheckpointError;
-use super::{files, read_limited};
+use super::files;
+use super::read::read_limited;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;

@@ -32,15 +32,19 @@
 //! ```
 
 mod error;
+pub mod files;
 pub mod manifest;
+mod read;
 
 pub use error::CheckpointError;
+pub use files::MAX_FILE_BYTES;
 pub use manifest::RunManifest;
+pub(crate) use read::read_limited;
 
-use crate::any_model::AnyModel;
 use crate::error::ModelError;
 use crate::frozen::FrozenNet;
-use crate::network::Network;
+use crate::hgnn::network::Network;
+use crate::kinds::any_model::AnyModel;
 use crate::spec::ModelSpec;
 use crate::standardize::SavedStandardization;
 use burn::module::{Module, ModuleVisitor, Param};
@@ -48,36 +52,7 @@ use burn::store::ModuleRecord;
 use burn::tensor::{Device, Tensor};
 use mshgnn_morphology::Robot;
 use serde::Deserialize;
-use std::io::Read;
 use std::path::{Path, PathBuf};
-
-/// The largest file a run folder holds: weights of the largest network the settings' limits
-/// allow are far below it, and a larger file (or a device such as `/dev/zero`) is refused before
-/// it is read into memory.
-pub const MAX_FILE_BYTES: u64 = 1 << 30;
-
-/// The names, inside a run folder, of the files this module reads and writes.
-pub mod files {
-    /// The resolved experiment (its `[model]` table is the [`ModelSpec`](crate::ModelSpec)).
-    pub const CONFIG: &str = "config.toml";
-    /// Best weights by validation loss (what a run folder given alone means).
-    pub const BEST: &str = "best.bpk";
-    /// Data standardisation.
-    pub const STANDARDIZATION: &str = "standardization.json";
-    /// The folder of the robot's copy.
-    pub const ROBOT_DIR: &str = "robot";
-    /// The copied symmetry file, inside [`ROBOT_DIR`].
-    pub const ROBOT_SYMMETRY: &str = "symmetry.toml";
-    /// The copied URDF, inside [`ROBOT_DIR`] (the copied symmetry file names it).
-    pub const ROBOT_URDF: &str = "robot.urdf";
-    /// The run's manifest ([`RunManifest`](super::RunManifest)): the committed epoch and the
-    /// checksum of every file of it.
-    pub const MANIFEST: &str = "manifest.json";
-    /// The robot copy's symmetry file, relative to the run folder.
-    pub const ROBOT_SYMMETRY_PATH: &str = "robot/symmetry.toml";
-    /// The robot copy's URDF, relative to the run folder.
-    pub const ROBOT_URDF_PATH: &str = "robot/robot.urdf";
-}
 
 /// What loading does with files the run was trained with (config, standardisation, robot copy)
 /// that were edited after training.
@@ -319,45 +294,10 @@ struct AllFinite(bool);
 impl ModuleVisitor for AllFinite {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         if self.0 {
-            self.0 = crate::host::read_param(param.val())
+            self.0 = crate::hgnn::host::read_param(param.val())
                 .is_ok_and(|values| values.iter().all(|v| v.is_finite()));
         }
     }
-}
-
-/// Reads a file of a run folder whole: only a regular file of at most [`MAX_FILE_BYTES`] (a
-/// device or a FIFO would never end).
-pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, CheckpointError> {
-    let read_error = |source| CheckpointError::Read {
-        path: path.to_path_buf(),
-        source,
-    };
-    let meta = std::fs::metadata(path).map_err(read_error)?;
-    if !meta.is_file() {
-        return Err(read_error(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file",
-        )));
-    }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(CheckpointError::TooLarge {
-            path: path.to_path_buf(),
-            size: meta.len(),
-            max: MAX_FILE_BYTES,
-        });
-    }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(read_error)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(CheckpointError::TooLarge {
-            path: path.to_path_buf(),
-            size: bytes.len() as u64,
-            max: MAX_FILE_BYTES,
-        });
-    }
-    Ok(bytes)
 }
 
 /// The files of `robot`'s copy in a run folder (path relative to it, content): its symmetry

@@ -17,41 +17,16 @@
 //! `&mut` slices of its columns of one row, [`seg`]) and reads whole buffers only where no thread
 //! writes in that phase (shared slices, [`whole`], [`seg_ref`]).
 
+use super::folded::{Buffers, Folded};
 use super::helper::{abort_halfway, Job};
-use super::{Buffers, Folded, FrozenNet, Workspace};
+use super::net::FrozenNet;
+use super::shared::Shared;
+use super::workspace::{Workspace, WAKE_ALLOWANCE};
+use crate::hgnn::plan::{Activation, ProductSide};
 use crate::kernel::{add_inplace, axpy, gemm_acc_cols, relu_inplace};
-use crate::plan::{Activation, ProductSide};
 use mshgnn_graph::{NodeType, PerType};
 use std::sync::Arc;
 use std::time::Instant;
-
-/// Raw views of the buffers shared by the two halves of a column-split forward.
-#[derive(Clone, Copy)]
-pub(super) struct Shared {
-    /// The node inputs (read only) and their lengths.
-    input: PerType<(*const f32, usize)>,
-    h: PerType<*mut f32>,
-    m: PerType<*mut f32>,
-    mlp: *mut f32,
-}
-
-impl Shared {
-    /// No buffers (a helper's mailbox before its first job).
-    pub(super) const NULL: Shared = Shared {
-        input: PerType([(std::ptr::null(), 0); 3]),
-        h: PerType([std::ptr::null_mut(); 3]),
-        m: PerType([std::ptr::null_mut(); 3]),
-        mlp: std::ptr::null_mut(),
-    };
-}
-
-// SAFETY: the pointers are only dereferenced inside `Folded::half` (and, for a stage's complete
-// input, by a caller that went on alone), where the two threads write disjoint column ranges and
-// read only buffers that no thread writes in the same phase (the phases are separated by
-// meetings); the buffers are the helper's own (`Helper::lent_mut`), which live as long as it.
-unsafe impl Send for Shared {}
-// SAFETY: as for `Send`.
-unsafe impl Sync for Shared {}
 
 /// Columns `c0..c1` of row `row` of a `[rows, hid]` buffer, to write.
 ///
@@ -175,7 +150,7 @@ impl FrozenNet {
             // of microseconds, and the halves drift apart by more than the patience.
             let mut wait = patience.max(last.elapsed());
             if woke && met == 1 {
-                wait = wait.saturating_add(super::WAKE_ALLOWANCE);
+                wait = wait.saturating_add(WAKE_ALLOWANCE);
             }
             let together = meet.caller_arrives(met, wait);
             last = Instant::now();

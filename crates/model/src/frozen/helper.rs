@@ -16,9 +16,9 @@
 //! while the helper still finishes an abandoned call, and the helper must find its buffers where
 //! they were. Its job holds raw views of their heap data, taken while it was idle.
 
-use super::forward::Shared;
+use super::folded::{Buffers, Folded};
 use super::meet::Meet;
-use super::{Buffers, Folded};
+use super::shared::Shared;
 use std::cell::UnsafeCell;
 #[cfg(test)]
 use std::sync::atomic::AtomicU32;

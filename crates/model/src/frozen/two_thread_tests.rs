@@ -4,9 +4,9 @@
 
 use super::{FrozenNet, Workspace};
 use crate::channels::Channel;
-use crate::equivariance::random_windows;
-use crate::host::{DecoderMaps, HostWeights};
-use crate::network::Network;
+use crate::hgnn::host::{DecoderMaps, HostWeights};
+use crate::hgnn::network::random_windows;
+use crate::hgnn::network::Network;
 use crate::spec::{ModelKind, ModelSpec, Task, WindowNorm};
 use mshgnn_morphology::Robot;
 use std::path::PathBuf;

@@ -9,7 +9,7 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::store::ModuleRecord;
 use burn::tensor::{Tensor, TensorData};
 use mshgnn_model::backend::{self, BACKENDS};
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::{
     check_equivariance, encode_batch, task_loss, ModelError, ModelKind, ModelSpec, Network, Task,
     WindowNorm,

@@ -8,7 +8,7 @@ use crate::common;
 use burn::module::{Module, ModuleVisitor, Param, ParamId};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Tensor, TensorData};
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::{
     encode_host, task_loss, AdamSettings, Backprop, HostBatch, ModelError, ModelKind, ModelSpec,
     MsHgnn, Network, Task,

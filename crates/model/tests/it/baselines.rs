@@ -4,7 +4,7 @@
 
 use crate::common::{contact_inputs, shipped_robot};
 use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
-use mshgnn_model::equivariance::{random_windows, state_action};
+use mshgnn_model::kinds::equivariance::{random_windows, state_action};
 use mshgnn_model::{
     check_equivariance_any, Channel, ModelKind, ModelSpec, Network, Task, WindowNorm,
 };

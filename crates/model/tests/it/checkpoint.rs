@@ -9,7 +9,7 @@ use mshgnn_model::checkpoint::{
     files, load_checkpoint, load_checkpoint_with, manifest, robot_copy, save_robot,
     CheckpointError, RobotSource, RunManifest, Verify,
 };
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::standardize::{SavedStandardization, Standardizer};
 use mshgnn_model::{FrozenNet, ModelSpec, MsHgnn, Network, Task, Workspace};
 use serde::Serialize;

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::{
     check_equivariance_with, encode_batch, FrozenNet, ModelError, ModelKind, ModelSpec, Network,
     Task, Workspace,

@@ -36,7 +36,7 @@ use std::path::{Path, PathBuf};
 
 /// The default tolerance on a generator's momentum defect.
 ///
-/// Measured with 200 states, seed 0 (the README's "Symmetry detection on the published
+/// Measured with 200 states, seed 0 (docs/adding-a-robot.md, "Symmetry detection on the published
 /// descriptions"): exact descriptions
 /// give about 1e-15; the published files' near-symmetries give 1.6e-3 (Solo-12 sagittal), 4.1e-3
 /// (A1 sagittal) and 2.2e-2 (Solo-12 transversal, from one link's product of inertia); a wrong

@@ -8,7 +8,7 @@ use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
-use mshgnn_model::equivariance::random_windows;
+use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::Backend;
 use mshgnn_model::{FrozenNet, HostInputs, Network, Task, Workspace};
 use serde_json::json;
@@ -31,7 +31,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 1000, value_parser = positive(100_000_000))]
     pub calls: usize,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    #[arg(long, default_value = "ndarray", value_parser = crate::commands::args::parse_backend)]
     pub backend: Backend,
     /// Threads of the fused training pass, each on a share of the batch (0: one per core).
     #[arg(long, default_value_t = 0)]
@@ -219,7 +219,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         outln!(
             "{} ({}, {} parameters, backend {}):",
             e.name(),
-            crate::report::collect::model_name(&e),
+            e.model_name(),
             report["params"],
             args.backend
         );

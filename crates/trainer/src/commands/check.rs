@@ -34,7 +34,7 @@ pub struct CheckArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    #[arg(long, default_value = "ndarray", value_parser = crate::commands::args::parse_backend)]
     pub backend: Backend,
     /// Use the run's files although they changed since training (each is named on stderr).
     #[arg(long)]

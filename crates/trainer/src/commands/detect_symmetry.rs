@@ -23,7 +23,7 @@ pub struct DetectArgs {
     /// The base link (default: the URDF's root link).
     #[arg(long)]
     pub base: Option<String>,
-    /// Largest momentum defect a generator may have (relative; default 5e-2, see the README).
+    /// Largest momentum defect a generator may have (relative; default 5e-2, see docs/adding-a-robot.md).
     #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
     pub tolerance: f64,
     /// Write the symmetry file here (atomically; its `urdf` relative to it); without it the file

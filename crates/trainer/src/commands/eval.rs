@@ -22,7 +22,7 @@ pub struct EvalArgs {
     #[arg(long, num_args = 1..)]
     pub data: Vec<PathBuf>,
     /// Backend: ndarray or flex.
-    #[arg(long, default_value = "ndarray", value_parser = crate::cli::parse_backend)]
+    #[arg(long, default_value = "ndarray", value_parser = crate::commands::args::parse_backend)]
     pub backend: Backend,
     /// Use the run's files although they changed since training (each is named on stderr).
     #[arg(long)]

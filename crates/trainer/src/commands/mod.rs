@@ -1,5 +1,6 @@
-//! One module per `mshgnn` subcommand.
+//! One module per `mshgnn` subcommand, and `args` for the flags several of them share.
 
+pub mod args;
 pub mod bench;
 pub mod check;
 pub mod detect_symmetry;

@@ -32,7 +32,7 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
             "params": params,
             "experiment": e.name(),
             "kind": net.spec.kind.name(),
-            "model": crate::report::collect::model_name(&e),
+            "model": e.model_name(),
             "graph": net.graph.kind.name(),
             "group": net.graph.group.name,
             "nodes": {"base": nb, "joint": nj, "foot": nf},
@@ -45,7 +45,7 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
         outln!(
             "{}: {params} parameters ({} on {}, {} inputs x {} steps)",
             e.name(),
-            crate::report::collect::model_name(&e),
+            e.model_name(),
             robot.name(),
             net.encoder.layout.width,
             net.spec.history

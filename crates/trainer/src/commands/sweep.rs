@@ -1,7 +1,7 @@
 //! `mshgnn sweep`: an experiment at every combination of seeds, training ratios and model sizes,
 //! one run folder per point under `--out`, resumable, splittable over machines with `--shard`.
 
-use crate::cli::ComputeArgs;
+use crate::commands::args::ComputeArgs;
 use crate::evaluation::RunResults;
 use crate::outln;
 use crate::output::print_json;

@@ -1,6 +1,6 @@
 //! `mshgnn train`.
 
-use crate::cli::ComputeArgs;
+use crate::commands::args::ComputeArgs;
 use crate::outln;
 use crate::train::{train, TrainOptions};
 use anyhow::Result;

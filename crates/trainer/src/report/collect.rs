@@ -6,7 +6,7 @@ use crate::metrics::Metrics;
 use crate::run_dir::RunDir;
 use crate::sweep::{SweepRecord, SWEEP_RECORD};
 use anyhow::{bail, Context, Result};
-use mshgnn_model::{ModelKind, Task};
+use mshgnn_model::Task;
 use std::path::{Path, PathBuf};
 
 /// One finished run.
@@ -36,7 +36,7 @@ impl RunEntry {
     /// The model's name as the paper writes it: `MS-HGNN K4`, `MI-HGNN`, `MLP`,
     /// `MLP-Aug (C2)`, `EMLP K4`, `CNN`, `CNN-Aug (K4)`, `ECNN C2`.
     pub fn model(&self) -> String {
-        model_name(&self.experiment)
+        self.experiment.model_name()
     }
 
     /// The run's figure-file name: its folder's name after its parent's (`sim-contact-k4-s0`), so
@@ -48,25 +48,6 @@ impl RunEntry {
             Some(parent) => format!("{parent}-{own}"),
             None => own,
         }
-    }
-}
-
-/// An experiment's model as the paper writes it (see [`RunEntry::model`]).
-pub fn model_name(e: &Experiment) -> String {
-    let m = &e.model;
-    let group = || m.group.as_deref().unwrap_or("?").to_uppercase();
-    let base = match m.kind {
-        ModelKind::MsHgnn => return format!("MS-HGNN {}", group()),
-        ModelKind::MiHgnn => return "MI-HGNN".to_string(),
-        ModelKind::Emlp => return format!("EMLP {}", group()),
-        ModelKind::Ecnn => return format!("ECNN {}", group()),
-        ModelKind::Mlp => "MLP",
-        ModelKind::Cnn => "CNN",
-    };
-    if e.train.augment {
-        format!("{base}-Aug ({})", group())
-    } else {
-        base.to_string()
     }
 }
 
@@ -164,12 +145,12 @@ mod tests {
             ("ms-hgnn", "group = \"k4\"", false, "MS-HGNN K4"),
             ("mi-hgnn", "", false, "MI-HGNN"),
         ] {
-            assert_eq!(model_name(&experiment(kind, group, augment)), name);
+            assert_eq!(experiment(kind, group, augment).model_name(), name);
         }
         let mut cnn = experiment("cnn", "group = \"k4\"", true);
         cnn.model.task = Task::Contact;
-        assert_eq!(model_name(&cnn), "CNN-Aug (K4)");
+        assert_eq!(cnn.model_name(), "CNN-Aug (K4)");
         cnn.train.augment = false;
-        assert_eq!(model_name(&cnn), "CNN");
+        assert_eq!(cnn.model_name(), "CNN");
     }
 }

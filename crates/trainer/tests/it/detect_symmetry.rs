@@ -278,6 +278,6 @@ fn the_shipped_experiments_on_detected_files_pass_the_equivariance_check() {
         assert_eq!(check["ok"], true, "{config}: {check}");
         assert_eq!(check["group"], group, "{config}");
         let p = json(&["params", "--config", &path, "--json"]);
-        assert_eq!(p["params"], params, "{config}: the README's count");
+        assert_eq!(p["params"], params, "{config}: the documented count");
     }
 }

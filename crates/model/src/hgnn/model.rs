@@ -1,14 +1,14 @@
 //! The trainable model: the core network followed by the fixed morphological decoder.
 //!
 //! The encoder side is applied to the data before the tensors are made
-//! ([`crate::batch`]); the decoder must be inside the autodiff graph, because losses are computed
+//! ([`crate::hgnn::batch`]); the decoder must be inside the autodiff graph, because losses are computed
 //! on decoded outputs (e.g. the momentum loss is the mean over base nodes of each node's decoded
 //! MSE, docs/architecture.md).
 
-use crate::core::HgnnCore;
-use crate::decoder::OutputDecoder;
 use crate::error::ModelError;
-use crate::host::DecoderMaps;
+use crate::hgnn::core::HgnnCore;
+use crate::hgnn::decoder::OutputDecoder;
+use crate::hgnn::host::DecoderMaps;
 use burn::module::Module;
 use burn::tensor::{Device, Tensor, TensorData};
 use std::sync::Arc;
@@ -77,7 +77,7 @@ impl MsHgnn {
     /// Runs the network and the decoder.
     ///
     /// # Shapes
-    /// - inputs: per node type `[batch, n_t, in_width_t]` (see [`crate::batch::encode_batch`]);
+    /// - inputs: per node type `[batch, n_t, in_width_t]` (see [`crate::hgnn::batch::encode_batch`]);
     /// - `instances`: `[batch, nodes, width]`, `y_p -> rho(g_p) y_p` on every output node;
     /// - `prediction`: `[batch, n_out]`, the mean of the instances of each physical target.
     pub fn forward(&self, inputs: [Tensor<3>; 3]) -> ModelOutput {

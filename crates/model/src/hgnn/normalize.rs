@@ -7,7 +7,7 @@
 //! Constant channels (std 0) become 0, as the reference turns NaN into 0.
 
 use crate::channels::ChannelKind;
-use crate::encoder::InputLayout;
+use crate::hgnn::encoder::InputLayout;
 use crate::spec::WindowNorm;
 
 /// Normalises a window `[history, width]` in place.

@@ -1,17 +1,19 @@
 //! A whole model assembled from its spec: graph, topology, morphological encoder and decoder, and
 //! the core configuration. Plain Rust; [`Network::init`] makes the Burn module.
 
-use crate::core::HgnnCoreConfig;
-use crate::decoder::OutputDecoder;
-use crate::encoder::InputEncoder;
 use crate::error::ModelError;
-use crate::model::MsHgnn;
+use crate::hgnn::core::HgnnCoreConfig;
+use crate::hgnn::decoder::OutputDecoder;
+use crate::hgnn::encoder::InputEncoder;
+use crate::hgnn::model::MsHgnn;
+use crate::hgnn::topology::{Relation, Topology};
 use crate::spec::{ModelKind, ModelSpec, Task};
-use crate::topology::{Relation, Topology};
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
 use burn::tensor::{Device, Tensor};
 use mshgnn_graph::{GraphOptions, HeteroGraph, NodeType};
 use mshgnn_morphology::{Action, Group, Representation, Robot};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Everything fixed about a model before its weights exist.
 #[derive(Debug, Clone)]
@@ -194,5 +196,21 @@ fn reps(
         .elements
         .iter()
         .map(|e| (e.name.clone(), Representation::new(&map(&e.action), tree)))
+        .collect()
+}
+
+/// Random physical windows `[history, width]`: per-column offsets and scales so that normalisation
+/// has work to do.
+pub fn random_windows(net: &Network, samples: usize, seed: u64) -> Vec<Vec<f32>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (h, w) = (net.encoder.history, net.encoder.layout.width);
+    let offsets: Vec<f32> = (0..w).map(|_| rng.gen_range(-2.0..2.0)).collect();
+    let scales: Vec<f32> = (0..w).map(|_| rng.gen_range(0.2..3.0)).collect();
+    (0..samples)
+        .map(|_| {
+            (0..h * w)
+                .map(|i| offsets[i % w] + scales[i % w] * rng.gen_range(-1.0f32..1.0))
+                .collect()
+        })
         .collect()
 }

@@ -4,8 +4,8 @@
 //! the current one trains: [`encode_host`] (normalise and encode, plain vectors, no device) and
 //! [`HostBatch::into_tensors`] (the device tensors).
 
-use crate::encoder::InputEncoder;
-use crate::normalize::normalize_window_with;
+use crate::hgnn::encoder::InputEncoder;
+use crate::hgnn::normalize::normalize_window_with;
 use burn::tensor::{Device, Tensor, TensorData};
 
 /// A batch of encoded inputs on the host: per node type `[batch, n_t, in_width_t]` row-major.

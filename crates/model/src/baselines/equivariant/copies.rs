@@ -11,8 +11,8 @@
 //!   matrix itself: the FLOPs of the dense layer, with the permutations on activations instead
 //!   of on a `4736 x 2048` weight (the ECNN's first fully connected layer).
 
-use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::representation::GroupRep;
+use crate::baselines::equivariant::basis::EquivariantBasis;
+use crate::baselines::equivariant::representation::GroupRep;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
 use burn::tensor::{Device, Tensor, TensorData};

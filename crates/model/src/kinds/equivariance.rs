@@ -1,13 +1,12 @@
 //! The equivariance check `f(g . x) = g . f(x)` for every group element, on random inputs, through
 //! the whole model: per-window normalisation, morphological encoder, network and decoder.
 
-use crate::any_model::{AnyModel, HostInputs};
-use crate::batch::encode_batch;
-use crate::model::MsHgnn;
-use crate::network::Network;
+use crate::hgnn::batch::encode_batch;
+use crate::hgnn::model::MsHgnn;
+pub use crate::hgnn::network::random_windows;
+use crate::hgnn::network::Network;
+use crate::kinds::any_model::{AnyModel, HostInputs};
 use burn::tensor::{Device, Tensor};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// Largest relative error per group element.
 #[derive(Debug, Clone)]
@@ -20,22 +19,6 @@ pub struct EquivarianceReport {
     /// finite. A NaN compares as no error at all, so a broken network (NaN weights) would
     /// otherwise pass the check.
     pub finite: bool,
-}
-
-/// Random physical windows `[history, width]`: per-column offsets and scales so that normalisation
-/// has work to do.
-pub fn random_windows(net: &Network, samples: usize, seed: u64) -> Vec<Vec<f32>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (h, w) = (net.encoder.history, net.encoder.layout.width);
-    let offsets: Vec<f32> = (0..w).map(|_| rng.gen_range(-2.0..2.0)).collect();
-    let scales: Vec<f32> = (0..w).map(|_| rng.gen_range(0.2..3.0)).collect();
-    (0..samples)
-        .map(|_| {
-            (0..h * w)
-                .map(|i| offsets[i % w] + scales[i % w] * rng.gen_range(-1.0f32..1.0))
-                .collect()
-        })
-        .collect()
 }
 
 fn apply(matrix: &[f64], n: usize, x: &[f32]) -> Vec<f32> {

@@ -93,7 +93,7 @@ impl AdamSettings {
 ///
 /// Burn's `Adam` runs about ten element-wise tensor operations per parameter, each allocating a
 /// fresh tensor: on the contact CNN's 10.9 M parameters that is 220-260 ms of a 580 ms step
-/// (batch 30, Flex), against about 60 ms here (README, Baselines: measured 2026-12-17).
+/// (batch 30, Flex), against about 60 ms here (docs/performance.md: measured 2026-12-17).
 ///
 /// # Same function, same records
 ///
@@ -277,11 +277,11 @@ fn params(linears: &[&HostLinear]) -> Vec<(usize, usize, ParamId, Vec<usize>)> {
 /// `model` with the host values of `linears` and an Adam record holding `states` (see the
 /// module's doc: [`Restore`]).
 pub(crate) fn export(
-    model: crate::model::MsHgnn,
+    model: crate::hgnn::model::MsHgnn,
     linears: &[&HostLinear],
     states: &AdamStates,
     device: &Device,
-) -> (crate::model::MsHgnn, OptimizerRecord) {
+) -> (crate::hgnn::model::MsHgnn, OptimizerRecord) {
     let mut grads = GradientsParams::new();
     for (slot, which, id, shape) in params(linears) {
         let Some(s) = &states[slot][which] else {
@@ -322,7 +322,7 @@ pub(crate) fn export(
 /// [`ModelError::TensorRead`] if a state cannot be read back; [`ModelError::Spec`] if a state
 /// does not fit its parameter.
 pub(crate) fn import(
-    model: &crate::model::MsHgnn,
+    model: &crate::hgnn::model::MsHgnn,
     linears: &[&HostLinear],
     record: OptimizerRecord,
     device: &Device,
@@ -448,7 +448,9 @@ impl ModuleVisitor for ReadAll {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         let value = param.val();
         let dims = value.dims().to_vec();
-        self.values
-            .insert(param.id, (dims, crate::dense::read_host(value.inner())));
+        self.values.insert(
+            param.id,
+            (dims, crate::hgnn::dense::read_host(value.inner())),
+        );
     }
 }

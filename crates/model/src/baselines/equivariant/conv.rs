@@ -3,10 +3,10 @@
 //! kernel tap `W_t` solves `rho_out(g) W_t = W_t rho_in(g)`. Each tap has its own coefficients in
 //! the basis of [`EquivariantBasis`]; the bias is invariant under `rho_out`.
 
-use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::copies::CopiesMap;
-use crate::equivariant_layers::linear::{copies_bias, fan_in_bound, CoefficientMap};
-use crate::equivariant_layers::representation::GroupRep;
+use crate::baselines::equivariant::basis::EquivariantBasis;
+use crate::baselines::equivariant::copies::CopiesMap;
+use crate::baselines::equivariant::linear::{copies_bias, fan_in_bound, CoefficientMap};
+use crate::baselines::equivariant::representation::GroupRep;
 use burn::module::Module;
 use burn::tensor::module::conv1d;
 use burn::tensor::ops::ConvOptions;

@@ -4,9 +4,9 @@
 //! coefficients by a fixed index tensor times a fixed value tensor: the sparse form of
 //! `coefficients.matmul(basis)`, since every basis element is supported on one block).
 
-use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::copies::CopiesLinear;
-use crate::equivariant_layers::representation::GroupRep;
+use crate::baselines::equivariant::basis::EquivariantBasis;
+use crate::baselines::equivariant::copies::CopiesLinear;
+use crate::baselines::equivariant::representation::GroupRep;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
 use burn::tensor::module::linear;

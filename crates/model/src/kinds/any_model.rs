@@ -4,15 +4,15 @@
 //! [`Network::init_any`] is the one place that maps a [`ModelKind`] to its constructor; a new
 //! kind is a variant of [`AnyModel`], an arm there, and an arm in [`AnyModel::forward`].
 //! Inputs come in two shapes: the graph networks read per-node-type encoded tensors
-//! ([`crate::batch::encode_host`]), the baselines the normalised windows
-//! ([`crate::batch::normalize_host`]); [`HostInputs`] holds either.
+//! ([`crate::hgnn::batch::encode_host`]), the baselines the normalised windows
+//! ([`crate::hgnn::batch::normalize_host`]); [`HostInputs`] holds either.
 
+use crate::baselines::equivariant::{Ecnn, Emlp};
 use crate::baselines::{Cnn, CnnConfig, Mlp, MlpConfig};
-use crate::batch::{encode_host, normalize_host, HostBatch, HostWindows};
-use crate::equivariant_layers::{Ecnn, Emlp};
 use crate::error::ModelError;
-use crate::model::{ModelOutput, MsHgnn};
-use crate::network::{number_params, Network};
+use crate::hgnn::batch::{encode_host, normalize_host, HostBatch, HostWindows};
+use crate::hgnn::model::{ModelOutput, MsHgnn};
+use crate::hgnn::network::{number_params, Network};
 use crate::spec::ModelKind;
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor, TensorData};

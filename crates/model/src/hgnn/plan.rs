@@ -6,7 +6,7 @@
 //! root weights are summed into one product, which side of a relation its weight multiplies,
 //! which activation a node type takes, whether the residual applies, and which products reach
 //! the decoder at all. Each is made here, once; the Burn modules, the fused training pass
-//! ([`crate::backprop`]) and the frozen inference path ([`crate::frozen`]) read them from a
+//! ([`crate::engine`]) and the frozen inference path ([`crate::frozen`]) read them from a
 //! [`Plan`] instead of deriving them again. The `f64` reference the tests check them against
 //! ([`crate::reference`]) stays independent: it runs the formula per edge.
 //!
@@ -15,9 +15,9 @@
 //! features, then every step's activation and residual. Steps are in [`NodeType::ALL`] order and
 //! a step's messages in relation order, so every path sums in the same order.
 
-use crate::liveness::{live_inputs, live_outputs};
-use crate::sparse::SparseRows;
-use crate::topology::Topology;
+use crate::hgnn::liveness::{live_inputs, live_outputs};
+use crate::hgnn::sparse::SparseRows;
+use crate::hgnn::topology::Topology;
 use mshgnn_graph::{NodeType, PerType};
 
 /// Which side of a relation its weight `W_rel` multiplies.
@@ -212,7 +212,7 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::topology::Relation;
+    use crate::hgnn::topology::Relation;
     use mshgnn_graph::Aggregation;
 
     /// Base 1 node, joints 2, feet 1: base <-> joints, joint -> joint, joint -> foot.

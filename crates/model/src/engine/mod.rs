@@ -7,7 +7,7 @@
 //! products at about 45 % of the time; the rest was per-op overhead of the autodiff graph
 //! (element-wise kernels one op at a time, the copies of `reshape`/`swap_dims` in backward,
 //! bookkeeping). Here every `Linear` of a node type is one product over all its nodes and samples
-//! (node-major rows, as in [`crate::core`]), the transposes of the backward pass are strided
+//! (node-major rows, as in [`crate::hgnn::core`]), the transposes of the backward pass are strided
 //! views (no copy), the ReLU masks, sums and residuals are single loops, and the aggregations
 //! use `A`'s handful of non-zeros.
 //!
@@ -51,10 +51,10 @@ use self::adam::{AdamStates, Moments};
 use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};
 use self::net::{Cache, Net};
-use crate::batch::HostBatch;
-use crate::core::check_inputs;
 use crate::error::ModelError;
-use crate::model::MsHgnn;
+use crate::hgnn::batch::HostBatch;
+use crate::hgnn::core::check_inputs;
+use crate::hgnn::model::MsHgnn;
 use crate::spec::Task;
 use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;

@@ -3,12 +3,12 @@
 //! linear map equivariant, hidden features in `h / |G|` copies of the group's regular
 //! representation (a permutation of channels, with which the pointwise ELU commutes).
 
-use crate::equivariant_layers::basis::EquivariantBasis;
-use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
+use crate::baselines::equivariant::basis::EquivariantBasis;
+use crate::baselines::equivariant::linear::EquivariantLinear;
+use crate::baselines::equivariant::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
-use crate::network::number_params;
-use crate::network::Network;
+use crate::hgnn::network::number_params;
+use crate::hgnn::network::Network;
 use burn::module::Module;
 use burn::tensor::activation::elu;
 use burn::tensor::{Device, Tensor};

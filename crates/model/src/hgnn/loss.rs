@@ -1,6 +1,6 @@
 //! Training losses of the three task heads, on decoded outputs.
 
-use crate::model::ModelOutput;
+use crate::hgnn::model::ModelOutput;
 use crate::spec::Task;
 use burn::tensor::activation::log_softmax;
 use burn::tensor::{Int, Tensor, TensorData};

@@ -4,17 +4,17 @@
 use super::gemm::{matmul, MatRef};
 use super::linear::{add_column_sums, Grad, HostLinear};
 use crate::error::ModelError;
-use crate::host::{DecoderMaps, HostWeights};
+use crate::hgnn::host::{DecoderMaps, HostWeights};
+use crate::hgnn::model::MsHgnn;
+use crate::hgnn::plan::{Activation, LayerPlan, Plan, ProductSide};
 use crate::kernel::{add_inplace, fill_rows, relu_inplace};
-use crate::model::MsHgnn;
-use crate::plan::{Activation, LayerPlan, Plan, ProductSide};
 use mshgnn_graph::{NodeType, PerType};
 use std::sync::Arc;
 
 /// One layer's steps with its relations' weights, and the per-step sums of their root weights and
 /// biases to fill.
 type RootSumJob<'a> = (
-    (&'a LayerPlan, &'a Vec<crate::host::RelationLinears>),
+    (&'a LayerPlan, &'a Vec<crate::hgnn::host::RelationLinears>),
     &'a mut Vec<(Vec<f32>, Vec<f32>)>,
 );
 

@@ -42,11 +42,11 @@
 //! - `module.num_params()` counts the parameter elements (constants excluded) without
 //!   initialising them: parameters are lazy until first read.
 
-use crate::conv::{RelationConv, RelationConvConfig};
-use crate::dense::{from_rows, to_rows};
 use crate::error::ModelError;
-use crate::plan::{Activation, LayerPlan, Plan};
-use crate::topology::Topology;
+use crate::hgnn::conv::{RelationConv, RelationConvConfig};
+use crate::hgnn::dense::{from_rows, to_rows};
+use crate::hgnn::plan::{Activation, LayerPlan, Plan};
+use crate::hgnn::topology::Topology;
 use burn::config::Config;
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};

@@ -17,7 +17,7 @@
 //! Either way the result is a list of terms per weight entry, `W[r, c] = sum_t value_t *
 //! theta[index_t]`, which the layers gather inside Burn's autodiff.
 
-use crate::equivariant_layers::representation::GroupRep;
+use crate::baselines::equivariant::representation::GroupRep;
 use nalgebra::DMatrix;
 
 /// Entries closer than this are equal.
@@ -316,7 +316,7 @@ fn general(rho_out: &GroupRep, rho_in: &GroupRep) -> EquivariantBasis {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::equivariant_layers::representation::Cayley;
+    use crate::baselines::equivariant::representation::Cayley;
 
     fn cyclic(n: usize) -> Cayley {
         (0..n)

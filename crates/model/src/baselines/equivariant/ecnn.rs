@@ -14,12 +14,12 @@
 //!
 //! [`Representation::contact_states`]: mshgnn_morphology::Representation::contact_states
 
-use crate::equivariant_layers::conv::EquivariantConv1d;
-use crate::equivariant_layers::linear::EquivariantLinear;
-use crate::equivariant_layers::representation::{Cayley, GroupRep, NetworkReps};
+use crate::baselines::equivariant::conv::EquivariantConv1d;
+use crate::baselines::equivariant::linear::EquivariantLinear;
+use crate::baselines::equivariant::representation::{Cayley, GroupRep, NetworkReps};
 use crate::error::ModelError;
-use crate::network::number_params;
-use crate::network::Network;
+use crate::hgnn::network::number_params;
+use crate::hgnn::network::Network;
 use burn::module::Module;
 use burn::nn::pool::{MaxPool1d, MaxPool1dConfig};
 use burn::nn::{Dropout, DropoutConfig};

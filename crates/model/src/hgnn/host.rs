@@ -3,10 +3,10 @@
 //! Both host paths (the fused training pass and the frozen inference path) start from a
 //! [`HostWeights`]: one reader of Burn's tensors, one host `Linear` type.
 
-use crate::core::HgnnCore;
-use crate::decoder::OutputDecoder;
-use crate::dense::read_host;
 use crate::error::ModelError;
+use crate::hgnn::core::HgnnCore;
+use crate::hgnn::decoder::OutputDecoder;
+use crate::hgnn::dense::read_host;
 use burn::module::ParamId;
 use burn::nn::Linear;
 use burn::tensor::Tensor;
@@ -240,7 +240,7 @@ impl DecoderMaps {
 impl HostWeights {
     /// Weights for `plan` drawn uniformly in `+-1/sqrt(d_in)` from `seed` (plain Rust, no Burn:
     /// for tests that must run under Miri).
-    pub(crate) fn random(plan: &crate::plan::Plan, seed: u64) -> Self {
+    pub(crate) fn random(plan: &crate::hgnn::plan::Plan, seed: u64) -> Self {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let mut lin = |d_in: usize, d_out: usize, bias: bool| {

@@ -7,7 +7,7 @@
 //! elements apart.
 
 use crate::error::ModelError;
-use crate::network::Network;
+use crate::hgnn::network::Network;
 use mshgnn_morphology::Representation;
 use nalgebra::DMatrix;
 
@@ -143,7 +143,7 @@ impl GroupRep {
         Self { dim: n, matrices }
     }
 
-    /// `tr(rho(g))` per element, for the character formula of [`crate::equivariant_layers::basis`].
+    /// `tr(rho(g))` per element, for the character formula of [`crate::baselines::equivariant::basis`].
     pub fn characters(&self) -> Vec<f64> {
         self.matrices.iter().map(|m| m.trace()).collect()
     }

@@ -1,9 +1,9 @@
 //! The training pass's side of a host `Linear` ([`HostLinear`], read out of Burn by
-//! `crate::host`): its forward and backward products, the gradient buffers of one worker, and the
+//! `crate::hgnn::host`): its forward and backward products, the gradient buffers of one worker, and the
 //! registration of gradients for Burn's optimiser.
 
 use super::gemm::{matmul, MatRef};
-pub(crate) use crate::host::HostLinear;
+pub(crate) use crate::hgnn::host::HostLinear;
 use crate::kernel::{add_inplace, fill_rows};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor, TensorData};

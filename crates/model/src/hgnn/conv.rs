@@ -1,7 +1,7 @@
 //! Graph convolution of one relation: PyG's `GraphConv(H, H)` on a fixed dense graph.
 
-use crate::dense::{aggregate, from_rows, to_rows};
-use crate::plan::ProductSide;
+use crate::hgnn::dense::{aggregate, from_rows, to_rows};
+use crate::hgnn::plan::ProductSide;
 use burn::config::Config;
 use burn::module::Module;
 use burn::nn::{Linear, LinearConfig};
