@@ -14,6 +14,7 @@
 //! Results are in the frame of the base link: the same frame the symmetry file's `R_g` uses.
 
 pub mod candidates;
+mod exact;
 mod geometry;
 pub mod matching;
 pub mod naming;
@@ -421,10 +422,11 @@ fn assemble(
     let mut generators: Vec<DetectedGenerator> = Vec::new();
     let mut taken: Vec<String> = Vec::new();
     let mut group = Group::trivial(&tree);
-    for report in &accepted {
-        let Some(action) = &report.action else {
-            continue;
-        };
+    // The candidates' rotations, made exact where they close into a finite group within
+    // tolerance (a description written with few decimals leaves them near, not on, the group).
+    let approximate: Vec<Action> = accepted.iter().filter_map(|r| r.action.clone()).collect();
+    let actions = exact::exact_actions(&approximate).unwrap_or(approximate);
+    for (report, action) in accepted.iter().zip(&actions) {
         if group.elements.iter().any(|e| same(&e.action, action)) {
             continue;
         }
@@ -457,6 +459,13 @@ fn assemble(
     } else {
         symmetry_defect(&robot, &all, options.samples, options.seed)?
     };
+    // A generator's defect as written: measured on the rotation the file holds (the exact one,
+    // where the candidates' were made exact), not on the candidate's.
+    for (g, &element) in generators.iter_mut().zip(&group.generators) {
+        if let Some((_, d)) = element.checked_sub(1).and_then(|i| element_defects.get(i)) {
+            g.defect = *d;
+        }
+    }
     let tree = robot.tree;
 
     // Named groups: the whole group, then each order-2 subgroup (`c2` the sagittal one).

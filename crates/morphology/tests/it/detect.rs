@@ -561,3 +561,99 @@ fn the_published_descriptions_give_the_readmes_groups_and_near_symmetries() {
         assert_eq!(strict.group.name, expect, "{file} at 1e-6");
     }
 }
+
+/// A radial robot of `legs` identical 3-DOF legs whose hips sit `360 / legs` degrees apart,
+/// every number written with four decimals, as a hand-made description would have them.
+fn radial_urdf(legs: usize) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<robot name=\"radial\">\n<link name=\"base\"><inertial>\
+         <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"1.5\"/><inertia ixx=\"0.0056\" \
+         ixy=\"0\" ixz=\"0\" iyy=\"0.0056\" iyz=\"0\" izz=\"0.0108\"/></inertial></link>\n",
+    );
+    let inertial = |xyz: &str, mass: f64, ixx: f64, iyy: f64, izz: f64| {
+        format!(
+            "<inertial><origin xyz=\"{xyz}\" rpy=\"0 0 0\"/><mass value=\"{mass}\"/><inertia \
+             ixx=\"{ixx}\" ixy=\"0\" ixz=\"0\" iyy=\"{iyy}\" iyz=\"0\" izz=\"{izz}\"/></inertial>"
+        )
+    };
+    let joint = |name: &str, xyz: &str, rpy: &str, parent: &str, child: &str, axis: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"revolute\"><origin xyz=\"{xyz}\" rpy=\"{rpy}\"/>\
+             <parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"{axis}\"/>\
+             <limit lower=\"-1.6\" upper=\"1.6\" effort=\"6\" velocity=\"20\"/></joint>\n"
+        )
+    };
+    for k in 0..legs {
+        let t = 2.0 * std::f64::consts::PI * k as f64 / legs as f64;
+        let l = format!("L{k}");
+        let hip = format!("{:.4} {:.4} 0", 0.1 * t.cos(), 0.1 * t.sin());
+        let rpy = format!("0 0 {t:.4}");
+        s += &joint(
+            &format!("{l}_haa"),
+            &hip,
+            &rpy,
+            "base",
+            &format!("{l}_hip"),
+            "1 0 0",
+        );
+        s += &format!(
+            "<link name=\"{l}_hip\">{}</link>\n",
+            inertial("0.025 0 0", 0.2, 1.2e-4, 1.6e-4, 1.5e-4)
+        );
+        s += &joint(
+            &format!("{l}_hfe"),
+            "0.05 0 0",
+            "0 0 0",
+            &format!("{l}_hip"),
+            &format!("{l}_thigh"),
+            "0 1 0",
+        );
+        s += &format!(
+            "<link name=\"{l}_thigh\">{}</link>\n",
+            inertial("0 0 -0.06", 0.18, 4.5e-4, 4.6e-4, 3e-5)
+        );
+        s += &joint(
+            &format!("{l}_kfe"),
+            "0 0 -0.15",
+            "0 0 0",
+            &format!("{l}_thigh"),
+            &format!("{l}_shank"),
+            "0 1 0",
+        );
+        s += &format!(
+            "<link name=\"{l}_shank\">{}</link>\n",
+            inertial("0 0 -0.07", 0.08, 1.5e-4, 1.5e-4, 4e-6)
+        );
+        s += &format!(
+            "<joint name=\"{l}_foot_fixed\" type=\"fixed\"><origin xyz=\"0 0 -0.16\" \
+             rpy=\"0 0 0\"/><parent link=\"{l}_shank\"/><child link=\"{l}_foot\"/></joint>\n\
+             <link name=\"{l}_foot\">{}</link>\n",
+            inertial("0 0 0", 0.01, 1e-6, 1e-6, 1e-6)
+        );
+    }
+    s + "</robot>\n"
+}
+
+#[test]
+fn a_radial_robot_written_with_four_decimals_closes_into_its_dihedral_group() {
+    for (legs, name, order) in [(3, "D3", 6), (6, "D6", 12)] {
+        let d = detect_text(&radial_urdf(legs), None);
+        assert_eq!(d.group.name, name, "{legs} legs:\n{}", summary(&d));
+        assert_eq!(d.group.order(), order);
+        // The written file loads, and its generators close exactly (elements compared to 1e-9).
+        let dir = std::env::temp_dir().join(format!("mshgnn-radial-{legs}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("robot.urdf"), radial_urdf(legs)).unwrap();
+        let at = dir.join("symmetry.toml");
+        std::fs::write(&at, d.render(Path::new("robot.urdf"), &at)).unwrap();
+        let robot = Robot::from_symmetry_file(&at, None).unwrap_or_else(|e| panic!("{legs}: {e}"));
+        let key = name.to_lowercase();
+        assert_eq!(robot.group(&key).unwrap().order(), order);
+        std::fs::remove_dir_all(&dir).unwrap();
+        // Each generator's defect is measured on the exact rotation the file holds, and stays
+        // a near-symmetry's (four decimals of geometry).
+        for g in &d.generators {
+            assert!(g.defect < 1e-2, "{legs} legs, {}: {}", g.words, g.defect);
+        }
+    }
+}
