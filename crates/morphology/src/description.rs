@@ -190,6 +190,21 @@ impl Description {
             }
             let origin =
                 parse_pose(&joint.origin, "origin").map_err(|p| err(element.clone(), p))?;
+            // A mimic joint moves with the joint it names: it is no degree of freedom of its own,
+            // and a graph node, an input channel and a representation row for it would each claim
+            // one. Refused rather than taken for an independent joint.
+            if let Some(mimic) = &joint.mimic {
+                if joint.joint_type != urdf_rs::JointType::Fixed {
+                    return Err(err(
+                        element,
+                        format!(
+                            "mimics joint \"{}\": mimic joints are not supported (describe the \
+                             robot by its independent joints, or make this one fixed)",
+                            mimic.joint
+                        ),
+                    ));
+                }
+            }
             let axis_vec = Vector3::from(joint.axis.xyz.0);
             let kind = match joint.joint_type {
                 urdf_rs::JointType::Fixed => JointKind::Fixed,

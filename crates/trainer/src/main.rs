@@ -2,6 +2,7 @@
 
 use clap::Parser;
 use mshgnn_trainer::cli::Cli;
+use mshgnn_trainer::output::error_message;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -9,7 +10,7 @@ fn main() -> ExitCode {
     match cli.run().and_then(|()| mshgnn_trainer::output::flush()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_message(&e));
             ExitCode::FAILURE
         }
     }

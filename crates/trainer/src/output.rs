@@ -59,3 +59,42 @@ pub fn flush() -> Result<()> {
         .flush()
         .context("cannot write to standard output")
 }
+
+/// An error and its causes on one line, each cause once.
+///
+/// The library errors write their source into their own message ("x.mat: cannot read: No such
+/// file or directory (os error 2)") and also return it as their `source`, so anyhow's `{:#}`
+/// would print it twice; a context added on top may repeat a message the same way. A cause
+/// already contained in the text so far is left out.
+pub fn error_message(error: &anyhow::Error) -> String {
+    let mut text = error.to_string();
+    for cause in error.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_already_in_the_message_is_not_repeated() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file (os error 2)");
+        let inner = anyhow::Error::new(io)
+            .context("runs/x/config.toml: cannot read: No such file (os error 2)");
+        assert_eq!(
+            error_message(&inner),
+            "runs/x/config.toml: cannot read: No such file (os error 2)"
+        );
+        let outer = inner.context("cannot resume runs/x");
+        assert_eq!(
+            error_message(&outer),
+            "cannot resume runs/x: runs/x/config.toml: cannot read: No such file (os error 2)"
+        );
+    }
+}

@@ -269,3 +269,17 @@ fn nesting_at_the_maximum_depth_inside_every_element_loads_on_a_test_thread() {
         );
     }
 }
+
+#[test]
+fn a_mimic_joint_is_refused_naming_it_and_the_joint_it_follows() {
+    let text = leg(
+        r#"<link name="toe"><inertial><mass value="0.1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#,
+        r#"<joint name="toe_joint" type="revolute"><parent link="thigh"/><child link="toe"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="hip" multiplier="0.5"/></joint>"#,
+    );
+    let e = message(&text);
+    assert!(
+        e.contains("test.urdf") && e.contains("toe_joint") && e.contains("mimics joint \"hip\""),
+        "{e}"
+    );
+}
