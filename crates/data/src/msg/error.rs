@@ -57,16 +57,14 @@ pub enum MsgError {
         problem: String,
     },
     /// A field path names a field the message does not have.
-    #[error(
-        "message type {type_name}: field path {path}: {at} has no field {field} (it has {known})"
-    )]
+    #[error("message type {type_name}: field path {path}: {} has no field {field} (it has {known})", existing(.type_name, .path, *.exists))]
     NoSuchField {
         /// The message type.
         type_name: String,
         /// The whole path.
         path: String,
-        /// The part of the path that exists (the type name where it is the message itself).
-        at: String,
+        /// How many bytes of `path` lead to where the field is missing (0: the message itself).
+        exists: usize,
         /// The missing field.
         field: String,
         /// The fields there are, comma-separated.
@@ -115,5 +113,12 @@ fn where_(path: &str) -> String {
         "the message".to_string()
     } else {
         format!("field {path}")
+    }
+}
+
+fn existing<'a>(type_name: &'a str, path: &'a str, exists: usize) -> &'a str {
+    match path.get(..exists) {
+        Some(p) if !p.is_empty() => p,
+        _ => type_name,
     }
 }

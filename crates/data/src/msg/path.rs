@@ -57,7 +57,7 @@ impl FieldPath {
             }
         }
         Ok(FieldPath {
-            text: text.to_string(),
+            text: render(&segments),
             segments,
         })
     }
@@ -67,10 +67,28 @@ impl FieldPath {
         &self.segments
     }
 
-    /// The path as written.
+    /// The path in its canonical form (`a.b[3]`: indices without leading zeros), which is
+    /// how errors quote it.
     pub fn as_str(&self) -> &str {
         &self.text
     }
+}
+
+/// `a.b[3].c` from its steps.
+fn render(segments: &[Segment]) -> String {
+    let mut s = String::new();
+    for seg in segments {
+        match seg {
+            Segment::Field(name) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(name);
+            }
+            Segment::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
 }
 
 impl fmt::Display for FieldPath {
@@ -141,7 +159,7 @@ impl Schema {
                         MsgError::NoSuchField {
                             type_name: self.name().to_string(),
                             path: path.to_string(),
-                            at: here.clone(),
+                            exists: done.len(),
                             field: name.clone(),
                             known: known_fields(self, id),
                         }

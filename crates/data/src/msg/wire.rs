@@ -163,17 +163,17 @@ impl<'a> Decoder<'a> {
     fn count(&mut self, min: usize) -> Result<usize, Fail> {
         let at = self.pos;
         let n = self.u32()? as usize;
-        self.check_count(n, min, at)?;
+        self.check_count(n, min, at, "a corrupt count or a truncated message")?;
         Ok(n)
     }
 
-    fn check_count(&self, n: usize, min: usize, at: usize) -> Result<(), Fail> {
+    fn check_count(&self, n: usize, min: usize, at: usize, why: &str) -> Result<(), Fail> {
         let need = n.saturating_mul(min.max(1));
         if need > self.left() {
             return Err(Fail::at(
                 at,
                 format!(
-                    "{n} elements need at least {need} bytes, {} left (a corrupt count or a truncated message)",
+                    "{n} elements need at least {need} bytes, {} left ({why})",
                     self.left()
                 ),
             ));
@@ -209,7 +209,9 @@ impl<'a> Decoder<'a> {
         let n = match f.array {
             None => return self.element(f.ty),
             Some(ArrayLen::Fixed(n)) => {
-                self.check_count(n, self.min_size(f.ty), self.pos)?;
+                let why =
+                    "a truncated message, or a schema that is not the one it was written with";
+                self.check_count(n, self.min_size(f.ty), self.pos, why)?;
                 n
             }
             Some(ArrayLen::Dynamic | ArrayLen::Bounded(_)) => self.count(self.min_size(f.ty))?,

@@ -6,6 +6,7 @@ mod fixtures;
 mod fuzz;
 mod mat;
 mod matbytes;
+mod msg;
 mod quadsdk;
 mod reader;
 mod solo;
