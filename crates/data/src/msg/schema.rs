@@ -540,6 +540,19 @@ impl Resolver {
                 return Ok(FieldType::Nested(TypeId(self.id_of(raw, queue))));
             }
         }
+        // A bare name in a type without a package (a top type named without one): the one
+        // definition of that name in any package.
+        if !base.contains('/') && package(&in_type).is_none() {
+            let suffix = format!("/{base}");
+            let mut found = self
+                .raw
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| t.name.ends_with(&suffix));
+            if let (Some((raw, _)), None) = (found.next(), found.next()) {
+                return Ok(FieldType::Nested(TypeId(self.id_of(raw, queue))));
+            }
+        }
         let mut known: Vec<&str> = self.raw.iter().map(|t| t.name.as_str()).collect();
         known.sort_unstable();
         known.dedup();

@@ -8,6 +8,7 @@ mod hostile;
 mod layout;
 mod paths;
 mod roundtrip;
+mod schema;
 
 use mshgnn_data::msg::{ArrayLen, FieldType, Primitive, Schema, TimeKind, TypeId, Value};
 
