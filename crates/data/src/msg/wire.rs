@@ -359,6 +359,15 @@ impl Encoder<'_> {
         let Value::Struct(fields) = value else {
             return Err(mismatch(&format!("a {} struct", ty.name), value));
         };
+        if let Some((extra, _)) = fields
+            .iter()
+            .find(|(n, _)| !ty.fields.iter().any(|f| f.name == *n))
+        {
+            return Err(Fail::at(
+                0,
+                format!("the value has a field {extra} that {} does not", ty.name),
+            ));
+        }
         if ty.fields.is_empty() && self.layout.cdr {
             self.out.push(0);
         }

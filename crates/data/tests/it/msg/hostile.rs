@@ -243,3 +243,18 @@ fn value_that_does_not_fit_the_schema_is_an_encode_error_naming_the_field() {
         "{e}"
     );
 }
+
+#[test]
+fn value_with_a_field_the_type_lacks_is_an_encode_error() {
+    let schema = Schema::parse("t/One", "uint8 a", SchemaEncoding::Ros1Msg).unwrap();
+    let v = mshgnn_data::msg::Value::Struct(vec![
+        ("a".into(), mshgnn_data::msg::Value::U64(1)),
+        ("b".into(), mshgnn_data::msg::Value::U64(2)),
+    ]);
+    let e = ros1::encode(&schema, &v).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("the value has a field b that t/One does not"),
+        "{e}"
+    );
+}
