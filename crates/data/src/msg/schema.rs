@@ -131,9 +131,10 @@ pub enum ArrayLen {
     Bounded(usize),
 }
 
-/// An index into a schema's type table ([`Schema::types`]).
+/// An index into a schema's type table ([`Schema::types`]), made by the schema (so every id
+/// names one of its types).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct TypeId(pub usize);
+pub struct TypeId(pub(crate) usize);
 
 /// What a field's elements are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
