@@ -20,6 +20,7 @@ pub mod convert;
 pub mod error;
 pub mod formats;
 pub mod fsutil;
+pub mod logs;
 pub mod mat;
 pub mod mat_writer;
 pub mod msg;

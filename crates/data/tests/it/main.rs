@@ -4,6 +4,7 @@
 mod errors;
 mod fixtures;
 mod fuzz;
+mod logs;
 mod mat;
 mod matbytes;
 mod quadsdk;
