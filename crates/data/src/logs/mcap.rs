@@ -291,9 +291,11 @@ impl ChunkLoader for McapLoader {
                         ..
                     } = header;
                     match self.ids.get(&channel_id) {
-                        None => return Err(chunk_error(format!(
+                        None => {
+                            return Err(chunk_error(format!(
                             "a message on channel {channel_id}, which the summary does not define"
-                        ))),
+                        )))
+                        }
                         Some(None) => {}
                         Some(Some(channel)) => out.push(LogMessage {
                             channel: channel.clone(),

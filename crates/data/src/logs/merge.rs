@@ -115,3 +115,105 @@ impl<L: ChunkLoader> Iterator for Merger<L> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logs::LogChannel;
+    use crate::msg::{MessageEncoding, SchemaEncoding};
+    use std::sync::Arc;
+
+    /// Chunks given as lists of times; records which chunks were loaded, in order.
+    struct Fake {
+        chunks: Vec<Vec<u64>>,
+        loaded: Arc<std::sync::Mutex<Vec<usize>>>,
+    }
+
+    impl ChunkLoader for Fake {
+        fn load(&mut self, chunk: usize, out: &mut Vec<LogMessage>) -> Result<(), LogError> {
+            self.loaded.lock().unwrap().push(chunk);
+            let channel = Arc::new(LogChannel {
+                id: 0,
+                topic: "/t".into(),
+                type_name: "std_msgs/Float64".into(),
+                schema: "float64 data\n".into(),
+                schema_encoding: SchemaEncoding::Ros1Msg,
+                message_encoding: MessageEncoding::Ros1,
+                message_count: None,
+            });
+            out.extend(self.chunks[chunk].iter().map(|&t| LogMessage {
+                channel: channel.clone(),
+                log_time_ns: t,
+                data: vec![chunk as u8],
+            }));
+            Ok(())
+        }
+    }
+
+    fn merge(chunks: Vec<Vec<u64>>) -> (Vec<(u64, u8)>, Vec<usize>) {
+        let spans: Vec<ChunkSpan> = chunks
+            .iter()
+            .enumerate()
+            .map(|(i, c)| ChunkSpan {
+                start_ns: c.iter().copied().min().unwrap_or(0),
+                offset: i as u64,
+            })
+            .collect();
+        let loaded = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let fake = Fake {
+            chunks,
+            loaded: loaded.clone(),
+        };
+        let refs: Vec<(usize, &ChunkSpan)> = spans.iter().enumerate().collect();
+        let out = Merger::new(fake, &refs)
+            .map(|m| m.map(|m| (m.log_time_ns, m.data[0])).unwrap())
+            .collect();
+        let loaded = loaded.lock().unwrap().clone();
+        (out, loaded)
+    }
+
+    #[test]
+    fn overlapping_chunks_merge_into_log_time_order_with_ties_in_file_order() {
+        let (out, _) = merge(vec![vec![5, 1, 9], vec![2, 5, 7], vec![20, 10]]);
+        assert_eq!(
+            out,
+            [
+                (1, 0),
+                (2, 1),
+                (5, 0),
+                (5, 1),
+                (7, 1),
+                (9, 0),
+                (10, 2),
+                (20, 2)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_chunk_is_loaded_only_once_the_messages_before_its_start_are_out() {
+        let spans = [
+            ChunkSpan {
+                start_ns: 0,
+                offset: 0,
+            },
+            ChunkSpan {
+                start_ns: 10,
+                offset: 1,
+            },
+        ];
+        let loaded = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let fake = Fake {
+            chunks: vec![vec![0, 1, 2], vec![10, 11]],
+            loaded: loaded.clone(),
+        };
+        let refs: Vec<(usize, &ChunkSpan)> = spans.iter().enumerate().collect();
+        let mut m = Merger::new(fake, &refs);
+        for _ in 0..3 {
+            m.next().unwrap().unwrap();
+        }
+        assert_eq!(*loaded.lock().unwrap(), [0]);
+        assert_eq!(m.next().unwrap().unwrap().log_time_ns, 10);
+        assert_eq!(*loaded.lock().unwrap(), [0, 1]);
+    }
+}

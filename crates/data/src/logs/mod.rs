@@ -21,7 +21,7 @@ mod mcap;
 mod merge;
 mod source;
 
-pub use bag::{BagCompression, BagConnection, BagWriter};
+pub use bag::{BagCompression, BagConnection, BagWriter, DEFAULT_BAG_CHUNK_BYTES};
 pub use error::LogError;
 pub use mcap::{McapChannel, McapCompression, McapWriter};
 

@@ -13,7 +13,7 @@ mod read;
 mod write;
 
 pub(crate) use read::BagIndex;
-pub use write::{BagCompression, BagConnection, BagWriter};
+pub use write::{BagCompression, BagConnection, BagWriter, DEFAULT_BAG_CHUNK_BYTES};
 
 /// Record op codes (ROS wiki Bags/Format/2.0, "Records").
 pub(crate) mod op {
@@ -30,6 +30,7 @@ pub(crate) mod op {
 pub(crate) const BAG_HEADER_RECORD_LEN: usize = 4096;
 
 /// A record header's fields, in file order.
+#[derive(Debug)]
 pub(crate) struct Header<'a> {
     fields: Vec<(&'a [u8], &'a [u8])>,
 }
@@ -134,4 +135,57 @@ pub(crate) fn record_in(buf: &[u8], pos: usize) -> Result<(&[u8], &[u8], usize),
         ));
     }
     Ok((header, &rest[..dlen], pos + 8 + hlen + dlen))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field(name: &str, value: &[u8]) -> Vec<u8> {
+        let mut out = ((name.len() + 1 + value.len()) as u32)
+            .to_le_bytes()
+            .to_vec();
+        out.extend_from_slice(name.as_bytes());
+        out.push(b'=');
+        out.extend_from_slice(value);
+        out
+    }
+
+    #[test]
+    fn header_fields_read_by_name_with_their_sizes_checked() {
+        let bytes = [
+            field("op", &[op::MESSAGE_DATA]),
+            field("conn", &7u32.to_le_bytes()),
+            field("time", &[1, 0, 0, 0, 5, 0, 0, 0]),
+            field("topic", b"/a=b"),
+        ]
+        .concat();
+        let h = Header::parse(&bytes).unwrap();
+        assert_eq!(h.op().unwrap(), op::MESSAGE_DATA);
+        assert_eq!(h.u32("conn").unwrap(), 7);
+        assert_eq!(h.time_ns("time").unwrap(), 1_000_000_005);
+        assert_eq!(h.string("topic").unwrap(), "/a=b");
+        assert!(h.u64("conn").unwrap_err().contains("4 bytes, not 8"));
+        assert!(h.u32("absent").unwrap_err().contains("no `absent` field"));
+    }
+
+    #[test]
+    fn a_header_field_longer_than_its_header_is_an_error_not_a_panic() {
+        let mut bytes = field("op", &[2]);
+        bytes[0] = 200;
+        assert!(Header::parse(&bytes).unwrap_err().contains("runs past"));
+        assert!(Header::parse(&[1, 0]).is_err());
+        assert!(Header::parse(&field("noequals", b"")[..4]).is_err());
+    }
+
+    #[test]
+    fn a_record_whose_data_runs_past_the_chunk_is_an_error() {
+        let mut buf = 0u32.to_le_bytes().to_vec();
+        buf.extend_from_slice(&100u32.to_le_bytes());
+        buf.extend_from_slice(&[0; 10]);
+        assert!(record_in(&buf, 0)
+            .unwrap_err()
+            .contains("runs past the chunk"));
+        assert!(record_in(&buf, 1000).is_err());
+    }
 }
