@@ -11,6 +11,7 @@
 //! - [`mat`] / [`mat_writer`]: reading and writing Level 5 `.mat` files (the project's own reader and writer);
 //! - [`convert`]: table-driven conversion of a `.mat` file into a store sequence;
 //! - [`solo`]: the Solo centroidal momentum set, generated from the robot description;
+//! - [`logs`]: ROS 1 bags and MCAP files, read (and written) message by message;
 //! - [`msg`]: ROS message schemas and the decoders they drive;
 //! - [`store`]: `manifest.json` + one `.npz` per sequence, written atomically, loaded with checks;
 //! - [`fsutil`]: atomic file writes (a temporary name in the same folder, then a rename) and the
