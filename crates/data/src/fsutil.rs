@@ -28,13 +28,18 @@ pub(crate) fn parent_of(path: &Path) -> &Path {
 }
 
 /// Writes `bytes` to `path` atomically: a reader sees the old file or the whole new one, never a
-/// half-written file. Creates the folder if needed.
+/// half-written file.
+///
+/// The rename would replace whatever is at `path` by a regular file, so anything there that is
+/// not a regular file (a symbolic link, a FIFO, a device, a folder) is refused rather than
+/// replaced; and the folder is never created here: a caller writing into a folder of its own
+/// creates it first, so a mistyped output folder is an error, not a new folder.
 ///
 /// # Errors
-/// [`DataError::Io`] naming the folder, the temporary file or `path`; the temporary file is removed.
+/// [`DataError::Io`] naming `path` and what is there, the missing folder, the temporary file or
+/// `path`; the temporary file is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
-    let dir = parent_of(path);
-    std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
+    check_output_path(path)?;
     let tmp = temp_beside(path);
     let result = (|| {
         let mut f =
@@ -49,6 +54,70 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Refuses an output path that a rename would not simply replace: something there that is not a
+/// regular file, or a folder that does not exist.
+///
+/// # Errors
+/// [`DataError::Io`] naming `path` (what is there) or its missing folder.
+pub fn check_output_path(path: &Path) -> Result<(), DataError> {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if !meta.file_type().is_file() => {
+            return Err(DataError::io(
+                path,
+                "refusing to replace it",
+                std::io::Error::other(format!("{}, not a regular file", kind_of(&meta))),
+            ));
+        }
+        Ok(_) => return Ok(()),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(DataError::io(path, "cannot inspect", e));
+        }
+        Err(_) => {}
+    }
+    let dir = parent_of(path);
+    match std::fs::metadata(dir) {
+        Ok(meta) if meta.is_dir() => Ok(()),
+        Ok(_) => Err(DataError::io(
+            dir,
+            "cannot write into it",
+            std::io::Error::other("not a folder"),
+        )),
+        Err(_) => Err(DataError::io(
+            dir,
+            "cannot write into it",
+            std::io::Error::other(format!(
+                "folder {} does not exist (create it first)",
+                dir.display()
+            )),
+        )),
+    }
+}
+
+/// What a non-regular file is, for messages.
+fn kind_of(meta: &std::fs::Metadata) -> &'static str {
+    let t = meta.file_type();
+    if t.is_symlink() {
+        return "a symbolic link";
+    }
+    if t.is_dir() {
+        return "a folder";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_block_device() || t.is_char_device() {
+            return "a device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    "not a regular file"
 }
 
 /// Flushes a folder's entries to disk (best effort; not every platform supports it).
@@ -203,6 +272,41 @@ mod tests {
             e.contains("/dev/zero: not a regular file (a pipe, socket or device)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn an_output_onto_a_symlink_or_a_folder_is_refused_and_left_as_it_was() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        std::fs::write(&target, b"keep").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let e = write_atomic(&link, b"new").unwrap_err().to_string();
+        assert!(
+            e.contains("link.txt") && e.contains("a symbolic link"),
+            "{e}"
+        );
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read(&target).unwrap(), b"keep");
+        let e = write_atomic(dir.path(), b"new").unwrap_err().to_string();
+        assert!(e.contains("a folder"), "{e}");
+    }
+
+    #[test]
+    fn an_output_into_a_missing_folder_is_refused_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("missing");
+        let e = write_atomic(&missing.join("out.txt"), b"x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing") && e.contains("does not exist"), "{e}");
+        assert!(!missing.exists());
+        write_atomic(&dir.path().join("out.txt"), b"x").unwrap();
+        write_atomic(&dir.path().join("out.txt"), b"y").unwrap();
+        assert_eq!(std::fs::read(dir.path().join("out.txt")).unwrap(), b"y");
     }
 
     #[test]

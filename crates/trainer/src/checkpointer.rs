@@ -91,10 +91,17 @@ pub struct Checkpointer<'a> {
 pub type FixedFiles = Vec<(&'static str, Vec<u8>)>;
 
 impl<'a> Checkpointer<'a> {
-    /// Starts a run in `run`: commits its fixed files as epoch 0.
-    pub fn create(run: &'a RunDir, fixed: &FixedFiles, data_checksum: &str) -> Result<Self> {
+    /// Starts a run in `run`: commits its fixed files as epoch 0, with the fused engine's
+    /// thread count (`None` for an engine without one).
+    pub fn create(
+        run: &'a RunDir,
+        fixed: &FixedFiles,
+        data_checksum: &str,
+        threads: Option<usize>,
+    ) -> Result<Self> {
         let mut manifest = RunManifest {
             data_checksum: Some(data_checksum.to_string()),
+            threads,
             ..RunManifest::default()
         };
         let files: Vec<(&str, &[u8])> = fixed.iter().map(|(n, b)| (*n, b.as_slice())).collect();
@@ -130,15 +137,40 @@ impl<'a> Checkpointer<'a> {
 
     /// Replaces the run's fixed files and data checksum (a resume told to go on with changes),
     /// keeping the epoch.
+    ///
+    /// The test results are dropped from the committed set first: they are of the weights before
+    /// the resume, and a resume killed before it finishes must not leave them to be read as the
+    /// run's.
     pub fn replace_fixed(&mut self, fixed: &FixedFiles, data_checksum: &str) -> Result<()> {
         self.manifest.data_checksum = Some(data_checksum.to_string());
+        self.manifest.files.remove(files::RESULTS);
         let files: Vec<(&str, &[u8])> = fixed.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+        let epoch = self.manifest.epoch;
+        manifest::commit(self.run.path(), &mut self.manifest, epoch, &files)?;
+        self.remove_results()
+    }
+
+    /// Removes `results.json`, no longer in the committed set (or left unlisted by an older
+    /// mshgnn).
+    fn remove_results(&self) -> Result<()> {
+        let path = self.run.results();
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(e).with_context(|| format!("{}: cannot remove", path.display()))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Commits the finished run's test results (`results.json`) with the last epoch's set, so
+    /// they are read only while they match it.
+    pub fn save_results(&mut self, bytes: &[u8]) -> Result<()> {
         let epoch = self.manifest.epoch;
         Ok(manifest::commit(
             self.run.path(),
             &mut self.manifest,
             epoch,
-            &files,
+            &[(files::RESULTS, bytes)],
         )?)
     }
 
@@ -166,12 +198,13 @@ impl<'a> Checkpointer<'a> {
         if improved {
             set.push((files::BEST, &weights));
         }
-        Ok(manifest::commit(
-            self.run.path(),
-            &mut self.manifest,
-            progress.epoch,
-            &set,
-        )?)
+        // Results belong to a finished run's last weights, which this epoch replaces.
+        let had_results = self.manifest.files.remove(files::RESULTS).is_some();
+        manifest::commit(self.run.path(), &mut self.manifest, progress.epoch, &set)?;
+        if had_results {
+            self.remove_results()?;
+        }
+        Ok(())
     }
 
     /// Saves the traceability record (not part of the committed set: it is rewritten when the

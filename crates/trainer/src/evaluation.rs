@@ -3,11 +3,11 @@
 //! finished run (`results.json`), which sweeps and the report read.
 
 use crate::checkpoint::load_checkpoint;
-use crate::dataset::{ensure_data, Dataset};
+use crate::dataset::Dataset;
 use crate::evaluate::{metrics, predict};
 use crate::experiment::Experiment;
 use crate::metrics::Metrics;
-use crate::run_dir::RunDir;
+use crate::run_dir::{files, RunDir};
 use crate::run_info::RunInfo;
 use anyhow::{bail, Context, Result};
 use mshgnn_data::store::load_store;
@@ -15,7 +15,7 @@ use mshgnn_model::checkpoint::RunManifest;
 use mshgnn_model::Backend;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Which weights of a run folder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
@@ -105,15 +105,24 @@ impl RunResults {
         })
     }
 
-    /// The results of the run in `run`, when it has finished and recorded them.
+    /// The results of the run in `run`, when it has finished and recorded them. Where the run
+    /// has a manifest, only results it lists (and that match it) count: a `results.json` it does
+    /// not list is of weights since replaced (a resume killed before it finished).
     pub fn read(run: &RunDir) -> Result<Option<Self>> {
         let path = run.results();
-        if !path.is_file() {
-            return Ok(None);
-        }
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("{}: cannot read", path.display()))?;
-        Ok(Some(serde_json::from_str(&text).with_context(|| {
+        let bytes = match RunManifest::read(run.path())? {
+            Some(m) if m.files.contains_key(files::RESULTS) => {
+                m.committed(run.path(), files::RESULTS)?
+            }
+            Some(_) => return Ok(None),
+            None => {
+                if !path.is_file() {
+                    return Ok(None);
+                }
+                std::fs::read(&path).with_context(|| format!("{}: cannot read", path.display()))?
+            }
+        };
+        Ok(Some(serde_json::from_slice(&bytes).with_context(|| {
             format!("{}: not a results file", path.display())
         })?))
     }
@@ -135,7 +144,7 @@ pub fn evaluate(opts: &EvalOptions) -> Result<EvalReport> {
     let run_dir = RunDir::new(&c.run_dir);
     let mut experiment = Experiment::from_file(&run_dir.config())?;
     let data = if opts.data.is_empty() {
-        let dir = ensure_data(&experiment)?;
+        let dir = existing_store(&experiment, &run_dir.config())?;
         let data = Dataset::load(&dir, &experiment, &c.net)?;
         check_data_unchanged(&c.run_dir, &dir, &data.manifest.checksum, opts.force)?;
         data
@@ -220,6 +229,31 @@ pub fn evaluate(opts: &EvalOptions) -> Result<EvalReport> {
         run: run_dir.read_run_info(),
         changed: c.changed.clone(),
     })
+}
+
+/// The experiment's data store, which must exist: evaluation reads data, it never makes any (a
+/// run folder's config may name any `store`, relative to wherever eval runs).
+fn existing_store(experiment: &Experiment, config: &Path) -> Result<PathBuf> {
+    let dir = experiment.data.store.clone();
+    if dir.join(files::MANIFEST).is_file() {
+        return Ok(dir);
+    }
+    let how = if experiment.data.generate.is_some() {
+        format!(
+            "`mshgnn train --config {}` generates it; eval never does",
+            config.display()
+        )
+    } else {
+        format!(
+            "make it with `mshgnn preprocess ... --output {}`",
+            dir.display()
+        )
+    };
+    bail!(
+        "{}: no data store here (the `store` of {}); {how}, or give the data with --data",
+        dir.display(),
+        config.display()
+    )
 }
 
 /// The run's own test split is only its test split when its data store is the one it was trained

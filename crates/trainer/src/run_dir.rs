@@ -43,9 +43,89 @@ impl RunDir {
         Self { root: root.into() }
     }
 
-    /// The run folder `out`, or `runs/NAME` by default.
-    pub fn for_experiment(out: Option<&Path>, name: &str) -> Self {
-        Self::new(out.map_or_else(|| PathBuf::from("runs").join(name), Path::to_path_buf))
+    /// The run folder `out`, or `runs/NAME` by default; `name` is the `name` setting of
+    /// `config`, checked as a folder name there.
+    ///
+    /// # Errors
+    /// Without `out`, a name that is not one plain folder name (empty, `.`, `..`, with `/` or
+    /// `\\`, absolute): joined to `runs/`, it would put the run elsewhere.
+    pub fn for_experiment(out: Option<&Path>, name: &str, config: &Path) -> Result<Self> {
+        if let Some(out) = out {
+            return Ok(Self::new(out));
+        }
+        let problem = if name.is_empty() {
+            Some("it is empty")
+        } else if name == "." || name == ".." {
+            Some("it is not a folder name")
+        } else if name.contains('/') || name.contains('\\') {
+            Some("it holds a / or \\")
+        } else if Path::new(name).is_absolute() {
+            Some("it is an absolute path")
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            bail!(
+                "{}: name = {name:?} cannot name the run folder runs/NAME: {problem}; give a plain \
+                 name such as \"my-run\" (or train --out DIR)",
+                config.display()
+            );
+        }
+        Ok(Self::new(PathBuf::from("runs").join(name)))
+    }
+
+    /// Refuses to train into a folder that holds something other than a run: a data store (its
+    /// `manifest.json` is not a run's), or files of the user's with no run beside them. Checked
+    /// before the folder is locked, so a refused folder gets no `.lock` either.
+    pub fn check_target(&self) -> Result<()> {
+        let Ok(meta) = std::fs::symlink_metadata(&self.root) else {
+            return Ok(());
+        };
+        if !meta.is_dir() {
+            bail!(
+                "{}: not a folder; give --out a new or run folder",
+                self.display()
+            );
+        }
+        let manifest = self.manifest();
+        if std::fs::symlink_metadata(&manifest).is_ok()
+            && serde_json::from_slice::<checkpoint::RunManifest>(
+                &std::fs::read(&manifest).unwrap_or_default(),
+            )
+            .is_err()
+        {
+            bail!(
+                "{}: holds a {} that is not a run's (a data store?); give --out a new folder",
+                self.display(),
+                files::MANIFEST
+            );
+        }
+        if self.config().exists() || self.has_run() {
+            return Ok(());
+        }
+        let mut foreign: Vec<String> = std::fs::read_dir(&self.root)
+            .with_context(|| format!("{}: cannot read the folder", self.display()))?
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !is_run_file(n))
+            .collect();
+        if foreign.is_empty() {
+            return Ok(());
+        }
+        foreign.sort();
+        let more = foreign.len().saturating_sub(5);
+        foreign.truncate(5);
+        bail!(
+            "{}: not empty and not a run folder (it holds {}{}); training would replace files \
+             there: give --out a new or empty folder",
+            self.display(),
+            foreign.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        )
     }
 
     /// The run folder of a checkpoint path (a run folder, or a weights file inside one), with the
@@ -159,6 +239,29 @@ impl RunDir {
     }
 }
 
+/// Whether `name` is one a run folder's own: its files, or what an earlier start killed before
+/// its first commit leaves (the lock, pending and temporary copies, the robot folder).
+fn is_run_file(name: &str) -> bool {
+    use files::*;
+    [
+        CONFIG,
+        RUN,
+        METRICS,
+        BEST,
+        LAST,
+        LAST_OPTIM,
+        PROGRESS,
+        RESULTS,
+        LOCK,
+        MANIFEST,
+        STANDARDIZATION,
+        ROBOT_DIR,
+    ]
+    .contains(&name)
+        || name.ends_with(checkpoint::manifest::PENDING_SUFFIX)
+        || (name.starts_with('.') && name.ends_with(".tmp"))
+}
+
 /// The lock of a run folder being written ([`RunDir::lock`]); released when dropped.
 #[derive(Debug)]
 pub struct RunLock {
@@ -198,9 +301,49 @@ mod tests {
             assert_eq!(p, Path::new(e));
         }
         assert_eq!(
-            RunDir::for_experiment(None, "x").path(),
+            RunDir::for_experiment(None, "x", Path::new("e.toml"))
+                .unwrap()
+                .path(),
             Path::new("runs/x")
         );
+    }
+
+    #[test]
+    fn an_experiment_name_that_is_not_a_folder_name_is_refused_naming_the_config() {
+        for name in ["", ".", "..", "../escaped", "a/b", "a\\b", "/abs"] {
+            let e = RunDir::for_experiment(None, name, Path::new("exp.toml"))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("exp.toml") && e.contains("name = "),
+                "{name}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_non_empty_folder_that_is_not_a_run_is_refused_naming_what_is_there() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("notes.txt"), b"mine").unwrap();
+        let e = RunDir::new(dir.path())
+            .check_target()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("notes.txt") && e.contains("not a run folder"),
+            "{e}"
+        );
+        let store = tempfile::tempdir().unwrap();
+        std::fs::write(store.path().join("manifest.json"), b"{\"sequences\": []}").unwrap();
+        let e = RunDir::new(store.path())
+            .check_target()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("data store"), "{e}");
+        assert!(!store.path().join(".lock").exists());
+        let empty = tempfile::tempdir().unwrap();
+        assert!(RunDir::new(empty.path()).check_target().is_ok());
+        assert!(RunDir::new(empty.path().join("new")).check_target().is_ok());
     }
 
     #[test]

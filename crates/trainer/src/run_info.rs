@@ -26,6 +26,10 @@ pub struct RunInfo {
     /// Where the gradients came from (`fused` or `autodiff`; absent in older runs).
     #[serde(default)]
     pub engine: Option<String>,
+    /// Threads of the fused engine's pass (its weights' bytes depend on the count; absent in
+    /// older runs and for Burn's engine).
+    #[serde(default)]
+    pub threads: Option<usize>,
     /// Parameters of the model.
     pub params: usize,
     /// Start time (UTC, ISO 8601).

@@ -7,7 +7,7 @@
 
 use crate::checkpointer::{Checkpointer, EpochRecord, FixedFiles, Progress};
 use crate::dataset::{ensure_data, Dataset};
-use crate::engine::{Engine, Stepper};
+use crate::engine::{resolve_threads, Engine, Stepper};
 use crate::evaluate::{batch_host_augmented, metrics, predict};
 use crate::evaluation::RunResults;
 use crate::experiment::Experiment;
@@ -20,7 +20,6 @@ use burn::module::Module;
 use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
 use indicatif::{ProgressBar, ProgressStyle};
-use mshgnn_data::write_atomic;
 use mshgnn_model::baselines::{AugmentPolicy, Augmenter};
 use mshgnn_model::checkpoint::robot_copy_files;
 use mshgnn_model::standardize::SavedStandardization;
@@ -62,7 +61,8 @@ const PREFETCH: usize = 2;
 /// Trains an experiment; returns the run folder.
 pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let experiment = resolve_experiment(config, opts)?;
-    let run = RunDir::for_experiment(opts.out.as_deref(), experiment.name());
+    let run = RunDir::for_experiment(opts.out.as_deref(), experiment.name(), config)?;
+    run.check_target()?;
     let _lock = run.lock()?;
     if !opts.resume && run.has_run() {
         bail!(
@@ -81,8 +81,12 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             engine.name()
         );
     }
+    // The fused pass splits each batch's sum over its threads, so the count is part of what the
+    // weights' bytes are: recorded as the count used, not 0 for "one per core".
+    let threads = (engine == Engine::Fused).then(|| resolve_threads(opts.threads));
     let opts = &TrainOptions {
         engine,
+        threads: threads.unwrap_or(opts.threads),
         ..opts.clone()
     };
     let augmenter = if experiment.train.augment {
@@ -97,10 +101,18 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let fixed = fixed_files(&experiment, &robot, &data)?;
     let checksum = data.manifest.checksum.clone();
     let (mut checkpointer, mut progress) = if opts.resume {
-        open_run(&run, &experiment, config, &fixed, &checksum, opts.force)?
+        open_run(
+            &run,
+            &experiment,
+            config,
+            &fixed,
+            &checksum,
+            threads,
+            opts.force,
+        )?
     } else {
         (
-            Checkpointer::create(&run, &fixed, &checksum)?,
+            Checkpointer::create(&run, &fixed, &checksum, threads)?,
             Progress::default(),
         )
     };
@@ -182,10 +194,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
         eprintln!("no test windows: no results.json");
     } else {
         let results = RunResults::of_run(&run, opts.backend)?;
-        write_atomic(
-            &run.results(),
-            serde_json::to_string_pretty(&results)?.as_bytes(),
-        )?;
+        checkpointer.save_results(serde_json::to_string_pretty(&results)?.as_bytes())?;
     }
     Ok(run.path().to_path_buf())
 }
@@ -215,9 +224,20 @@ fn open_run<'a>(
     config: &Path,
     fixed: &FixedFiles,
     data_checksum: &str,
+    threads: Option<usize>,
     force: bool,
 ) -> Result<(Checkpointer<'a>, Progress)> {
     let mut checkpointer = Checkpointer::open(run)?;
+    if let (Some(before), Some(now)) = (checkpointer.manifest().threads, threads) {
+        if before != now {
+            bail!(
+                "{}: the run was trained on {before} threads, this resume would use {now}: the \
+                 fused engine's sums depend on the count, so the weights would differ from an \
+                 uninterrupted run's; resume with --threads {before}",
+                run.display()
+            );
+        }
+    }
     let progress = checkpointer.load_progress()?;
     let saved: Experiment = toml::from_str(&String::from_utf8_lossy(
         &checkpointer.committed(files::CONFIG)?,
@@ -228,6 +248,17 @@ fn open_run<'a>(
             "{}: the run was made with another model; cannot resume it with {}",
             run.display(),
             config.display()
+        );
+    }
+    if experiment.train.epochs < saved.train.epochs {
+        bail!(
+            "{}: the run was set for {} epochs ({}); a resume may raise the number of epochs, \
+             not lower it to {}: resume with --epochs {} or more, or train a new run with --out",
+            run.display(),
+            saved.train.epochs,
+            run.config().display(),
+            experiment.train.epochs,
+            saved.train.epochs
         );
     }
     let changes = resume::changes(&checkpointer, &saved, experiment, fixed, data_checksum)?;
@@ -296,6 +327,7 @@ fn run_info(
         git_commit: git_commit(),
         backend: opts.backend,
         engine: Some(opts.engine.name().into()),
+        threads: (opts.engine == Engine::Fused).then_some(opts.threads),
         params: net.num_params_any()?,
         started: now_utc(),
         finished: None,

@@ -160,6 +160,55 @@ pub enum CheckpointError {
         /// The changed files, relative to the run folder.
         changed: Vec<String>,
     },
+    /// A file name in `manifest.json` that is not a plain relative path inside the run folder.
+    #[error(
+        "{}: the entry \"{name}\" is refused: {problem} (a run's manifest names files inside its \
+         folder only)",
+        path.display()
+    )]
+    UnsafeName {
+        /// The manifest.
+        path: PathBuf,
+        /// The entry as written.
+        name: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A file or folder of the run folder is a symbolic link: it could point anywhere.
+    #[error(
+        "{}: a symbolic link inside a run folder is refused (it could lead outside the folder)",
+        path.display()
+    )]
+    Symlink {
+        /// The link.
+        path: PathBuf,
+    },
+    /// The robot copy's symmetry file names a URDF outside `robot/`.
+    #[error(
+        "{}: urdf = \"{urdf}\" is refused: {problem} (the robot copy of a run folder is read \
+         from its robot/ folder only)",
+        path.display()
+    )]
+    UnsafeRobotCopy {
+        /// The copy's symmetry file.
+        path: PathBuf,
+        /// Its `urdf` setting.
+        urdf: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// The weights file is not one the run's manifest lists: weights from elsewhere, which the
+    /// run's config and record do not describe.
+    #[error(
+        "{}: not one of this run's weights (no checksum for it in {}); weights copied from \
+         another run are not this run's",
+        path.display(),
+        files::MANIFEST
+    )]
+    UnlistedWeights {
+        /// The weights file.
+        path: PathBuf,
+    },
     /// The weights hold NaN or infinite values (a diverged training).
     #[error("{}: the weights hold NaN or infinite values", path.display())]
     NonFiniteWeights {

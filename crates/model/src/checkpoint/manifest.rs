@@ -32,6 +32,11 @@ pub struct RunManifest {
     /// The checksum of the data store the run trains on (its own manifest's).
     #[serde(default)]
     pub data_checksum: Option<String>,
+    /// The threads of the fused engine's pass: the sum over a batch is split per thread, so the
+    /// weights' bytes depend on the count, and a resume must use the run's (absent: not
+    /// recorded, a run of an older mshgnn or of an engine without threads).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threads: Option<usize>,
     /// The SHA-256 (hex) of each file of the set, by its path relative to the run folder.
     pub files: BTreeMap<String, String>,
 }
@@ -42,6 +47,59 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         .iter()
         .map(|b| format!("{b:02x}"))
         .collect()
+}
+
+/// Whether `name` is a plain relative path that stays inside the folder it is joined to: not
+/// empty, not absolute, no root or prefix component and no `..` (`Path::join` replaces the base
+/// by an absolute path, and `..` climbs out of it). Returns what is wrong otherwise.
+///
+/// # Errors
+/// The problem, for a message.
+pub fn check_name(name: &str) -> Result<(), &'static str> {
+    use std::path::Component;
+    if name.is_empty() {
+        return Err("an empty name");
+    }
+    if name.contains('\\') {
+        return Err("a backslash in a name");
+    }
+    let path = Path::new(name);
+    if path.is_absolute() || name.starts_with('/') {
+        return Err("an absolute path");
+    }
+    let mut normal = 0;
+    for c in path.components() {
+        match c {
+            Component::Normal(_) => normal += 1,
+            Component::CurDir => {}
+            Component::ParentDir => return Err("a \"..\" component leaves the folder"),
+            Component::RootDir | Component::Prefix(_) => return Err("an absolute path"),
+        }
+    }
+    if normal == 0 {
+        return Err("a name of no file");
+    }
+    Ok(())
+}
+
+/// Refuses a symbolic link at `name` or at any folder on the way to it, inside `run_dir`
+/// (`symlink_metadata` does not follow the link). Missing parts are not an error.
+///
+/// # Errors
+/// [`CheckpointError::Symlink`] naming the link.
+pub fn check_no_symlink(run_dir: &Path, name: &str) -> Result<(), CheckpointError> {
+    let mut at = run_dir.to_path_buf();
+    for c in Path::new(name).components() {
+        at.push(c);
+        match std::fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                return Err(CheckpointError::Symlink { path: at });
+            }
+            Ok(_) => {}
+            Err(_) => return Ok(()),
+        }
+    }
+    Ok(())
 }
 
 /// `path` with [`PENDING_SUFFIX`] appended.
@@ -68,9 +126,23 @@ impl RunManifest {
             return Ok(None);
         }
         let bytes = read_limited(&path)?;
-        serde_json::from_slice(&bytes)
-            .map(Some)
-            .map_err(|source| CheckpointError::Manifest { path, source })
+        let manifest: Self =
+            serde_json::from_slice(&bytes).map_err(|source| CheckpointError::Manifest {
+                path: path.clone(),
+                source,
+            })?;
+        // A run folder may come from anyone: every name is joined to the folder, so each must
+        // stay inside it, and no link on the way may lead elsewhere.
+        for name in manifest.files.keys() {
+            check_name(name).map_err(|problem| CheckpointError::UnsafeName {
+                path: path.clone(),
+                name: name.clone(),
+                problem,
+            })?;
+            check_no_symlink(run_dir, name)?;
+            check_no_symlink(run_dir, &format!("{name}{PENDING_SUFFIX}"))?;
+        }
+        Ok(Some(manifest))
     }
 
     /// Records `bytes` as the content of `name`.
@@ -157,6 +229,12 @@ pub fn commit(
     new_files: &[(&str, &[u8])],
 ) -> Result<(), CheckpointError> {
     for (name, bytes) in new_files {
+        check_name(name).map_err(|problem| CheckpointError::UnsafeName {
+            path: RunManifest::path(run_dir),
+            name: name.to_string(),
+            problem,
+        })?;
+        check_no_symlink(run_dir, name)?;
         let path = run_dir.join(name);
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(|source| CheckpointError::Write {
@@ -350,6 +428,72 @@ mod tests {
             assert!(text.contains("w.bpk") && text.contains("epoch 3"), "{text}");
         }
         assert_eq!(read.changed(dir.path(), &["w.bpk"]), ["w.bpk"]);
+    }
+
+    fn manifest_with(dir: &Path, name: &str, bytes: &[u8]) {
+        let mut files = BTreeMap::new();
+        files.insert(name.to_string(), sha256_hex(bytes));
+        let m = RunManifest {
+            epoch: 1,
+            data_checksum: None,
+            threads: None,
+            files,
+        };
+        std::fs::write(RunManifest::path(dir), serde_json::to_vec(&m).unwrap()).unwrap();
+    }
+
+    #[test]
+    fn a_manifest_entry_that_leaves_the_folder_is_refused() {
+        let root = tempfile::tempdir().unwrap();
+        let run = root.path().join("a/run");
+        let outside = root.path().join("outside");
+        std::fs::create_dir_all(&run).unwrap();
+        std::fs::create_dir_all(&outside).unwrap();
+        let victim = outside.join("victim.txt");
+        std::fs::write(&victim, b"victim").unwrap();
+        std::fs::write(pending_path(&victim), b"evil").unwrap();
+        let absolute = victim.to_str().unwrap().to_string();
+        for name in [
+            "../../outside/victim.txt",
+            absolute.as_str(),
+            "",
+            ".",
+            "a/../../x",
+        ] {
+            manifest_with(&run, name, b"evil");
+            let e = RunManifest::read(&run).unwrap_err().to_string();
+            assert!(
+                e.contains("manifest.json") && e.contains(&format!("\"{name}\"")),
+                "{name}: {e}"
+            );
+        }
+        assert_eq!(std::fs::read(&victim).unwrap(), b"victim");
+        assert_eq!(std::fs::read(pending_path(&victim)).unwrap(), b"evil");
+        assert!(check_name("robot/symmetry.toml").is_ok());
+    }
+
+    #[test]
+    fn a_symlinked_folder_named_by_the_manifest_is_refused() {
+        let root = tempfile::tempdir().unwrap();
+        let run = root.path().join("run");
+        let elsewhere = root.path().join("elsewhere");
+        std::fs::create_dir_all(&run).unwrap();
+        std::fs::create_dir_all(&elsewhere).unwrap();
+        std::fs::write(elsewhere.join("symmetry.toml"), b"theirs").unwrap();
+        std::os::unix::fs::symlink(&elsewhere, run.join("robot")).unwrap();
+        manifest_with(&run, "robot/symmetry.toml", b"ours");
+        let e = RunManifest::read(&run).unwrap_err().to_string();
+        assert!(e.contains("robot") && e.contains("symbolic link"), "{e}");
+        let mut m = RunManifest::default();
+        let e = commit(&run, &mut m, 1, &[("robot/symmetry.toml", b"ours")])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("symbolic link"), "{e}");
+        assert_eq!(
+            std::fs::read(elsewhere.join("symmetry.toml")).unwrap(),
+            b"theirs"
+        );
+        assert_eq!(std::fs::read_dir(&elsewhere).unwrap().count(), 1);
     }
 
     #[test]

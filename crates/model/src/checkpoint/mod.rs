@@ -216,9 +216,11 @@ pub fn load_checkpoint_with(
         RobotSource::Given(r) => r.clone(),
         RobotSource::RunFolder => {
             let copy = robot_copy(&run_dir);
+            manifest::check_no_symlink(&run_dir, files::ROBOT_SYMMETRY_PATH)?;
             if !copy.is_file() {
                 return Err(CheckpointError::NoRobot { dir: run_dir });
             }
+            check_robot_copy(&run_dir, &copy)?;
             Robot::from_symmetry_file(&copy, None)
                 .map_err(|source| CheckpointError::Robot { path: copy, source })?
         }
@@ -238,9 +240,26 @@ pub fn load_checkpoint_with(
                 .as_ref()
                 .is_some_and(|m| m.files.contains_key(*name))
         });
+    let mut changed = changed;
     let bytes = match (&manifest, listed) {
         (Some(m), Some(name)) => m.committed(&run_dir, name)?,
-        _ => read_limited(&weights)?,
+        (Some(_), None) => {
+            // The manifest checksums every weights file the run wrote: one it does not list was
+            // not trained by this run, and this run's config and record would describe it
+            // falsely.
+            if verify == Verify::Strict {
+                return Err(CheckpointError::UnlistedWeights { path: weights });
+            }
+            changed.push(
+                weights
+                    .strip_prefix(&run_dir)
+                    .unwrap_or(&weights)
+                    .display()
+                    .to_string(),
+            );
+            read_limited(&weights)?
+        }
+        (None, _) => read_limited(&weights)?,
     };
     let record =
         ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes)).map_err(|source| {
@@ -285,6 +304,27 @@ pub fn load_checkpoint_with(
         standardization,
         changed,
     })
+}
+
+/// Refuses a robot copy whose `urdf` leads outside the run folder's `robot/` (an absolute path,
+/// a `..`, a symbolic link): the copy is checksummed with the run, a file elsewhere is not.
+fn check_robot_copy(run_dir: &Path, copy: &Path) -> Result<(), CheckpointError> {
+    let text = read_text(copy)?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|source| CheckpointError::SymmetrySyntax {
+            path: copy.to_path_buf(),
+            source,
+        })?;
+    let Some(urdf) = table.get("urdf").and_then(toml::Value::as_str) else {
+        return Ok(());
+    };
+    let refuse = |problem| CheckpointError::UnsafeRobotCopy {
+        path: copy.to_path_buf(),
+        urdf: urdf.to_string(),
+        problem,
+    };
+    manifest::check_name(urdf).map_err(refuse)?;
+    manifest::check_no_symlink(run_dir, &format!("{}/{urdf}", files::ROBOT_DIR))
 }
 
 /// Whether every float parameter of a module is finite: a record holds whatever was trained,

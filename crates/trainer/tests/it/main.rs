@@ -17,3 +17,4 @@ mod sim_command;
 mod solo_store;
 mod train_eval;
 mod train_windows;
+mod untrusted_run;

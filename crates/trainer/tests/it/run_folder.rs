@@ -185,7 +185,8 @@ fn resume_refuses_changed_settings_unless_forced_and_says_what_changed() {
     let dir = tempfile::tempdir().unwrap();
     let config = tiny_config(dir.path(), "ms-hgnn", "c2", 1);
     let run = dir.path().join("run");
-    train(&config, &run, &[]);
+    // On the thread count the resumes below use: another count is refused on its own.
+    train(&config, &run, &["--threads", "1"]);
     let standardization = std::fs::read(run.join("standardization.json")).unwrap();
     let text = std::fs::read_to_string(&config).unwrap();
     let changed = dir.path().join("changed.toml");
