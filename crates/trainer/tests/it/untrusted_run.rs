@@ -235,7 +235,19 @@ fn weights_copied_from_another_run_are_refused() {
 fn a_resume_on_another_thread_count_is_refused_naming_both() {
     let dir = tempfile::tempdir().unwrap();
     let (run, config) = run_copy(dir.path());
-    let err = resume(&config, &run, &["--epochs", "2", "--threads", "3"]);
+    let err = fails(&[
+        "train",
+        "--quiet",
+        "--threads",
+        "3",
+        "--resume",
+        "--epochs",
+        "2",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
     assert!(
         err.contains("1 threads") && err.contains("3") && err.contains("--threads 1"),
         "{err}"
