@@ -85,10 +85,10 @@ pub fn check_output_path(path: &Path) -> Result<(), DataError> {
             std::io::Error::other("not a folder"),
         )),
         Err(_) => Err(DataError::io(
-            dir,
-            "cannot write into it",
+            path,
+            "cannot write",
             std::io::Error::other(format!(
-                "folder {} does not exist (create it first)",
+                "folder {} does not exist; create it first",
                 dir.display()
             )),
         )),

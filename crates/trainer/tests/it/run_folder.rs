@@ -132,12 +132,22 @@ fn the_same_seed_writes_the_same_checkpoint_bytes() {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     train(&config, &a, &["--threads", "1"]);
     train(&config, &b, &["--threads", "1"]);
-    for f in ["best.bpk", "last.bpk", "last-optim.bpk", "manifest.json"] {
+    for f in ["best.bpk", "last.bpk", "last-optim.bpk"] {
         assert!(
             std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
             "{f} differs between two runs of one seed"
         );
     }
+    // The manifest also checksums results.json, which holds the run's wall-clock times: the
+    // rest of it is the same.
+    let manifest = |run: &Path| {
+        let mut m: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(run.join("manifest.json")).unwrap()).unwrap();
+        assert!(m["files"]["results.json"].is_string());
+        m["files"].as_object_mut().unwrap().remove("results.json");
+        m
+    };
+    assert_eq!(manifest(&a), manifest(&b));
 }
 
 #[test]
