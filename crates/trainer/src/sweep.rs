@@ -232,7 +232,10 @@ pub fn run_sweep(
         .enumerate()
         .filter(|(i, _)| shard.owns(*i))
         .collect();
+    // Each point's resolved experiment file, in a folder of the sweep's own.
     let configs = out.join("configs");
+    std::fs::create_dir_all(&configs)
+        .with_context(|| format!("{}: cannot create the sweep's configs folder", configs.display()))?;
     let mut done = Vec::new();
     for (n, (_, point)) in mine.iter().enumerate() {
         on_point(n, mine.len(), point);
