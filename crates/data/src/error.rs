@@ -251,15 +251,24 @@ pub enum DataError {
         /// The manifest's shape.
         expected: Vec<usize>,
     },
-    /// The sequence files do not hash to the manifest's checksum.
-    #[error("{path}: checksum: the sequence files hash to {got}, the manifest says {expected} (a file was changed or replaced; preprocess again)")]
+    /// The manifest's fields or the sequence files do not hash to the manifest's checksum.
+    #[error("{path}: checksum: {changed} changed since the store was written (it hashes to {got}, the manifest says {expected}); the checksum covers the manifest and the sequence files: preprocess again")]
     Checksum {
         /// The manifest file.
         path: PathBuf,
+        /// What changed: manifest fields by path (`sequences[0].split`), or the files' bytes.
+        changed: String,
         /// The manifest's checksum.
         expected: String,
         /// The checksum of the files on disk.
         got: String,
+    },
+    /// A store written before its checksum covered its manifest (no `digests`): its splits,
+    /// names and channels cannot be checked, so it is not used.
+    #[error("{path}: checksum: this store was written by an older mshgnn whose checksum did not cover the manifest (no \"digests\"), so an edited split, name or channel would go unnoticed; run `mshgnn preprocess` (or delete the folder of a generated store) to write it again")]
+    LegacyStore {
+        /// The manifest file.
+        path: PathBuf,
     },
     /// An existing store was made with other settings than the ones asked for.
     #[error("{path}: {key}: the store has {found}, asked for {wanted} (delete the folder or choose another one)")]

@@ -14,7 +14,7 @@ use ndarray::{Array2, ArrayView2};
 use ndarray_npy::{NpzWriter, ReadNpyExt};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-use std::collections::HashSet;
+use std::collections::{BTreeMap, HashSet};
 use std::io::{Cursor, Read};
 use std::path::{Path, PathBuf};
 
@@ -94,11 +94,19 @@ pub struct Manifest {
     pub targets: Targets,
     /// The sequences, in order.
     pub sequences: Vec<SequenceEntry>,
-    /// Hex SHA-256 over the sequence files' bytes, in `sequences` order.
+    /// Hex SHA-256 over every other field of the manifest (a canonical serialisation, see
+    /// [`manifest_digests`]) and the sequence files' bytes in `sequences` order: editing a split,
+    /// a name or a channel changes it as much as editing an array does.
     pub checksum: String,
     /// For generated stores: how.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generator: Option<Generator>,
+    /// A short digest of each field of the manifest (`sequences[0].split`, `channels[2].name`,
+    /// ...) and of the sequence files (`files`), so that a store whose checksum no longer
+    /// matches can say what changed. Empty in a store written before the checksum covered the
+    /// manifest; such a store is refused ([`load_store`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub digests: BTreeMap<String, String>,
 }
 
 impl Manifest {
@@ -455,7 +463,7 @@ pub fn write_store_with(
     for (name, bytes) in extra {
         fsutil::write_atomic(&dir.join(name), bytes)?;
     }
-    let manifest = Manifest {
+    let mut manifest = Manifest {
         format: header.format,
         robot: header.robot.clone(),
         rate_hz: header.rate_hz,
@@ -463,9 +471,12 @@ pub fn write_store_with(
         inputs_width: width,
         targets: header.targets.clone(),
         sequences: entries,
-        checksum: hex(&hasher.finalize()),
+        checksum: String::new(),
         generator: header.generator.clone(),
+        digests: BTreeMap::new(),
     };
+    manifest.digests = manifest_digests(&manifest, &hex(&hasher.finalize()))?;
+    manifest.checksum = checksum_of(&manifest.digests);
     let mut json =
         serde_json::to_vec_pretty(&manifest).map_err(|e| invalid("manifest", e.to_string()))?;
     json.push(b'\n');
@@ -632,8 +643,11 @@ fn read_file(path: &Path) -> Result<Vec<u8>, DataError> {
     fsutil::read_input_file(path, MAX_DATA_FILE_BYTES)
 }
 
-/// The checksum of the store's sequence files as they are on disk.
-pub fn store_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataError> {
+/// The digest key of the sequence files' bytes in [`Manifest::digests`].
+const FILES_DIGEST: &str = "files";
+
+/// Hex SHA-256 of the store's sequence files' bytes as they are on disk, in `sequences` order.
+pub fn files_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataError> {
     let mut hasher = Sha256::new();
     let mut buf = vec![0u8; 1 << 20];
     for s in &manifest.sequences {
@@ -655,18 +669,124 @@ pub fn store_checksum(dir: &Path, manifest: &Manifest) -> Result<String, DataErr
     Ok(hex(&hasher.finalize()))
 }
 
-/// Loads a store: the manifest, then the checksum of the sequence files, then every sequence with
-/// its shapes checked against the manifest and its values checked for NaN/inf.
+/// The digests a manifest with these fields and sequence files hashing to `files` has: one per
+/// leaf of the manifest's JSON form (without `checksum` and `digests`), keyed by its path
+/// (`sequences[1].split`), each the first 16 hex digits of SHA-256 over the path and the leaf's
+/// JSON text; plus `files`. serde_json writes a value the same way each time (fields in
+/// declaration order, floats in their shortest round-trip form), so the digests are canonical.
+pub fn manifest_digests(
+    manifest: &Manifest,
+    files: &str,
+) -> Result<BTreeMap<String, String>, DataError> {
+    let mut value =
+        serde_json::to_value(manifest).map_err(|e| invalid("manifest", e.to_string()))?;
+    if let serde_json::Value::Object(map) = &mut value {
+        map.remove("checksum");
+        map.remove("digests");
+    }
+    let mut out = BTreeMap::new();
+    flatten_digests(String::new(), &value, &mut out);
+    out.insert(FILES_DIGEST.to_string(), files.to_string());
+    Ok(out)
+}
+
+fn flatten_digests(path: String, value: &serde_json::Value, out: &mut BTreeMap<String, String>) {
+    use serde_json::Value;
+    match value {
+        Value::Object(map) if !map.is_empty() => {
+            for (k, v) in map {
+                let key = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                flatten_digests(key, v, out);
+            }
+        }
+        Value::Array(items) if !items.is_empty() => {
+            for (i, v) in items.iter().enumerate() {
+                flatten_digests(format!("{path}[{i}]"), v, out);
+            }
+        }
+        leaf => {
+            let mut h = Sha256::new();
+            h.update(path.as_bytes());
+            h.update([0u8]);
+            h.update(leaf.to_string().as_bytes());
+            out.insert(path, hex(&h.finalize()[..8]));
+        }
+    }
+}
+
+/// The checksum over a manifest's digests: SHA-256 of each `key=digest` line in key order.
+fn checksum_of(digests: &BTreeMap<String, String>) -> String {
+    let mut h = Sha256::new();
+    h.update(b"mshgnn-store-checksum-2\n");
+    for (k, v) in digests {
+        h.update(k.as_bytes());
+        h.update(b"=");
+        h.update(v.as_bytes());
+        h.update(b"\n");
+    }
+    hex(&h.finalize())
+}
+
+/// The checksum and digests `manifest` must have for the files in `dir` as they are; writing
+/// them into the manifest re-signs it (what a deliberate edit of a store takes).
+pub fn sign_manifest(dir: &Path, manifest: &mut Manifest) -> Result<(), DataError> {
+    let files = files_checksum(dir, manifest)?;
+    manifest.digests = manifest_digests(manifest, &files)?;
+    manifest.checksum = checksum_of(&manifest.digests);
+    Ok(())
+}
+
+/// Checks that the manifest and the sequence files are those the store was written with: the
+/// checksum covers every field of the manifest and the files' bytes.
+///
+/// # Errors
+/// [`DataError::LegacyStore`] for a store written before the checksum covered the manifest,
+/// [`DataError::Checksum`] naming the fields (or `files`) that changed.
+pub fn verify_store(dir: &Path, manifest: &Manifest) -> Result<(), DataError> {
+    let path = dir.join(MANIFEST);
+    if manifest.digests.is_empty() {
+        return Err(DataError::LegacyStore { path });
+    }
+    let files = files_checksum(dir, manifest)?;
+    let now = manifest_digests(manifest, &files)?;
+    let got = checksum_of(&now);
+    if got == manifest.checksum && now == manifest.digests {
+        return Ok(());
+    }
+    let keys: std::collections::BTreeSet<&String> =
+        now.keys().chain(manifest.digests.keys()).collect();
+    let changed: Vec<String> = keys
+        .into_iter()
+        .filter(|k| now.get(*k) != manifest.digests.get(*k))
+        .map(|k| match k.as_str() {
+            FILES_DIGEST => "the sequence files' bytes".to_string(),
+            _ if !now.contains_key(k) => format!("{k} (removed)"),
+            _ => k.clone(),
+        })
+        .collect();
+    let changed = if changed.is_empty() {
+        "the checksum or the digests themselves".to_string()
+    } else {
+        changed.join(", ")
+    };
+    Err(DataError::Checksum {
+        path,
+        changed,
+        expected: manifest.checksum.clone(),
+        got,
+    })
+}
+
+/// Loads a store: the manifest, then the checksum of the manifest and the sequence files
+/// ([`verify_store`]), then every sequence with its shapes checked against the manifest and its
+/// values checked for NaN/inf.
 pub fn load_store(dir: &Path) -> Result<(Manifest, Vec<Sequence>), DataError> {
     let manifest = read_manifest(dir)?;
-    let got = store_checksum(dir, &manifest)?;
-    if got != manifest.checksum {
-        return Err(DataError::Checksum {
-            path: dir.join(MANIFEST),
-            expected: manifest.checksum.clone(),
-            got,
-        });
-    }
+    verify_store(dir, &manifest)?;
     let mut sequences = Vec::with_capacity(manifest.sequences.len());
     for entry in &manifest.sequences {
         let path = dir.join(&entry.file);

@@ -120,7 +120,7 @@ fn replace_sequence_file(dir: &Path, file: &str, inputs: &[f32], rows: usize, co
     std::fs::write(&path, bytes).unwrap();
     // Re-sign the manifest so that only the content check can fail.
     let mut m = read_manifest(dir).unwrap();
-    m.checksum = mshgnn_data::store::store_checksum(dir, &m).unwrap();
+    mshgnn_data::store::sign_manifest(dir, &mut m).unwrap();
     std::fs::write(dir.join("manifest.json"), serde_json::to_vec(&m).unwrap()).unwrap();
 }
 
@@ -336,4 +336,107 @@ fn npz_header_claiming_a_huge_shape_is_refused_before_allocating() {
         &data,
     );
     assert!(read_npz::<f32>(p, &overflow, "inputs").is_err());
+}
+
+/// A store of three sequences (train, val, test splits), its folder and its manifest's text.
+fn split_store() -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = header();
+    h.sources = vec![];
+    write_store(
+        dir.path(),
+        &h,
+        &[
+            seq("first", 4, Some("train")),
+            seq("second", 3, Some("val")),
+            seq("third", 2, Some("test")),
+        ],
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(dir.path().join("manifest.json")).unwrap();
+    (dir, text)
+}
+
+/// Writes `edited` as the store's manifest and returns the error loading it gives.
+fn load_edited(dir: &Path, edited: &str) -> DataError {
+    std::fs::write(dir.join("manifest.json"), edited).unwrap();
+    load_store(dir).unwrap_err()
+}
+
+#[test]
+fn a_swapped_split_in_a_store_manifest_is_refused() {
+    let (dir, text) = split_store();
+    let edited = text
+        .replace("\"split\": \"train\"", "\"split\": \"SWAP\"")
+        .replace("\"split\": \"test\"", "\"split\": \"train\"")
+        .replace("\"split\": \"SWAP\"", "\"split\": \"test\"");
+    assert_ne!(edited, text);
+    let e = load_edited(dir.path(), &edited);
+    assert!(matches!(e, DataError::Checksum { .. }), "{e}");
+    let e = e.to_string();
+    assert!(
+        e.contains("manifest.json: checksum")
+            && e.contains("sequences[0].split")
+            && e.contains("sequences[2].split")
+            && e.contains("preprocess again"),
+        "{e}"
+    );
+}
+
+#[test]
+fn swapped_sequence_names_in_a_store_manifest_are_refused() {
+    let (dir, text) = split_store();
+    let edited = text
+        .replace("\"name\": \"first\"", "\"name\": \"SWAP\"")
+        .replace("\"name\": \"third\"", "\"name\": \"first\"")
+        .replace("\"name\": \"SWAP\"", "\"name\": \"third\"");
+    assert_ne!(edited, text);
+    let e = load_edited(dir.path(), &edited).to_string();
+    assert!(
+        e.contains("sequences[0].name") && e.contains("sequences[2].name"),
+        "{e}"
+    );
+}
+
+#[test]
+fn swapped_channel_names_in_a_store_manifest_are_refused() {
+    let (dir, text) = split_store();
+    let edited = text
+        .replace("\"name\": \"imu_acc\"", "\"name\": \"SWAP\"")
+        .replace("\"name\": \"q\"", "\"name\": \"imu_acc\"")
+        .replace("\"name\": \"SWAP\"", "\"name\": \"q\"");
+    assert_ne!(edited, text);
+    let e = load_edited(dir.path(), &edited).to_string();
+    assert!(
+        e.contains("channels[0].name") && e.contains("channels[1].name"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_edited_robot_or_rate_or_digest_in_a_store_manifest_is_refused() {
+    let (dir, text) = split_store();
+    let e = load_edited(dir.path(), &text.replace("mini_cheetah", "a1")).to_string();
+    assert!(e.contains("robot"), "{e}");
+    let e = load_edited(dir.path(), &text.replace("1000.0", "500.0")).to_string();
+    assert!(e.contains("rate_hz"), "{e}");
+    // Editing a field together with its digest still changes the checksum.
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["sequences"][0]["split"] = "test".into();
+    m["digests"]["sequences[0].split"] = "0000000000000000".into();
+    let e = load_edited(dir.path(), &m.to_string()).to_string();
+    assert!(e.contains("sequences[0].split"), "{e}");
+    // The unedited manifest still loads.
+    std::fs::write(dir.path().join("manifest.json"), &text).unwrap();
+    load_store(dir.path()).unwrap();
+}
+
+#[test]
+fn a_store_written_before_the_checksum_covered_its_manifest_is_refused() {
+    let (dir, text) = split_store();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m.as_object_mut().unwrap().remove("digests");
+    let e = load_edited(dir.path(), &m.to_string());
+    assert!(matches!(e, DataError::LegacyStore { .. }), "{e}");
+    assert!(e.to_string().contains("mshgnn preprocess"), "{e}");
 }
