@@ -90,6 +90,12 @@ impl Dataset {
         net: &Network,
     ) -> Result<Self> {
         let spec = &net.spec;
+        crate::experiment::check_model_size(
+            &experiment.model,
+            net,
+            crate::experiment::memory_ceiling(),
+        )?;
+        check_robot(&manifest, &experiment.model.robot)?;
         let store_kind = manifest.targets.kind.to_string();
         if store_kind != spec.task.name() {
             bail!(
@@ -145,6 +151,15 @@ impl Dataset {
             );
         }
         let history = spec.history;
+        // A generated store's rows are independent draws, not time steps: a window of several
+        // rows would mix unrelated states.
+        if history > 1 && manifest.format == mshgnn_data::formats::Format::GeneratedCom {
+            bail!(
+                "model.history = {history}: the data set is {}, whose rows are independent \
+                 samples, not a time series; use model.history = 1",
+                manifest.format.name()
+            );
+        }
         let data = &experiment.data;
         let (mut train, mut val, mut test) = (Vec::new(), Vec::new(), Vec::new());
         // The reference drops the last window of every force sequence (its dynamics data sets
@@ -165,7 +180,14 @@ impl Dataset {
                     .collect()
             };
             match seq.split.as_deref() {
-                Some("train") => train.extend(ends(0, seq.samples)),
+                // A tagged training split is all training part (its validation is the `val`
+                // split), so the sample-efficiency split takes its first `train_ratio`.
+                Some("train") => {
+                    let train_end = data
+                        .train_ratio
+                        .map_or(seq.samples, |r| ((seq.samples as f64) * r).round() as usize);
+                    train.extend(ends(0, train_end.max(history.min(seq.samples))))
+                }
                 Some("val") => val.extend(ends(0, seq.samples)),
                 Some("test") => test.extend(ends(0, seq.samples)),
                 _ if data.test_sequences.contains(&seq.name) => test.extend(ends(0, seq.samples)),
@@ -298,6 +320,27 @@ impl Dataset {
     /// Name of the sequence a window belongs to.
     pub fn sequence_name(&self, w: WindowRef) -> &str {
         &self.sequences[w.seq].name
+    }
+}
+
+/// Refuses a store made for another robot than the experiment's `model.robot`: the two are the
+/// same when they are equal as given or name the same symmetry file.
+fn check_robot(manifest: &Manifest, robot: &str) -> Result<()> {
+    if manifest.robot == robot {
+        return Ok(());
+    }
+    let resolve = |name: &str| {
+        crate::robots::symmetry_path(name)
+            .ok()
+            .and_then(|p| p.canonicalize().ok())
+    };
+    match (resolve(&manifest.robot), resolve(robot)) {
+        (Some(a), Some(b)) if a == b => Ok(()),
+        _ => bail!(
+            "model.robot = \"{robot}\", but the data set was made for robot \"{}\" (its \
+             manifest.json); train on a store of that robot or set model.robot to it",
+            manifest.robot
+        ),
     }
 }
 

@@ -64,7 +64,9 @@ pub struct DataConfig {
     pub stride: usize,
     /// The reference's sample-efficiency split: train on the first `train_ratio` of each
     /// training sequence (at most `1 - val_fraction`, which is all of its training part); its
-    /// last `val_fraction` still validates. Unset: all of the training part.
+    /// last `val_fraction` still validates. On a store whose sequences carry split tags (every
+    /// generated-com store) it is the first `train_ratio` of each `train` sequence, whose
+    /// validation is the `val` split. Unset: all of the training part.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub train_ratio: Option<f64>,
     /// Named groups of test sequences, each evaluated pooled as one set (the paper's GRF rows:
@@ -188,6 +190,55 @@ impl OptimizerConfig {
 /// size is refused before its buffers are allocated.
 pub const MAX_BATCH: usize = 65_536;
 
+/// The largest seed: TOML integers are i64, and every run writes its settings to `config.toml`.
+pub const MAX_SEED: u64 = i64::MAX as u64;
+
+/// Bytes per parameter while training: the f32 weights, their gradients and Adam's two moments.
+pub const TRAINING_BYTES_PER_PARAM: u64 = 4 * 4;
+
+/// The memory a model may take while training when `/proc/meminfo` cannot be read.
+pub const DEFAULT_MEMORY_CEILING: u64 = 16 << 30;
+
+/// The machine's memory (`MemTotal` of `/proc/meminfo`), else [`DEFAULT_MEMORY_CEILING`].
+pub fn memory_ceiling() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("MemTotal:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        })
+        .map_or(DEFAULT_MEMORY_CEILING, |kib| kib.saturating_mul(1024))
+}
+
+/// Refuses a model whose parameters, gradients and optimiser state would not fit in `ceiling`
+/// bytes, before anything is allocated: each setting may be in range while their product (a
+/// width squared times the layers) is not. The count is the model crate's, made without
+/// allocating (the equivariant baselines are counted as their dense MLP/CNN, an upper bound).
+///
+/// # Errors
+/// Naming `model.hidden`, `model.layers`, the parameters and the bytes.
+pub fn check_model_size(spec: &ModelSpec, net: &mshgnn_model::Network, ceiling: u64) -> Result<()> {
+    use mshgnn_model::baselines::{CnnConfig, MlpConfig};
+    let params = match spec.kind {
+        ModelKind::MsHgnn | ModelKind::MiHgnn => net.num_params()?,
+        ModelKind::Mlp | ModelKind::Emlp => MlpConfig::of(net).num_params(),
+        ModelKind::Cnn | ModelKind::Ecnn => CnnConfig::of(net)?.num_params(),
+    };
+    let bytes = (params as u64).saturating_mul(TRAINING_BYTES_PER_PARAM);
+    anyhow::ensure!(
+        bytes <= ceiling,
+        "model.hidden = {}, model.layers = {}: {params} parameters, about {:.1} GiB to train \
+         ({TRAINING_BYTES_PER_PARAM} bytes each: weights, gradients, Adam's two moments), more \
+         than the {:.1} GiB of memory; choose a smaller model",
+        spec.hidden,
+        spec.layers,
+        bytes as f64 / f64::from(1u32 << 30),
+        ceiling as f64 / f64::from(1u32 << 30)
+    );
+    Ok(())
+}
+
 /// A whole experiment file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -263,7 +314,41 @@ impl Experiment {
             t.batch_size
         );
         anyhow::ensure!(t.epochs > 0, "train.epochs must be at least 1");
-        anyhow::ensure!(t.lr > 0.0 && t.lr.is_finite(), "train.lr must be positive");
+        // The engines step in f32: a rate that is positive in f64 but rounds to 0 (1e-300) or to
+        // inf (1e39) there would train nothing or everything to NaN.
+        let lr32 = t.lr as f32;
+        anyhow::ensure!(
+            t.lr > 0.0 && t.lr.is_finite() && lr32 > 0.0 && lr32.is_finite(),
+            "train.lr = {}: must be positive and finite in f32, the precision the engines step in \
+             (from {:e} to {:e})",
+            t.lr,
+            f32::MIN_POSITIVE,
+            f32::MAX
+        );
+        anyhow::ensure!(
+            t.patience != Some(0),
+            "train.patience = 0: would stop after the first epoch; give at least 1, or leave it \
+             out for no early stopping"
+        );
+        anyhow::ensure!(
+            t.seed <= MAX_SEED,
+            "train.seed = {}: above {MAX_SEED}, the largest integer a TOML config holds",
+            t.seed
+        );
+        if let Some(g) = &self.data.generate {
+            anyhow::ensure!(
+                g.seed <= MAX_SEED,
+                "data.generate.seed = {}: above {MAX_SEED}, the largest integer a TOML config holds",
+                g.seed
+            );
+            // A generated store's rows are independent draws, not a time series.
+            anyhow::ensure!(
+                self.model.history == 1,
+                "model.history = {}: data.generate makes a generated-com store, whose rows are \
+                 independent samples, not a time series; use model.history = 1",
+                self.model.history
+            );
+        }
         anyhow::ensure!(
             t.train_fraction > 0.0 && t.train_fraction <= 1.0,
             "train.train_fraction must be in (0, 1]"
@@ -361,6 +446,66 @@ lr = 1e-3
         // It survives the run folder's config.toml.
         let again: Experiment = toml::from_str(&toml::to_string(&e).unwrap()).unwrap();
         assert_eq!(again, e);
+    }
+
+    #[test]
+    fn a_learning_rate_that_is_zero_or_inf_in_f32_is_refused() {
+        for lr in ["1e-300", "1e-50", "1e39", "0.0", "-1e-3", "nan"] {
+            let e = experiment(&format!("lr = {lr}")).unwrap_err().to_string();
+            assert!(e.contains("train.lr") && e.contains("f32"), "{lr}: {e}");
+        }
+        assert!(experiment("lr = 1e-30").is_ok());
+    }
+
+    #[test]
+    fn patience_zero_is_refused() {
+        let e = experiment("patience = 0").unwrap_err().to_string();
+        assert!(e.contains("train.patience = 0"), "{e}");
+        assert!(experiment("patience = 1").is_ok());
+    }
+
+    #[test]
+    fn a_seed_above_what_toml_holds_is_refused_naming_the_setting() {
+        let mut e = experiment("").unwrap();
+        e.train.seed = u64::MAX;
+        let err = e.validate().unwrap_err().to_string();
+        assert!(err.contains("train.seed = 18446744073709551615"), "{err}");
+        e.train.seed = MAX_SEED;
+        e.validate().unwrap();
+    }
+
+    #[test]
+    fn history_above_one_on_a_generated_store_is_refused() {
+        let mut e = experiment("").unwrap();
+        e.data.generate = Some(Generate {
+            samples: 10,
+            seed: 0,
+        });
+        e.model.history = 2;
+        let err = e.validate().unwrap_err().to_string();
+        assert!(err.contains("model.history = 2"), "{err}");
+    }
+
+    #[test]
+    fn a_model_too_large_for_memory_is_refused_naming_its_size() {
+        let mut e = experiment("").unwrap();
+        e.model.hidden = 4096;
+        e.model.layers = 64;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/robots/solo");
+        let robot = mshgnn_morphology::Robot::from_symmetry_file(&root.join("symmetry.toml"), None)
+            .unwrap();
+        let net = mshgnn_model::Network::new(&e.model, &robot).unwrap();
+        let err = check_model_size(&e.model, &net, DEFAULT_MEMORY_CEILING)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("model.hidden = 4096, model.layers = 64") && err.contains("GiB"),
+            "{err}"
+        );
+        e.model.hidden = 8;
+        e.model.layers = 2;
+        let net = mshgnn_model::Network::new(&e.model, &robot).unwrap();
+        check_model_size(&e.model, &net, DEFAULT_MEMORY_CEILING).unwrap();
     }
 
     #[test]

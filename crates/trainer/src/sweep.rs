@@ -170,12 +170,41 @@ fn opt_axis<T: Copy>(values: &[T]) -> Vec<Option<T>> {
     }
 }
 
-/// The sweep's own record in its folder (`sweep.json`): the experiment file, the axes and every
-/// point, the same for every shard, so a report reads the whole sweep from any of them.
+impl SweepAxes {
+    /// Refuses an axis that names one value twice: its point would be trained once and counted
+    /// twice in a mean.
+    pub fn validate(&self) -> Result<()> {
+        fn once<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -> Result<()> {
+            for (i, v) in values.iter().enumerate() {
+                if values[..i].contains(v) {
+                    bail!("{flag}: {v} is given twice; give each value once");
+                }
+            }
+            Ok(())
+        }
+        once("--seeds", &self.seeds)?;
+        once("--train-ratios", &self.train_ratios)?;
+        once("--sizes", &self.sizes)
+    }
+}
+
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.hidden, self.layers)
+    }
+}
+
+/// The sweep's own record in its folder (`sweep.json`): the experiment file, the settings every
+/// point shares, the axes and every point, the same for every shard, so a report reads the whole
+/// sweep from any of them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepRecord {
-    /// The experiment file.
+    /// The experiment file (where it was; the sweep is identified by `settings`, not by this).
     pub config: String,
+    /// The base experiment as the points get it (the `--epochs` override applied), the same for
+    /// every point but for its axes' values. `None` in a record written before it existed.
+    #[serde(default)]
+    pub settings: Option<serde_json::Value>,
     /// The axes.
     pub axes: SweepAxes,
     /// Every point (of all shards).
@@ -209,20 +238,28 @@ pub fn run_sweep(
     mut on_point: impl FnMut(usize, usize, &Point),
 ) -> Result<Vec<(Point, PathBuf, Outcome)>> {
     let base = Experiment::from_file(config)?;
+    axes.validate()?;
     let all = points(axes);
+    let robot = crate::robots::load_robot(&base.model.robot, None)?;
+    let ceiling = crate::experiment::memory_ceiling();
     for p in &all {
-        p.apply(&base)
-            .validate()
+        let e = p.apply(&base);
+        e.validate()
+            .and_then(|()| {
+                let net = mshgnn_model::Network::new(&e.model, &robot)?;
+                crate::experiment::check_model_size(&e.model, &net, ceiling)
+            })
             .with_context(|| format!("sweep point {}", p.name))?;
     }
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create the sweep folder", out.display()))?;
     let record = SweepRecord {
         config: config.display().to_string(),
+        settings: Some(sweep_settings(&base, opts)?),
         axes: axes.clone(),
         points: all.clone(),
     };
     check_record(out, &record)?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the sweep folder", out.display()))?;
     write_atomic(
         &out.join(SWEEP_RECORD),
         serde_json::to_string_pretty(&record)?.as_bytes(),
@@ -258,10 +295,53 @@ pub fn run_sweep(
     Ok(done)
 }
 
-/// Refuses a sweep folder that holds another sweep (another config, or a point this sweep does
-/// not have): its points would mix with this one's. A sweep extended along its axes (more seeds,
-/// ratios or sizes, every earlier point still one of its own under the same name) takes the folder
-/// over, and its finished points are skipped: four seeds can follow a first one.
+/// The settings that identify a sweep: its base experiment with the `--epochs` override applied,
+/// as JSON (a value TOML can hold is one JSON can).
+pub fn sweep_settings(base: &Experiment, opts: &TrainOptions) -> Result<serde_json::Value> {
+    let mut e = base.clone();
+    if let Some(epochs) = opts.epochs {
+        e.train.epochs = epochs;
+    }
+    Ok(serde_json::to_value(&e)?)
+}
+
+/// The paths (`train.lr`, `model.hidden`) where two JSON values differ, each with both values.
+pub fn differences(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
+    fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        use serde_json::Value;
+        match (a, b) {
+            (Value::Object(x), Value::Object(y)) => {
+                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                for k in keys {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    walk(
+                        &p,
+                        x.get(k).unwrap_or(&Value::Null),
+                        y.get(k).unwrap_or(&Value::Null),
+                        out,
+                    );
+                }
+            }
+            _ if a != b => out.push(format!("{path} = {a} before, {b} now")),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk("", old, new, &mut out);
+    out
+}
+
+/// Refuses a sweep folder that holds another sweep: other settings (the base experiment's
+/// contents with `--epochs` applied, wherever its file is), or a point this sweep does not have.
+/// Either way its points would mix with this one's: a finished point would be skipped though it
+/// was trained otherwise, and a report would pool the two. A sweep extended along its axes (more
+/// seeds, ratios or sizes, every earlier point still one of its own under the same name, the same
+/// settings) takes the folder over, and its finished points are skipped: four seeds can follow a
+/// first one.
 fn check_record(out: &Path, record: &SweepRecord) -> Result<()> {
     let path = out.join(SWEEP_RECORD);
     let Ok(text) = std::fs::read_to_string(&path) else {
@@ -269,14 +349,32 @@ fn check_record(out: &Path, record: &SweepRecord) -> Result<()> {
     };
     let old: SweepRecord = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a sweep record", path.display()))?;
-    let extends =
-        old.config == record.config && old.points.iter().all(|p| record.points.contains(p));
-    if !extends {
+    let Some(old_settings) = &old.settings else {
         bail!(
-            "{}: holds another sweep (config {}, {} points); give --out another folder",
-            out.display(),
+            "{}: records no settings (written by an older mshgnn), so its points cannot be told \
+             to share this sweep's; give --out another folder",
+            path.display()
+        );
+    };
+    if let Some(new_settings) = &record.settings {
+        let diff = differences(old_settings, new_settings);
+        if !diff.is_empty() {
+            bail!(
+                "{}: holds a sweep made with other settings ({}); its points would be skipped \
+                 or pooled with these: give --out another folder",
+                path.display(),
+                diff.join("; ")
+            );
+        }
+    }
+    if let Some(p) = old.points.iter().find(|p| !record.points.contains(p)) {
+        bail!(
+            "{}: holds another sweep (config {}, {} points, among them {} that this one does not \
+             have); give --out another folder",
+            path.display(),
             old.config,
-            old.points.len()
+            old.points.len(),
+            p.name
         );
     }
     Ok(())
@@ -317,6 +415,7 @@ mod tests {
             };
             SweepRecord {
                 config: "c.toml".into(),
+                settings: Some(serde_json::json!({"train": {"lr": 1e-3, "epochs": 4}})),
                 points: points(&axes),
                 axes,
             }
@@ -332,9 +431,84 @@ mod tests {
         // Seed 0 is gone, or renamed once a ratio axis names every point.
         assert!(check_record(dir.path(), &record(vec![5], vec![])).is_err());
         assert!(check_record(dir.path(), &record(vec![0], vec![0.1])).is_err());
-        let mut other = record(vec![0, 5], vec![]);
-        other.config = "other.toml".into();
-        assert!(check_record(dir.path(), &other).is_err());
+        // The same settings from another file are the same sweep.
+        let mut moved = record(vec![0, 5], vec![]);
+        moved.config = "other.toml".into();
+        assert!(check_record(dir.path(), &moved).is_ok());
+    }
+
+    #[test]
+    fn a_sweep_with_other_settings_is_refused_naming_what_differs() {
+        let dir = tempfile::tempdir().unwrap();
+        let record = |settings: serde_json::Value| {
+            let axes = SweepAxes {
+                seeds: vec![0, 1],
+                ..SweepAxes::default()
+            };
+            SweepRecord {
+                config: "c.toml".into(),
+                settings: Some(settings),
+                points: points(&axes),
+                axes,
+            }
+        };
+        let first = record(serde_json::json!({"train": {"lr": 1e-3, "epochs": 4}}));
+        std::fs::write(
+            dir.path().join(SWEEP_RECORD),
+            serde_json::to_string(&first).unwrap(),
+        )
+        .unwrap();
+        let e = check_record(
+            dir.path(),
+            &record(serde_json::json!({"train": {"lr": 1e-2, "epochs": 5}})),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("train.lr = 0.001 before, 0.01 now")
+                && e.contains("train.epochs = 4 before, 5 now"),
+            "{e}"
+        );
+        // A record that names no settings cannot be matched.
+        let mut legacy = first.clone();
+        legacy.settings = None;
+        std::fs::write(
+            dir.path().join(SWEEP_RECORD),
+            serde_json::to_string(&legacy).unwrap(),
+        )
+        .unwrap();
+        let e = check_record(dir.path(), &first).unwrap_err().to_string();
+        assert!(e.contains("records no settings"), "{e}");
+    }
+
+    #[test]
+    fn duplicate_values_on_a_sweep_axis_are_refused() {
+        for (axes, flag) in [
+            (
+                SweepAxes {
+                    seeds: vec![1, 1],
+                    ..SweepAxes::default()
+                },
+                "--seeds: 1 is given twice",
+            ),
+            (
+                SweepAxes {
+                    sizes: vec!["8:4".parse().unwrap(), "8:4".parse().unwrap()],
+                    ..SweepAxes::default()
+                },
+                "--sizes: 8:4 is given twice",
+            ),
+            (
+                SweepAxes {
+                    train_ratios: vec![0.1, 0.2, 0.1],
+                    ..SweepAxes::default()
+                },
+                "--train-ratios: 0.1 is given twice",
+            ),
+        ] {
+            let e = axes.validate().unwrap_err().to_string();
+            assert!(e.contains(flag), "{e}");
+        }
     }
 
     #[test]

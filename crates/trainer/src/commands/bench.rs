@@ -34,7 +34,7 @@ pub struct BenchArgs {
     #[arg(long, default_value = "ndarray", value_parser = crate::commands::args::parse_backend)]
     pub backend: Backend,
     /// Threads of the fused training pass, each on a share of the batch (0: one per core).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::commands::args::parse_threads)]
     pub threads: usize,
     /// Threads of the frozen inference path (1 or 2: output columns split over two cores).
     #[arg(long, default_value_t = 1, value_parser = positive(2))]

@@ -23,7 +23,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Seeds, comma-separated (the paper's: contact 0,5,42,3407; GRF 0,10,42,3407).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = crate::commands::args::parse_seed)]
     pub seeds: Vec<u64>,
     /// Training ratios, comma-separated: train on the first R of each training sequence (the
     /// paper's sample efficiency: 0.025,0.05,0.1,0.15,0.2125,0.425,0.6375,0.85).

@@ -36,6 +36,7 @@ pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
                 .join(", ")
         );
     }
+    stats::check_rows(&runs)?;
     let figures = figures::figures(&runs)?;
     let mut names: Vec<&str> = figures.iter().map(|(n, _)| n.as_str()).collect();
     names.sort_unstable();

@@ -13,6 +13,7 @@ mod fixtures_data;
 mod hostile_input;
 mod protocol;
 mod run_folder;
+mod settings;
 mod sim_command;
 mod solo_store;
 mod train_eval;
