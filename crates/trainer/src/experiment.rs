@@ -450,11 +450,14 @@ lr = 1e-3
 
     #[test]
     fn a_learning_rate_that_is_zero_or_inf_in_f32_is_refused() {
-        for lr in ["1e-300", "1e-50", "1e39", "0.0", "-1e-3", "nan"] {
-            let e = experiment(&format!("lr = {lr}")).unwrap_err().to_string();
-            assert!(e.contains("train.lr") && e.contains("f32"), "{lr}: {e}");
+        let mut e = experiment("").unwrap();
+        for lr in [1e-300, 1e-50, 1e39, 0.0, -1e-3, f64::NAN] {
+            e.train.lr = lr;
+            let err = e.validate().unwrap_err().to_string();
+            assert!(err.contains("train.lr") && err.contains("f32"), "{lr}: {err}");
         }
-        assert!(experiment("lr = 1e-30").is_ok());
+        e.train.lr = 1e-30;
+        e.validate().unwrap();
     }
 
     #[test]
