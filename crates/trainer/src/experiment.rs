@@ -454,7 +454,10 @@ lr = 1e-3
         for lr in [1e-300, 1e-50, 1e39, 0.0, -1e-3, f64::NAN] {
             e.train.lr = lr;
             let err = e.validate().unwrap_err().to_string();
-            assert!(err.contains("train.lr") && err.contains("f32"), "{lr}: {err}");
+            assert!(
+                err.contains("train.lr") && err.contains("f32"),
+                "{lr}: {err}"
+            );
         }
         e.train.lr = 1e-30;
         e.validate().unwrap();

@@ -270,6 +270,9 @@ pub fn run_sweep(
         .filter(|(i, _)| shard.owns(*i))
         .collect();
     let configs = out.join("configs");
+    // The points' experiment files; write_atomic creates no folders.
+    std::fs::create_dir_all(&configs)
+        .with_context(|| format!("{}: cannot create the folder", configs.display()))?;
     let mut done = Vec::new();
     for (n, (_, point)) in mine.iter().enumerate() {
         on_point(n, mine.len(), point);

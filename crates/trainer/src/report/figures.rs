@@ -356,7 +356,13 @@ fn curves(run: &RunEntry) -> Result<Figure> {
 /// Writes `figures` under `out`, each atomically.
 pub fn write_figures(out: &Path, figures: &[Figure]) -> Result<()> {
     for (name, svg) in figures {
-        mshgnn_data::write_atomic(&out.join(name), svg.as_bytes())?;
+        let path = out.join(name);
+        // A figure's name may hold a folder (`curves/`), which the report makes.
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)
+                .with_context(|| format!("{}: cannot create the folder", parent.display()))?;
+        }
+        mshgnn_data::write_atomic(&path, svg.as_bytes())?;
     }
     Ok(())
 }
