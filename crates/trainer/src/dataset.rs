@@ -80,6 +80,7 @@ impl Dataset {
         let (manifest, sequences) =
             load_store(dir).with_context(|| format!("loading the data set {}", dir.display()))?;
         Self::from_parts(manifest, sequences, experiment, net)
+            .with_context(|| format!("data set {}", dir.display()))
     }
 
     /// Builds from an already loaded store (e.g. `eval --data`).

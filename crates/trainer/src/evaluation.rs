@@ -151,6 +151,15 @@ pub fn evaluate(opts: &EvalOptions) -> Result<EvalReport> {
     } else {
         let mut manifest = None;
         let mut sequences = Vec::new();
+        // A store given twice would count its windows twice in every metric.
+        let mut seen = Vec::new();
+        for path in &opts.data {
+            let key = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
+            if seen.contains(&key) {
+                bail!("--data names {} twice", path.display());
+            }
+            seen.push(key);
+        }
         for path in &opts.data {
             let (m, seqs) =
                 load_store(path).with_context(|| format!("loading {}", path.display()))?;
@@ -176,7 +185,10 @@ pub fn evaluate(opts: &EvalOptions) -> Result<EvalReport> {
             .filter(|s| s.split.is_none())
             .map(|s| s.name.clone())
             .collect();
-        Dataset::from_parts(manifest, sequences, &experiment, &c.net)?
+        Dataset::from_parts(manifest, sequences, &experiment, &c.net).with_context(|| {
+            let names: Vec<String> = opts.data.iter().map(|p| p.display().to_string()).collect();
+            format!("data sets {}", names.join(", "))
+        })?
     };
     let mut data = data;
     // Evaluation uses the training statistics, never refits them.

@@ -63,6 +63,16 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let experiment = resolve_experiment(config, opts)?;
     let run = RunDir::for_experiment(opts.out.as_deref(), experiment.name(), config)?;
     run.check_target()?;
+    // The network is assembled without allocating its weights, so a model too large for the
+    // machine is refused before the run folder or its lock exists.
+    let robot = load_robot(&experiment.model.robot, None)?;
+    let net = Network::new(&experiment.model, &robot)?;
+    crate::experiment::check_model_size(
+        &experiment.model,
+        &net,
+        crate::experiment::memory_ceiling(),
+    )
+    .with_context(|| config.display().to_string())?;
     let _lock = run.lock()?;
     if !opts.resume && run.has_run() {
         bail!(
@@ -70,8 +80,6 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             run.display()
         );
     }
-    let robot = load_robot(&experiment.model.robot, None)?;
-    let net = Network::new(&experiment.model, &robot)?;
     let engine = opts.engine.for_kind(net.spec.kind);
     if engine != opts.engine {
         eprintln!(

@@ -565,6 +565,12 @@ fn the_published_descriptions_give_the_readmes_groups_and_near_symmetries() {
 /// A radial robot of `legs` identical 3-DOF legs whose hips sit `360 / legs` degrees apart,
 /// every number written with four decimals, as a hand-made description would have them.
 fn radial_urdf(legs: usize) -> String {
+    radial_urdf_with(legs, 4, &[])
+}
+
+/// [`radial_urdf`] with hip positions and angles written with `decimals` decimals, each hip's
+/// angle moved by `jitter[k]` radians (missing entries: none).
+pub(crate) fn radial_urdf_with(legs: usize, decimals: usize, jitter: &[f64]) -> String {
     let mut s = String::from(
         "<?xml version=\"1.0\"?>\n<robot name=\"radial\">\n<link name=\"base\"><inertial>\
          <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"1.5\"/><inertia ixx=\"0.0056\" \
@@ -584,10 +590,11 @@ fn radial_urdf(legs: usize) -> String {
         )
     };
     for k in 0..legs {
-        let t = 2.0 * std::f64::consts::PI * k as f64 / legs as f64;
+        let t = 2.0 * std::f64::consts::PI * k as f64 / legs as f64
+            + jitter.get(k).copied().unwrap_or(0.0);
         let l = format!("L{k}");
-        let hip = format!("{:.4} {:.4} 0", 0.1 * t.cos(), 0.1 * t.sin());
-        let rpy = format!("0 0 {t:.4}");
+        let hip = format!("{:.*} {:.*} 0", decimals, 0.1 * t.cos(), decimals, 0.1 * t.sin());
+        let rpy = format!("0 0 {t:.decimals$}");
         s += &joint(
             &format!("{l}_haa"),
             &hip,

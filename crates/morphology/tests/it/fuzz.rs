@@ -250,3 +250,77 @@ proptest! {
         exercise_symmetry(file, &urdf);
     }
 }
+
+/// The `k`-th number inside a `rotation = [...]` line of `text`, moved by `delta`.
+fn perturb_rotation(text: &str, k: usize, delta: f64) -> String {
+    let mut seen = 0;
+    let mut out = String::new();
+    for line in text.lines() {
+        if !line.trim_start().starts_with("rotation") {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        let mut rewritten = String::new();
+        let mut number = String::new();
+        let flush = |number: &mut String, rewritten: &mut String, seen: &mut usize| {
+            if number.is_empty() {
+                return;
+            }
+            match number.parse::<f64>() {
+                Ok(v) if *seen == k => rewritten.push_str(&format!("{:?}", v + delta)),
+                _ => rewritten.push_str(number),
+            }
+            *seen += 1;
+            number.clear();
+        };
+        for ch in line.chars() {
+            if ch.is_ascii_digit() || ch == '.' || ch == '-' || ch == 'e' {
+                number.push(ch);
+            } else {
+                flush(&mut number, &mut rewritten, &mut seen);
+                rewritten.push(ch);
+            }
+        }
+        flush(&mut number, &mut rewritten, &mut seen);
+        out.push_str(&rewritten);
+        out.push('\n');
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// A symmetry file whose rotations are off by anything from 1e-14 to 1e-2 closes into its
+    /// group or is refused; the closure never panics, loops or runs past its bound.
+    #[test]
+    fn perturbed_generator_rotations_close_or_are_refused(
+        robot in 0usize..3,
+        k in 0usize..40,
+        exponent in 2i32..15,
+        negative in any::<bool>(),
+    ) {
+        let name = ["mini_cheetah", "tripod", "hexapod"][robot];
+        let delta = if negative { -1.0 } else { 1.0 } * 10f64.powi(-exponent);
+        let text = perturb_rotation(&shipped(name, "symmetry.toml"), k, delta);
+        if let Ok(file) = SymmetryFile::from_str_at(&text, Path::new("symmetry.toml")) {
+            exercise_symmetry(file, &shipped(name, "robot.urdf"));
+        }
+    }
+
+    /// Detection on a radial robot written with few decimals and hips moved off their angles:
+    /// a group that closes, or an error; never a panic or a closure past its bound.
+    #[test]
+    fn detection_on_jittered_radial_robots_ends_in_a_group_or_an_error(
+        legs in 3usize..7,
+        decimals in 2usize..9,
+        jitter in proptest::collection::vec(-1e-3f64..1e-3, 0..7),
+    ) {
+        let text = super::detect::radial_urdf_with(legs, decimals, &jitter);
+        let description = Description::from_str_at(&text, Path::new("radial.urdf")).unwrap();
+        if let Ok(d) = mshgnn_morphology::detect::detect(description, &Default::default()) {
+            prop_assert!(d.group.order() <= mshgnn_morphology::MAX_ORDER);
+        }
+    }
+}

@@ -22,7 +22,7 @@ pub struct TrainArgs {
     #[arg(long)]
     pub train_fraction: Option<f64>,
     /// Seed of weights and batch order.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::commands::args::parse_seed)]
     pub seed: Option<u64>,
     /// Continue the run folder's last checkpoint.
     #[arg(long)]

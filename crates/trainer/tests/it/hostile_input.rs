@@ -138,3 +138,37 @@ fn a_closed_pipe_or_a_full_disk_on_stdout_is_an_error_not_a_panic() {
         assert!(err.contains("standard output"), "{err}");
     }
 }
+
+#[test]
+fn a_model_too_large_for_memory_is_refused_before_its_run_folder_exists() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let config = edited(d, "hidden = 8", "hidden = 4096");
+    let config = {
+        let text = std::fs::read_to_string(&config)
+            .unwrap()
+            .replace("layers = 2", "layers = 64");
+        std::fs::write(&config, text).unwrap();
+        config
+    };
+    let out = d.join("big");
+    refused(
+        &["train", "--config", &config, "--out", out.to_str().unwrap()],
+        "GiB to train",
+    );
+    assert!(!out.exists(), "the run folder was created");
+}
+
+#[test]
+fn a_train_seed_beyond_what_a_config_holds_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_config(dir.path(), "ms-hgnn", "c2", 1);
+    let o = mshgnn()
+        .args(["train", "--config", config.to_str().unwrap()])
+        .args(["--seed", "18446744073709551615"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--seed") && err.contains("at most"), "{err}");
+}

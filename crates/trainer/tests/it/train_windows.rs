@@ -174,6 +174,15 @@ epochs = 1
         ])))
         .unwrap();
         assert_eq!(v["rmse_per_sequence"].as_object().unwrap().len(), 3);
+        // The same store twice would count its windows twice: refused.
+        let o = mshgnn()
+            .args(["eval", "--checkpoint", run.to_str().unwrap(), "--data"])
+            .args([store.to_str().unwrap(), store.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("twice"), "{err}");
     }
 }
 
@@ -215,6 +224,8 @@ fn sequences_shorter_than_a_window_are_refused() {
         err.contains("short") && err.contains("fewer than one window"),
         "{err}"
     );
+    // The message names the store the sequence is in.
+    assert!(err.contains(store.to_str().unwrap()), "{err}");
 }
 
 #[test]
