@@ -11,6 +11,7 @@
 //! - [`mat`] / [`mat_writer`]: reading and writing Level 5 `.mat` files (the project's own reader and writer);
 //! - [`convert`]: table-driven conversion of a `.mat` file into a store sequence;
 //! - [`solo`]: the Solo centroidal momentum set, generated from the robot description;
+//! - [`import`]: a robot's own logs (bags, MCAP, CSV) into a store, through a mapping file;
 //! - [`logs`]: ROS 1 bags and MCAP files, read (and written) message by message;
 //! - [`msg`]: ROS message schemas and the decoders they drive;
 //! - [`store`]: `manifest.json` + one `.npz` per sequence, written atomically, loaded with checks;
@@ -21,6 +22,7 @@ pub mod convert;
 pub mod error;
 pub mod formats;
 pub mod fsutil;
+pub mod import;
 pub mod logs;
 pub mod mat;
 pub mod mat_writer;
