@@ -377,7 +377,11 @@ fn layout_in(
 }
 
 fn seconds(ns: i64) -> String {
-    format!("{:.9} s", ns as f64 * 1e-9)
+    format!(
+        "{}.{:09} s",
+        ns.div_euclid(1_000_000_000),
+        ns.rem_euclid(1_000_000_000)
+    )
 }
 
 /// Streams the log, filling each source's series.

@@ -4,6 +4,7 @@
 mod errors;
 mod fixtures;
 mod fuzz;
+mod import;
 mod logs;
 mod mat;
 mod matbytes;

@@ -2,7 +2,7 @@
 //! the standard and a vendor message, hand-computed byte layouts, hostile bytes and schemas, and
 //! field paths checked against schemas.
 
-mod defs;
+pub mod defs;
 mod fuzz;
 mod hostile;
 mod layout;
