@@ -88,7 +88,7 @@ pub fn q_of(j: usize, s: f64) -> f64 {
 }
 pub fn force_z(f: usize, k: usize) -> f64 {
     // Foot f in contact for ticks where (k / 10 + f) is even, with a one-tick dip at k % 10 == 5.
-    if (k / 10 + f) % 2 == 0 && k % 10 != 5 {
+    if (k / 10 + f).is_multiple_of(2) && k % 10 != 5 {
         50.0
     } else {
         0.0
@@ -302,8 +302,8 @@ fn a_bag_imports_in_store_channel_order_with_joints_matched_by_name() {
         assert_eq!(channel(&imp, "imu_omega", k), [1.0, 2.0, 3.0]);
         let nf = 4;
         let contact = &imp.sequences[0].targets[k * nf..(k + 1) * nf];
-        for f in 0..nf {
-            assert_eq!(contact[f], if force_z(f, k) > 0.0 { 1.0 } else { 0.0 });
+        for (f, &c) in contact.iter().enumerate() {
+            assert_eq!(c, if force_z(f, k) > 0.0 { 1.0 } else { 0.0 });
         }
     }
     // p and v by forward kinematics from the imported q, dq.
@@ -319,7 +319,7 @@ fn a_bag_imports_in_store_channel_order_with_joints_matched_by_name() {
 #[test]
 fn linear_alignment_interpolates_between_imu_samples_and_hold_keeps_the_last() {
     let (_d, bag) = fixture("a.bag", 40, &Faults::default());
-    let linear = run(&mapping(|t| t), &[bag.clone()]).unwrap();
+    let linear = run(&mapping(|t| t), std::slice::from_ref(&bag)).unwrap();
     assert!((channel(&linear, "imu_acc", 11)[0] - 0.011).abs() < 1e-7);
     let hold = mapping(|t| {
         t.replace(
@@ -360,7 +360,7 @@ fn a_gap_splits_the_sequence_with_split_gap_and_is_an_error_naming_the_topic_wit
         ..Faults::default()
     };
     let (_d, bag) = fixture("g.bag", 400, &faults);
-    let err = run(&mapping(|t| t), &[bag.clone()])
+    let err = run(&mapping(|t| t), std::slice::from_ref(&bag))
         .unwrap_err()
         .to_string();
     assert!(
@@ -522,7 +522,7 @@ fn a_csv_file_imports_and_a_short_row_is_refused_naming_row_and_column() {
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/imports/sim-csv.toml"),
     )
     .unwrap();
-    let imp = import(&m, &robot, &[csv.clone()], &mut ()).unwrap();
+    let imp = import(&m, &robot, std::slice::from_ref(&csv), &mut ()).unwrap();
     assert_eq!(imp.sequences[0].samples, 10);
     assert_eq!(channel(&imp, "q", 4)[5], q_of(5, 0.004) as f32);
     // A row with a missing column.
