@@ -27,6 +27,9 @@ pub enum Command {
     DetectSymmetry(commands::detect_symmetry::DetectArgs),
     /// Turn raw data files into a preprocessed store.
     Preprocess(commands::preprocess::PreprocessArgs),
+    /// Turn a robot's own logs (ROS 1 bags, MCAP, CSV) into a preprocessed store through a
+    /// mapping file.
+    Import(commands::import::ImportArgs),
     /// Train an experiment.
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
@@ -52,6 +55,7 @@ impl Cli {
             Command::CheckEquivariance(a) => commands::check::run(a),
             Command::DetectSymmetry(a) => commands::detect_symmetry::run(a),
             Command::Preprocess(a) => commands::preprocess::run(a),
+            Command::Import(a) => commands::import::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
             Command::Sweep(a) => commands::sweep::run(a),

@@ -6,6 +6,7 @@ pub mod check;
 pub mod detect_symmetry;
 pub mod eval;
 pub mod graph;
+pub mod import;
 pub mod params;
 pub mod preprocess;
 pub mod report;

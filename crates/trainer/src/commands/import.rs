@@ -1,0 +1,80 @@
+//! `mshgnn import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports) -> the store
+//! `preprocess` writes, through a mapping file (docs/importing.md). Every input is read and
+//! checked before the store is written, so a bad input leaves no store behind.
+
+use crate::outln;
+use crate::output::print_json;
+use crate::robots::load_robot;
+use crate::solo::StderrProgress;
+use anyhow::{Context, Result};
+use mshgnn_data::import::{import, Mapping};
+use mshgnn_data::store::write_store;
+use std::path::PathBuf;
+
+/// Arguments of `mshgnn import`.
+#[derive(Debug, clap::Args)]
+pub struct ImportArgs {
+    /// The mapping file (TOML; see docs/importing.md and configs/imports/).
+    #[arg(long)]
+    pub mapping: PathBuf,
+    /// Log files (.bag, .mcap, .csv) or folders of them (sorted by name).
+    #[arg(long, required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
+    /// Output folder (created; an existing store there is replaced).
+    #[arg(long)]
+    pub output: PathBuf,
+    /// Print one JSON object on stdout instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `mshgnn import`.
+pub fn run(args: &ImportArgs) -> Result<()> {
+    let mapping = Mapping::load(&args.mapping)?;
+    // The robot: a path beside the mapping file, else a name or path as `preprocess` takes it.
+    let beside = args
+        .mapping
+        .parent()
+        .map(|d| d.join(&mapping.robot))
+        .filter(|p| p.exists());
+    let robot = match beside {
+        Some(p) => load_robot(&p.to_string_lossy(), None)?,
+        None => load_robot(&mapping.robot, None)?,
+    };
+    let imported = import(
+        &mapping,
+        &robot,
+        &args.input,
+        &mut StderrProgress::default(),
+    )?;
+    let manifest = write_store(&args.output, &imported.header, &imported.sequences)
+        .with_context(|| format!("writing the store in {}", args.output.display()))?;
+    let output = args.output.display().to_string();
+    if args.json {
+        print_json(&serde_json::json!({
+            "output": output,
+            "format": manifest.format,
+            "robot": manifest.robot,
+            "sequences": manifest.sequences,
+            "samples": manifest.total_samples(),
+            "channels": manifest.channels,
+            "targets": manifest.targets,
+            "messages": imported.messages,
+            "dropped_segments": imported.dropped_segments,
+            "checksum": manifest.checksum,
+        }))
+    } else {
+        for s in &manifest.sequences {
+            eprintln!("{}: {} samples", s.name, s.samples);
+        }
+        outln!(
+            "{} sequences, {} samples ({}, robot {}) in {}",
+            manifest.sequences.len(),
+            manifest.total_samples(),
+            manifest.format,
+            manifest.robot,
+            output
+        );
+        Ok(())
+    }
+}
