@@ -7,7 +7,7 @@ pub mod figures;
 pub mod stats;
 pub mod tables;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -78,7 +78,8 @@ pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
             let _ = writeln!(md, "- `{}`", d.display());
         }
     }
-    std::fs::create_dir_all(out)?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the report folder", out.display()))?;
     figures::write_figures(out, &figures)?;
     let report = out.join("report.md");
     mshgnn_data::write_atomic(&report, md.as_bytes())?;
