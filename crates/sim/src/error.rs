@@ -1,8 +1,11 @@
 //! The simulator's error type: every variant names the option, gait, terrain, joint or step it is
 //! about, in the library's own words (field names, not command-line flags).
 
+use mshgnn_data::logs::LogError;
+use mshgnn_data::msg::MsgError;
 use mshgnn_data::DataError;
 use mshgnn_morphology::MorphologyError;
+use std::path::PathBuf;
 use thiserror::Error;
 
 /// Everything that can go wrong while setting up, running or writing a simulation.
@@ -70,6 +73,41 @@ pub enum SimError {
     /// The robot does not fit the recording's `.mat` layout, or the recording could not be written.
     #[error(transparent)]
     Data(#[from] DataError),
+    /// An output file whose extension picks no writer.
+    #[error("{}: unknown output format {found:?} (the extension picks the writer: {known})", path.display())]
+    UnknownOutput {
+        /// The file asked for.
+        path: PathBuf,
+        /// Its extension (empty when it has none).
+        found: String,
+        /// The extensions there are, comma-separated.
+        known: String,
+    },
+    /// A robot log (bag, MCAP) could not be written.
+    #[error(transparent)]
+    Log(#[from] LogError),
+    /// A message of the log could not be built or encoded (a message definition the decoder
+    /// refuses, or a value that does not fit its field).
+    #[error("{topic}: {source}")]
+    Message {
+        /// The topic, or the message type for a definition.
+        topic: String,
+        /// The message crate's error.
+        #[source]
+        source: MsgError,
+    },
+    /// A recording whose array does not hold `len()` rows of the robot's joints or feet.
+    #[error(
+        "recording array {array} holds {len} values, the robot's joints and feet need {expected}"
+    )]
+    RecordingShape {
+        /// The array, e.g. `q`.
+        array: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length the sample count and the robot give.
+        expected: usize,
+    },
 }
 
 impl SimError {

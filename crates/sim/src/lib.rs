@@ -2,7 +2,8 @@
 //! trot, pace, bound and pronk on flat or rough ground, recording what the real data sets of the
 //! MS-HGNN experiments hold (IMU, joints, torques, feet, contacts and ground reaction forces),
 //! optionally with sensor noise, and writing it in their `.mat` layouts (the tables of
-//! [`mshgnn_data::formats`]), so that simulated sequences go through the same readers as real ones.
+//! [`mshgnn_data::formats`]), so that simulated sequences go through the same readers as real ones,
+//! or as a robot log (ROS 1 bag, MCAP or CSV, [`log`]) for any robot.
 //! `datasets/README.md` describes what it models and the shipped samples it made.
 //!
 //! It is a library of its own so that the physics (and its large rapier dependency) stays out of
@@ -17,11 +18,13 @@
 //! - [`terrain`]: flat ground or a seeded rough heightfield;
 //! - [`noise`]: the optional sensor noise and its levels;
 //! - [`record`]: the recording and its `.mat` layout;
+//! - [`log`]: the recording as a bag, MCAP or CSV log in standard ROS messages;
 //! - [`error`]: the one error type, [`SimError`].
 
 pub mod controller;
 pub mod error;
 pub mod gait;
+pub mod log;
 pub mod noise;
 pub mod record;
 pub mod terrain;
@@ -30,6 +33,7 @@ pub mod world;
 pub use controller::{BaseMotion, ControlParams, Controller};
 pub use error::SimError;
 pub use gait::{Gait, GaitTiming, GAITS};
+pub use log::{write_bag, write_csv, write_mcap, write_output, OutputFormat, OUTPUT_FORMATS};
 pub use noise::SensorNoise;
 pub use record::{layout_for, recording_mat_bytes, write_recording, Recording, Summary};
 pub use terrain::{HeightMap, Terrain, TERRAINS};
@@ -215,9 +219,8 @@ pub fn simulate(robot: &Robot, config: &SimOptions) -> Result<Recording, SimErro
             reason: "shorter than one sample period of the robot's data rate: nothing to record",
         });
     }
-    // A robot whose joints and feet do not fit the recording's table is refused before the run,
-    // not after it.
-    layout_for(robot).column_map(robot)?;
+    // The run itself fits any robot the controller can stand up; whether the output can hold it
+    // (the `.mat` table) is the writer's check (`OutputFormat::check_robot`), made before the run.
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let params = control_params(config, tree.total_mass());
     let mut controller = Controller::new(tree, config.gait, config.gait.timing(), params)?;

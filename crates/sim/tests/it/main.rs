@@ -1,6 +1,7 @@
 //! The crate's integration tests, one module per file, linked into one test binary: one link of
 //! the dependencies instead of one per file keeps a clean build's disk use and link time down.
 
+mod log_writer;
 mod options;
 mod physics;
 

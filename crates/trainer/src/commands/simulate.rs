@@ -1,12 +1,18 @@
 //! `mshgnn simulate`: run the physics simulator (stand, walk, trot, pace, bound, pronk; flat or
-//! rough ground; optional sensor noise) and write a `.mat` recording that the umich-contact and
-//! quadsdk-grf readers accept. The flags become [`SimOptions`]; where the simulator refuses an
-//! option, the message names the flag it came from.
+//! rough ground; optional sensor noise) and write the recording, in the format the `--out` file's
+//! extension picks: `.mat` (the real data sets' table, which the umich-contact and quadsdk-grf
+//! readers accept; only robots whose joints and feet match it), or a robot log for any robot:
+//! `.bag` (ROS 1, LZ4 chunks), `.mcap` (`ros1msg`/`ros1`, zstd chunks) or `.csv`, in standard
+//! ROS messages ([`mshgnn_sim::log`]). Any other extension is refused naming these. The flags
+//! become [`SimOptions`]; where the simulator refuses an option, the message names the flag it
+//! came from; the output format and whether it fits the robot are checked before the run.
 
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{Context, Result};
-use mshgnn_sim::{layout_for, simulate, write_recording, Gait, SimError, SimOptions, Terrain};
+use mshgnn_sim::{
+    layout_for, simulate, write_output, Gait, OutputFormat, SimError, SimOptions, Terrain,
+};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -44,7 +50,9 @@ pub struct SimulateArgs {
     /// Seed of the initial-state jitter, the rough terrain and the noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Output `.mat` file.
+    /// Output file; its extension picks the format: `.mat` (the real data sets' table: robots whose
+    /// joints match it, e.g. mini_cheetah, a1), or for any robot a log of standard ROS messages:
+    /// `.bag` (ROS 1, LZ4), `.mcap` (ros1 messages, zstd) or `.csv` (one row per sample).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -59,7 +67,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         .terrain
         .parse()
         .with_context(|| format!("--terrain {}", args.terrain))?;
+    let format = OutputFormat::from_path(&args.out).context("--out")?;
     let robot = load_robot(&args.robot, None)?;
+    format
+        .check_robot(&robot)
+        .with_context(|| format!("--robot {} --out .{}", args.robot, format.extension()))?;
     let config = SimOptions {
         gait,
         seconds: args.seconds,
@@ -72,21 +84,24 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         ..SimOptions::default()
     };
     let rec = simulate(&robot, &config).map_err(with_flag)?;
-    write_recording(&args.out, &rec, &robot)?;
-    let layout = layout_for(&robot);
+    write_output(&args.out, &rec, &robot)?;
+    // The leg order of the `.mat` table; logs keep the robot's own order.
+    let leg_order = (format == OutputFormat::Mat).then(|| layout_for(&robot).legs);
     print_json(&json!({
         "out": args.out.display().to_string(),
+        "format": format.extension(),
         "robot": args.robot,
         "gait": gait.name(),
         "terrain": terrain.name(),
         "noise": args.noise,
         "samples": rec.len(),
         "rate_hz": rec.rate_hz,
-        "leg_order": layout.legs,
+        "leg_order": leg_order,
         "falls": rec.falls,
         "fallen_fraction": rec.fallen_fraction,
         "steps_per_second": rec.steps_per_second,
         "summary": rec.summary(config.seconds.min(2.0) / 2.0),
+        "joint_names": robot.tree.joint_names(),
         "foot_names": robot.tree.foot_names(),
     }))
 }
