@@ -85,7 +85,7 @@ pub enum SimError {
     },
     /// A robot log (bag, MCAP) could not be written.
     #[error(transparent)]
-    Log(#[from] LogError),
+    Log(Box<LogError>),
     /// A message of the log could not be built or encoded (a message definition the decoder
     /// refuses, or a value that does not fit its field).
     #[error("{topic}: {source}")]
@@ -94,7 +94,7 @@ pub enum SimError {
         topic: String,
         /// The message crate's error.
         #[source]
-        source: MsgError,
+        source: Box<MsgError>,
     },
     /// A recording whose array does not hold `len()` rows of the robot's joints or feet.
     #[error(
@@ -114,5 +114,11 @@ impl SimError {
     /// A [`SimError::Kinematics`] for `what`.
     pub(crate) fn kinematics(what: &'static str) -> impl FnOnce(MorphologyError) -> Self {
         move |source| Self::Kinematics { what, source }
+    }
+}
+
+impl From<LogError> for SimError {
+    fn from(e: LogError) -> Self {
+        Self::Log(Box::new(e))
     }
 }

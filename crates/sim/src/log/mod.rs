@@ -185,7 +185,7 @@ impl LogLayout {
             let schema = Schema::parse(type_name, &definition, SchemaEncoding::Ros1Msg).map_err(
                 |source| SimError::Message {
                     topic: type_name.to_string(),
-                    source,
+                    source: Box::new(source),
                 },
             )?;
             let md5sum = definitions::md5sum(&schema);
@@ -324,7 +324,7 @@ impl LogLayout {
             .map(|(v, t)| {
                 encode(&t.schema, encoding, v).map_err(|source| SimError::Message {
                     topic: t.topic.clone(),
-                    source,
+                    source: Box::new(source),
                 })
             })
             .collect()

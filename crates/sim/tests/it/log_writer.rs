@@ -196,7 +196,7 @@ fn check_log(path: &Path, format: LogFormat, robot: &Robot, rec: &Recording) {
 fn bag_holds_every_topic_equal_to_the_recording_and_bz2_reads_the_same() {
     let (robot, rec) = cheetah();
     assert!(rec.len() >= 999);
-    assert!(rec.contacts.iter().any(|&c| c == 0.0) && rec.contacts.iter().any(|&c| c == 1.0));
+    assert!(rec.contacts.contains(&0.0) && rec.contacts.contains(&1.0));
     let dir = tempfile::tempdir().unwrap();
     for (name, compression) in [
         ("lz4.bag", BagCompression::Lz4),
