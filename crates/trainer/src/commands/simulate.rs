@@ -69,9 +69,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         .with_context(|| format!("--terrain {}", args.terrain))?;
     let format = OutputFormat::from_path(&args.out).context("--out")?;
     let robot = load_robot(&args.robot, None)?;
-    format
-        .check_robot(&robot)
-        .with_context(|| format!("--robot {} --out .{}", args.robot, format.extension()))?;
+    format.check_robot(&robot).with_context(|| {
+        format!(
+            "--robot {} --out .{}: the .mat layout is the real data sets' table, for robots \
+                 whose joint names match it (mini_cheetah, a1); .bag, .mcap and .csv fit any robot",
+            args.robot,
+            format.extension()
+        )
+    })?;
     let config = SimOptions {
         gait,
         seconds: args.seconds,
