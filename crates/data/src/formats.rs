@@ -388,15 +388,21 @@ pub fn vertical_names(layout: &MatLayout, robot: &Robot) -> Vec<String> {
         .iter()
         .any(|a| a.role == Role::WorldForceTarget)
     {
-        robot
-            .tree
-            .foot_names()
-            .iter()
-            .map(|f| format!("{f}_z"))
-            .collect()
+        vertical_label_names(robot)
     } else {
         Vec::new()
     }
+}
+
+/// The names of a force store's `vertical` columns: one per foot, robot foot order (`FL_foot_z`).
+/// The `.mat` converter and the log importer both name them here.
+pub fn vertical_label_names(robot: &Robot) -> Vec<String> {
+    robot
+        .tree
+        .foot_names()
+        .iter()
+        .map(|f| format!("{f}_z"))
+        .collect()
 }
 
 /// Names of the target columns of `kind` on `robot`.

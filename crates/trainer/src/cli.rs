@@ -41,7 +41,7 @@ pub enum Command {
     /// Training and inference speed on random data of an experiment's shapes.
     Bench(commands::bench::BenchArgs),
     /// Simulate a robot (stand, walk, trot, pace, bound, pronk; flat or rough ground) and write a
-    /// .mat recording.
+    /// .mat recording or a .bag, .mcap or .csv robot log (the extension picks the writer).
     Simulate(commands::simulate::SimulateArgs),
 }
 

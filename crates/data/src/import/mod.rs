@@ -193,12 +193,7 @@ pub fn import(
             columns: names.len(),
             names,
             vertical: if mapping.task == Task::Grf {
-                robot
-                    .tree
-                    .foot_names()
-                    .iter()
-                    .map(|f| format!("{f}_z"))
-                    .collect()
+                crate::formats::vertical_label_names(robot)
             } else {
                 Vec::new()
             },

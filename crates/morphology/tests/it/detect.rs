@@ -593,7 +593,13 @@ pub(crate) fn radial_urdf_with(legs: usize, decimals: usize, jitter: &[f64]) -> 
         let t = 2.0 * std::f64::consts::PI * k as f64 / legs as f64
             + jitter.get(k).copied().unwrap_or(0.0);
         let l = format!("L{k}");
-        let hip = format!("{:.*} {:.*} 0", decimals, 0.1 * t.cos(), decimals, 0.1 * t.sin());
+        let hip = format!(
+            "{:.*} {:.*} 0",
+            decimals,
+            0.1 * t.cos(),
+            decimals,
+            0.1 * t.sin()
+        );
         let rpy = format!("0 0 {t:.decimals$}");
         s += &joint(
             &format!("{l}_haa"),

@@ -67,14 +67,7 @@ pub fn run(args: &ImportArgs) -> Result<()> {
         for s in &manifest.sequences {
             eprintln!("{}: {} samples", s.name, s.samples);
         }
-        outln!(
-            "{} sequences, {} samples ({}, robot {}) in {}",
-            manifest.sequences.len(),
-            manifest.total_samples(),
-            manifest.format,
-            manifest.robot,
-            output
-        );
+        outln!("{}", super::preprocess::store_summary(&manifest, &output));
         Ok(())
     }
 }

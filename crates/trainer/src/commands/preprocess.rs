@@ -166,14 +166,22 @@ fn report(args: &PreprocessArgs, manifest: &Manifest) -> Result<()> {
         });
         print_json(&value)
     } else {
-        outln!(
-            "{} sequences, {} samples ({}, robot {}) in {}",
-            manifest.sequences.len(),
-            manifest.total_samples(),
-            manifest.format,
-            manifest.robot,
-            output
-        );
+        outln!("{}", store_summary(&manifest, &output));
         Ok(())
     }
+}
+
+/// The one line `preprocess` and `import` print for the store they wrote.
+pub(crate) fn store_summary(
+    manifest: &mshgnn_data::Manifest,
+    output: &impl std::fmt::Display,
+) -> String {
+    format!(
+        "{} sequences, {} samples ({}, robot {}) in {}",
+        manifest.sequences.len(),
+        manifest.total_samples(),
+        manifest.format,
+        manifest.robot,
+        output
+    )
 }

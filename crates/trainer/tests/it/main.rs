@@ -11,6 +11,7 @@ mod detect_symmetry;
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
 mod hostile_input;
+mod import_roundtrip;
 mod protocol;
 mod run_folder;
 mod settings;

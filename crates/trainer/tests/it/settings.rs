@@ -230,7 +230,16 @@ fn a_report_refuses_a_non_finite_mean_naming_the_file() {
         let mut v: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
         v["last"]["lin_cos"] = serde_json::json!(1.7e308);
-        std::fs::write(&path, serde_json::to_vec(&v).unwrap()).unwrap();
+        let bytes = serde_json::to_vec(&v).unwrap();
+        std::fs::write(&path, &bytes).unwrap();
+        // results.json is under the manifest's checksums: re-sign it, as a run that really
+        // wrote such a value would have, so the report's own check is what is tested.
+        let manifest = run.join("manifest.json");
+        let mut m: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&manifest).unwrap()).unwrap();
+        m["files"]["results.json"] =
+            serde_json::json!(mshgnn_model::checkpoint::manifest::sha256_hex(&bytes));
+        std::fs::write(&manifest, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
     }
     let out = dir.path().join("report");
     let err = refused(
