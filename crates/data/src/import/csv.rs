@@ -7,8 +7,8 @@
 use super::error::ImportError;
 use super::mapping::{CsvOptions, QuatOrder};
 use super::plan::{Elem, Plan, PlannedSignal};
+use super::read::Read;
 use super::resample::Series;
-use super::Read;
 use std::io::BufRead;
 use std::path::Path;
 

@@ -5,8 +5,8 @@
 use super::error::ImportError;
 use super::mapping::{QuatOrder, Stamp};
 use super::plan::{Elem, Plan, PlannedSignal};
+use super::read::Read;
 use super::resample::Series;
-use super::Read;
 use crate::logs::LogReader;
 use crate::msg::{self, FieldKind, FieldPath, MessageEncoding, Schema, Value};
 use crate::solo::Progress;

@@ -18,10 +18,12 @@ pub mod labels;
 pub mod log;
 pub mod mapping;
 pub mod plan;
+pub mod read;
 pub mod resample;
 
 pub use error::ImportError;
 pub use mapping::{Mapping, Split, Task};
+pub use read::Read;
 
 use crate::convert::sequence_name;
 use crate::formats::{target_names, Format, TargetKind, CHANNEL_ORDER};
@@ -35,21 +37,6 @@ use plan::{Plan, PlannedSignal};
 use resample::{align, clock, Series};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// One source's samples, read from one file: which signal, which of its columns, from where.
-#[derive(Debug, Clone)]
-pub struct Read {
-    /// Index into the plan's signals.
-    pub signal: usize,
-    /// The samples.
-    pub series: Series,
-    /// The signal columns its values fill.
-    pub dest: Vec<usize>,
-    /// The topic (empty for CSV).
-    pub topic: String,
-    /// The field path or CSV column pattern.
-    pub field: String,
-}
 
 /// What an import made.
 #[derive(Debug, Clone)]

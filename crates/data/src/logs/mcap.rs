@@ -8,9 +8,11 @@
 //! MCAP specification's "Well-known encodings") are read; others (protobuf, JSON, ...) are listed
 //! by [`crate::logs::LogReader::unsupported_channels`] and their messages skipped.
 
+use crate::logs::atomic::AtomicFile;
+use crate::logs::channel::{wanted, LogChannel, LogMessage};
+use crate::logs::error::LogError;
 use crate::logs::merge::{ChunkLoader, ChunkSpan, Merger};
 use crate::logs::source::{check_limit, Source};
-use crate::logs::{wanted, AtomicFile, LogChannel, LogError, LogMessage};
 use crate::msg::{MessageEncoding, SchemaEncoding};
 use mcap::records::{op, MessageHeader, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};

@@ -7,7 +7,8 @@
 //! order (ties in file order) and, for the usual file whose chunks do not overlap in time, only one
 //! chunk's messages are held at once. Chunks that overlap in time are held together while they do.
 
-use super::{LogError, LogMessage};
+use super::channel::LogMessage;
+use super::error::LogError;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
@@ -119,7 +120,7 @@ impl<L: ChunkLoader> Iterator for Merger<L> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::logs::LogChannel;
+    use crate::logs::channel::LogChannel;
     use crate::msg::{MessageEncoding, SchemaEncoding};
     use std::sync::Arc;
 

@@ -15,71 +15,23 @@
 //!
 //! [`BagWriter`] and [`McapWriter`] write such files, for the simulator and the tests.
 
+mod atomic;
 mod bag;
+mod channel;
 mod error;
 mod mcap;
 mod merge;
 mod source;
 
 pub use bag::{BagCompression, BagConnection, BagWriter, DEFAULT_BAG_CHUNK_BYTES};
+pub use channel::{LogChannel, LogFormat, LogMessage, BAG_MAGIC, MAX_RECORD_BYTES, MCAP_MAGIC};
 pub use error::LogError;
 pub use mcap::{McapChannel, McapCompression, McapWriter};
 
-use crate::msg::{MessageEncoding, SchemaEncoding};
+use channel::wanted;
 use source::Source;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
-
-/// The largest record or chunk (compressed or not) a reader accepts: 1 GiB. Recorders write
-/// chunks of about 768 KiB (`rosbag record`) to a few MiB (MCAP writers); the limit refuses a
-/// corrupt length before it becomes an allocation.
-pub const MAX_RECORD_BYTES: u64 = 1 << 30;
-
-/// The bag magic, first line of a ROS 1 bag v2.0 (ROS wiki Bags/Format/2.0).
-pub const BAG_MAGIC: &[u8] = b"#ROSBAG V2.0\n";
-
-/// The MCAP magic, at the start and end of an MCAP file (the MCAP specification).
-pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
-
-/// The container a log is in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LogFormat {
-    /// A ROS 1 bag, version 2.0.
-    Bag,
-    /// An MCAP file.
-    Mcap,
-}
-
-/// One channel of a log: a bag connection or an MCAP channel with its schema.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct LogChannel {
-    /// The connection id (bag) or channel id (MCAP), unique within the file.
-    pub id: u32,
-    /// The topic, e.g. `/joint_states`.
-    pub topic: String,
-    /// The message type, e.g. `sensor_msgs/JointState` (MCAP: the schema's name).
-    pub type_name: String,
-    /// The message definition the file carries, with its dependencies.
-    pub schema: String,
-    /// How [`Self::schema`] is written.
-    pub schema_encoding: SchemaEncoding,
-    /// How the messages' bytes are laid out.
-    pub message_encoding: MessageEncoding,
-    /// How many messages the index counts on this channel, where it does.
-    pub message_count: Option<u64>,
-}
-
-/// One message: its channel, its log (receive) time and its serialised bytes.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct LogMessage {
-    /// The channel it was logged on.
-    pub channel: Arc<LogChannel>,
-    /// The time it was logged, in nanoseconds since the Unix epoch (a bag's record time, an MCAP
-    /// message's `log_time`).
-    pub log_time_ns: u64,
-    /// Its bytes, in [`LogChannel::message_encoding`].
-    pub data: Vec<u8>,
-}
 
 /// An open log file, its channels and index read.
 pub struct LogReader {
@@ -214,48 +166,5 @@ impl LogReader {
             Inner::Mcap(m) => Box::new(m.messages(topics)?),
         };
         Ok(Messages { inner })
-    }
-}
-
-/// Whether a channel on `topic` passes the filter.
-pub(crate) fn wanted(topics: Option<&[&str]>, topic: &str) -> bool {
-    topics.is_none_or(|t| t.contains(&topic))
-}
-
-/// The writers' temporary file beside the target and its rename into place.
-pub(crate) struct AtomicFile {
-    pub target: PathBuf,
-    pub tmp: PathBuf,
-}
-
-impl AtomicFile {
-    pub fn create(target: &Path) -> Result<(Self, std::fs::File), LogError> {
-        let dir = crate::fsutil::parent_of(target);
-        std::fs::create_dir_all(dir).map_err(|e| LogError::io(dir, "cannot create folder", e))?;
-        let tmp = crate::fsutil::temp_beside(target);
-        let file =
-            std::fs::File::create(&tmp).map_err(|e| LogError::io(&tmp, "cannot create", e))?;
-        Ok((
-            Self {
-                target: target.to_path_buf(),
-                tmp,
-            },
-            file,
-        ))
-    }
-
-    /// Flushes `file` to disk and renames the temporary file onto the target.
-    pub fn commit(&self, file: &std::fs::File) -> Result<(), LogError> {
-        file.sync_all()
-            .map_err(|e| LogError::io(&self.tmp, "cannot flush to disk", e))?;
-        std::fs::rename(&self.tmp, &self.target)
-            .map_err(|e| LogError::io(&self.target, "cannot rename into place", e))?;
-        crate::fsutil::sync_dir(crate::fsutil::parent_of(&self.target));
-        Ok(())
-    }
-
-    /// Removes the temporary file (a writer dropped or failed before `finish`).
-    pub fn discard(&self) {
-        let _ = std::fs::remove_file(&self.tmp);
     }
 }

@@ -1,7 +1,7 @@
 //! Reads byte ranges of a log file, each checked against the file's length before any buffer is
 //! allocated, so a length field that points past the end is an error and never an allocation.
 
-use super::LogError;
+use super::error::LogError;
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};

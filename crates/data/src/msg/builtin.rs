@@ -3,7 +3,7 @@
 //! `builtin_interfaces/Time` and `builtin_interfaces/Duration`, which ROS 2 treats as ordinary
 //! nested messages that some writers leave out of the schema text.
 
-use super::SchemaEncoding;
+use super::encoding::SchemaEncoding;
 
 /// ROS 1 `std_msgs/Header`.
 const ROS1_HEADER: &str = "uint32 seq\ntime stamp\nstring frame_id\n";

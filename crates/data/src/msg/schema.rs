@@ -15,8 +15,8 @@
 //! never recurses without bound whatever the bytes say.
 
 use super::builtin;
+use super::encoding::SchemaEncoding;
 use super::error::MsgError;
-use super::SchemaEncoding;
 use std::collections::HashMap;
 
 /// The deepest nesting of message types a schema may have (the top type is depth 1). Real

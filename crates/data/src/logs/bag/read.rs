@@ -4,9 +4,10 @@
 //! time, decompressed (`none`, `bz2`, `lz4` frames) to exactly the size their header declares.
 
 use super::{op, record_in, Header, BAG_HEADER_RECORD_LEN};
+use crate::logs::channel::{wanted, LogChannel, LogMessage, BAG_MAGIC};
+use crate::logs::error::LogError;
 use crate::logs::merge::{ChunkLoader, ChunkSpan, Merger};
 use crate::logs::source::{check_limit, Source};
-use crate::logs::{wanted, LogChannel, LogError, LogMessage, BAG_MAGIC};
 use crate::msg::{MessageEncoding, SchemaEncoding};
 use std::collections::HashMap;
 use std::io::Read;

@@ -5,7 +5,9 @@
 //! renamed into place by [`BagWriter::finish`], so a reader never sees a half-written bag.
 
 use super::{op, BAG_HEADER_RECORD_LEN};
-use crate::logs::{AtomicFile, LogError, BAG_MAGIC};
+use crate::logs::atomic::AtomicFile;
+use crate::logs::channel::BAG_MAGIC;
+use crate::logs::error::LogError;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
