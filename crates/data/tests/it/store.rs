@@ -440,3 +440,27 @@ fn a_store_written_before_the_checksum_covered_its_manifest_is_refused() {
     assert!(matches!(e, DataError::LegacyStore { .. }), "{e}");
     assert!(e.to_string().contains("mshgnn preprocess"), "{e}");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 96, ..Default::default() })]
+
+    /// A store manifest with bytes flipped anywhere: it loads only if it still says exactly what
+    /// was written (the checksum covers every field); otherwise an error, never a panic.
+    #[test]
+    fn a_mutated_store_manifest_loads_unchanged_or_is_refused(
+        flips in proptest::collection::vec((0.0f64..1.0, 1u8..=255), 1..4),
+    ) {
+        let (dir, text) = split_store();
+        let (original, _) = load_store(dir.path()).unwrap();
+        let mut bytes = text.into_bytes();
+        for (at, mask) in flips {
+            let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
+            bytes[i] ^= mask;
+        }
+        std::fs::write(dir.path().join("manifest.json"), &bytes).unwrap();
+        if let Ok((manifest, _)) = load_store(dir.path()) {
+            // Only an edit that changes no field (white space, say) may pass.
+            proptest::prop_assert_eq!(manifest, original);
+        }
+    }
+}

@@ -342,3 +342,51 @@ fn nan_weights_are_refused_naming_the_file() {
         e => panic!("{e:?}"),
     }
 }
+
+/// A file name a hostile manifest might hold: a plain name, a nested one, or one that climbs out,
+/// is absolute, empty, or holds a separator or NUL.
+fn hostile_name() -> impl proptest::strategy::Strategy<Value = String> {
+    use proptest::prelude::*;
+    prop_oneof![
+        "[a-z]{1,8}(\\.bpk|\\.json)?",
+        "[a-z]{1,4}/[a-z]{1,4}\\.toml",
+        Just("..".to_string()),
+        "\\.\\./[a-z]{1,6}",
+        "[a-z]{1,3}/\\.\\./\\.\\./[a-z]{1,6}",
+        "/[a-z]{1,6}/[a-z]{1,6}",
+        Just(String::new()),
+        "[a-z]{1,3}\\\\[a-z]{1,3}",
+        "[a-z]{1,3}\u{0}[a-z]{1,3}",
+        "[ -~]{0,12}",
+    ]
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 128, ..Default::default() })]
+
+    /// A manifest with any names: it is refused, or every name it holds stays inside the run
+    /// folder (relative, no `..`, no root), so nothing read or renamed through it leaves the folder.
+    #[test]
+    fn a_manifest_with_hostile_names_is_refused_or_names_only_files_inside(
+        names in proptest::collection::vec(hostile_name(), 0..6),
+        epoch in 0usize..5,
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        let files: serde_json::Map<String, serde_json::Value> = names
+            .iter()
+            .map(|n| (n.clone(), serde_json::json!("00")))
+            .collect();
+        let text = serde_json::json!({ "epoch": epoch, "files": files });
+        std::fs::write(dir.path().join(files::MANIFEST), text.to_string()).unwrap();
+        if let Ok(Some(m)) = mshgnn_model::checkpoint::RunManifest::read(dir.path()) {
+            for name in m.files.keys() {
+                let path = Path::new(name);
+                proptest::prop_assert!(
+                    !name.is_empty()
+                        && path.components().all(|c| matches!(c, std::path::Component::Normal(_))),
+                    "{name:?} passed"
+                );
+            }
+        }
+    }
+}
