@@ -534,3 +534,67 @@ fn a_csv_file_imports_and_a_short_row_is_refused_naming_row_and_column() {
         "{e}"
     );
 }
+
+/// The bag `scripts/make-rosbags-fixture.py` wrote with Python `rosbags` (LZ4 chunks, its own
+/// serialiser), imported through a mapping of the same topics with contacts from the foot force:
+/// every value is the formula the script wrote it from.
+#[test]
+fn a_bag_written_by_python_rosbags_imports_to_the_values_its_script_wrote() {
+    let bag = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/rosbags-mini_cheetah.bag");
+    let text = std::fs::read_to_string(mapping_path())
+        .unwrap()
+        .replace("rate_hz = 1000.0", "rate_hz = 500.0");
+    // No contact topic in that bag: contacts from the vertical force, 30 N on, in one tick.
+    let contact = text.find("[signals.contact]").unwrap();
+    let text = format!(
+        "{}[signals.contact]\nthreshold_n = 30.0\nsource = \"force\"\n",
+        &text[..contact]
+    );
+    let m = Mapping::parse(&text, Path::new("rosbags.toml")).unwrap();
+    let robot = load_robot("mini_cheetah", None).unwrap();
+    let imp = import(&m, &robot, std::slice::from_ref(&bag), &mut ()).unwrap();
+    assert_eq!(imp.sequences.len(), 1);
+    assert_eq!(imp.sequences[0].samples, 200);
+    // The script's joint order: FL, FR, RL, RR legs; hip, thigh, calf.
+    let script: Vec<String> = ["FL", "FR", "RL", "RR"]
+        .iter()
+        .flat_map(|l| ["hip", "thigh", "calf"].map(|p| format!("{l}_{p}_joint")))
+        .collect();
+    let names = robot.tree.joint_names();
+    let feet = robot.tree.foot_names();
+    for k in [0usize, 1, 73, 199] {
+        let kf = k as f64;
+        for (r, name) in names.iter().enumerate() {
+            let j = script.iter().position(|s| s == name).unwrap() as f64;
+            assert_eq!(
+                channel(&imp, "q", k)[r],
+                (0.01 * j + 0.001 * kf) as f32,
+                "q {name} {k}"
+            );
+            assert_eq!(
+                channel(&imp, "dq", k)[r],
+                (0.5 - 0.002 * j * kf) as f32,
+                "dq {name}"
+            );
+            assert_eq!(
+                channel(&imp, "tau", k)[r],
+                (0.1 * j - 0.0005 * kf) as f32,
+                "tau {name}"
+            );
+        }
+        assert_eq!(channel(&imp, "imu_acc", k), [(0.1 * kf) as f32, -0.2, 9.81]);
+        assert_eq!(
+            channel(&imp, "imu_omega", k),
+            [0.01, (0.02 * kf) as f32, -0.03]
+        );
+        let labels = &imp.sequences[0].targets[k * feet.len()..(k + 1) * feet.len()];
+        for (f, foot) in feet.iter().enumerate() {
+            let leg = ["FL_foot", "FR_foot", "RL_foot", "RR_foot"]
+                .iter()
+                .position(|s| s == foot)
+                .unwrap();
+            let down = (k + 25 * leg) % 100 < 50;
+            assert_eq!(labels[f], f32::from(u8::from(down)), "{foot} at {k}");
+        }
+    }
+}
