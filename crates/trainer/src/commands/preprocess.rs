@@ -166,7 +166,7 @@ fn report(args: &PreprocessArgs, manifest: &Manifest) -> Result<()> {
         });
         print_json(&value)
     } else {
-        outln!("{}", store_summary(&manifest, &output));
+        outln!("{}", store_summary(manifest, &output));
         Ok(())
     }
 }
