@@ -561,6 +561,19 @@ fn emlp_and_ecnn_are_equivariant_on_every_shipped_robot_and_group() {
     assert!(checked.len() >= 6, "{checked:?}");
 }
 
+/// Adds a constant to every float parameter: a module of the same shape whose outputs differ.
+struct Shift(f32);
+
+impl burn::module::ModuleMapper for Shift {
+    fn map_float<const D: usize>(
+        &mut self,
+        param: burn::module::Param<Tensor<D>>,
+    ) -> burn::module::Param<Tensor<D>> {
+        let shift = self.0;
+        param.map(|t| t.add_scalar(shift))
+    }
+}
+
 #[test]
 fn record_bytes_round_trip_restores_emlp_and_ecnn_outputs() {
     use burn::module::Module;
@@ -571,7 +584,9 @@ fn record_bytes_round_trip_restores_emlp_and_ecnn_outputs() {
     let w = net.encoder.layout.width;
     let x = Tensor::<2>::from_data(TensorData::new(random(3 * w, 4), [3, w]), &dev);
     let bytes = model.clone().into_record().into_bytes().unwrap();
-    let fresh = Emlp::new(&net, 32, 3, &dev).unwrap();
+    // Shifted rather than drawn anew: NdArray's RNG is one process-wide stream that the tests
+    // beside this one reseed, so a second draw may repeat the first.
+    let fresh = model.clone().map(&mut Shift(0.25));
     assert_ne!(
         to_vec(fresh.forward(x.clone())),
         to_vec(model.forward(x.clone()))
@@ -586,8 +601,12 @@ fn record_bytes_round_trip_restores_emlp_and_ecnn_outputs() {
     let w = net.encoder.layout.width;
     let x = Tensor::<3>::from_data(TensorData::new(random(2 * 8 * w, 5), [2, 8, w]), &dev);
     let bytes = model.clone().into_record().into_bytes().unwrap();
-    let loaded = Ecnn::new(&net, &dev)
-        .unwrap()
+    let fresh = model.clone().map(&mut Shift(0.25));
+    assert_ne!(
+        to_vec(fresh.forward(x.clone())),
+        to_vec(model.forward(x.clone()))
+    );
+    let loaded = fresh
         .try_load_record(ModuleRecord::from_bytes(bytes).unwrap())
         .unwrap();
     assert_eq!(to_vec(loaded.forward(x.clone())), to_vec(model.forward(x)));

@@ -25,7 +25,9 @@ fn record_file_round_trip_gives_identical_outputs() {
         // The record reads the file lazily: keep it until the record has been applied.
         let record = ModuleRecord::load(&path).unwrap();
 
-        let fresh = config.init(&topology, &device).unwrap();
+        // Redrawn from a seed of its own: a second init from NdArray's shared stream may repeat
+        // the first when a test beside this one reseeds it.
+        let fresh = model.clone().map(&mut common::Redraw::new(99));
         assert_ne!(
             to_vec(fresh.forward(inputs.clone())),
             before,
