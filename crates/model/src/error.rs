@@ -132,4 +132,12 @@ pub enum ModelError {
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
     TensorRead(#[from] burn::tensor::TensorReadError),
+    /// A prediction came out NaN or infinite (a non-finite input, or weights that overflow).
+    #[error("the prediction of window {index} is not finite (column {column})")]
+    NonFinite {
+        /// Position of the window in the batch.
+        index: usize,
+        /// The first column that is not finite.
+        column: String,
+    },
 }

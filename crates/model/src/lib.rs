@@ -20,7 +20,9 @@
 //! - [`kinds`]: [`AnyModel`], every model kind behind one type, and the equivariance check over
 //!   any of them;
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
-//!   read back without the trainer.
+//!   read back without the trainer;
+//! - [`predictor`]: [`Predictor`], a loaded run between physical windows and physical
+//!   predictions, with the names and units of both.
 
 pub mod backend;
 pub mod channels;
@@ -38,6 +40,8 @@ pub mod frozen;
 pub mod kinds;
 
 pub mod checkpoint;
+
+pub mod predictor;
 
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::hgnn::conv::{RelationConv, RelationConvConfig};
@@ -62,4 +66,5 @@ pub use crate::kinds::any_model::{AnyModel, HostInputs, ModelInputs};
 pub use crate::kinds::equivariance::{
     check_equivariance, check_equivariance_any, check_equivariance_with, EquivarianceReport,
 };
+pub use crate::predictor::{OutputColumn, Predictor, Unit};
 pub use crate::spec::{ModelKind, ModelSpec, Task, WindowNorm};

@@ -34,6 +34,8 @@ pub enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
     Eval(commands::eval::EvalArgs),
+    /// A trained run's predictions over logs or stores, in physical units, to CSV or .npz.
+    Predict(commands::predict::PredictArgs),
     /// The paper's tables and figures from finished runs and sweeps.
     Report(commands::report::ReportArgs),
     /// Train an experiment at every combination of seeds, training ratios and model sizes.
@@ -58,6 +60,7 @@ impl Cli {
             Command::Import(a) => commands::import::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
+            Command::Predict(a) => commands::predict::run(a),
             Command::Sweep(a) => commands::sweep::run(a),
             Command::Report(a) => commands::report::run(a),
             Command::Bench(a) => commands::bench::run(a),

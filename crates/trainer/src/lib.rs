@@ -15,6 +15,7 @@ pub mod evaluation;
 pub mod experiment;
 pub mod metrics;
 pub mod output;
+pub mod prediction;
 pub mod report;
 pub mod resume;
 pub mod robots;

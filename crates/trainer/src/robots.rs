@@ -59,3 +59,16 @@ pub fn load_robot(name_or_path: &str, urdf: Option<&Path>) -> Result<Robot> {
     Robot::from_symmetry_file(&path, urdf)
         .with_context(|| format!("loading robot \"{name_or_path}\""))
 }
+
+/// The robot a mapping file names (docs/importing.md): a path beside the mapping file, else a
+/// name or path as [`load_robot`] takes it.
+pub fn mapping_robot(mapping: &Path, robot: &str) -> Result<Robot> {
+    let beside = mapping
+        .parent()
+        .map(|d| d.join(robot))
+        .filter(|p| p.exists());
+    match beside {
+        Some(p) => load_robot(&p.to_string_lossy(), None),
+        None => load_robot(robot, None),
+    }
+}

@@ -46,6 +46,10 @@ pub struct RunInfo {
     pub stopped: Option<String>,
     /// Training windows used, validation windows, test windows.
     pub windows: [usize; 3],
+    /// The training store's sample rate (absent in older runs and for generated stores):
+    /// `predict` refuses a log at another rate, whose windows would span another time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
 }
 
 /// The git commit baked in at build time, if any.

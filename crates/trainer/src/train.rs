@@ -344,6 +344,7 @@ fn run_info(
         best_val_loss: None,
         stopped: None,
         windows: [data.train.len(), data.val.len(), data.test.len()],
+        rate_hz: data.manifest.rate_hz,
     })
 }
 

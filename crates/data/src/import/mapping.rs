@@ -216,6 +216,13 @@ pub struct Mapping {
     /// The file it was read from (for messages).
     #[serde(skip)]
     pub path: PathBuf,
+    /// Whether the targets are read ([`Mapping::inputs_only`] turns it off).
+    #[serde(skip, default = "yes")]
+    pub labels: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The default alignment tolerance, in seconds.
@@ -276,6 +283,16 @@ impl Mapping {
         .into_iter()
         .filter_map(|(n, s)| s.as_ref().map(|s| (n, s)))
         .collect()
+    }
+
+    /// The mapping without its labels: the inputs of a log that has no contact or force topic
+    /// (what `mshgnn predict` reads), giving sequences with no target columns.
+    pub fn inputs_only(mut self) -> Self {
+        self.labels = false;
+        self.signals.contact = None;
+        self.signals.force = None;
+        self.signals.foot_force = None;
+        self
     }
 
     /// The signal of store name `name`, if mapped.

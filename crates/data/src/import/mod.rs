@@ -166,7 +166,11 @@ pub fn import(
         Task::Contact => TargetKind::Contact,
         Task::Grf => TargetKind::Grf,
     };
-    let names = target_names(kind, robot);
+    let names = if mapping.labels {
+        target_names(kind, robot)
+    } else {
+        Vec::new()
+    };
     let header = StoreHeader {
         format: match mapping.task {
             Task::Contact => Format::UmichContact,
@@ -179,7 +183,7 @@ pub fn import(
             kind,
             columns: names.len(),
             names,
-            vertical: if mapping.task == Task::Grf {
+            vertical: if mapping.task == Task::Grf && mapping.labels {
                 crate::formats::vertical_label_names(robot)
             } else {
                 Vec::new()
@@ -427,6 +431,7 @@ fn rows(
         offset += w;
     }
     let (targets, vertical) = match mapping.task {
+        _ if !mapping.labels => (Vec::new(), Vec::new()),
         Task::Contact => (contact_targets(mapping, plan, &data, n)?, Vec::new()),
         Task::Grf => grf_targets(mapping, plan, file, &data, n)?,
     };

@@ -4,7 +4,7 @@
 
 use crate::outln;
 use crate::output::print_json;
-use crate::robots::load_robot;
+use crate::robots::mapping_robot;
 use crate::solo::StderrProgress;
 use anyhow::{Context, Result};
 use mshgnn_data::import::{import, Mapping};
@@ -31,16 +31,7 @@ pub struct ImportArgs {
 /// Runs `mshgnn import`.
 pub fn run(args: &ImportArgs) -> Result<()> {
     let mapping = Mapping::load(&args.mapping)?;
-    // The robot: a path beside the mapping file, else a name or path as `preprocess` takes it.
-    let beside = args
-        .mapping
-        .parent()
-        .map(|d| d.join(&mapping.robot))
-        .filter(|p| p.exists());
-    let robot = match beside {
-        Some(p) => load_robot(&p.to_string_lossy(), None)?,
-        None => load_robot(&mapping.robot, None)?,
-    };
+    let robot = mapping_robot(&args.mapping, &mapping.robot)?;
     let imported = import(
         &mapping,
         &robot,

@@ -8,6 +8,7 @@ pub mod eval;
 pub mod graph;
 pub mod import;
 pub mod params;
+pub mod predict;
 pub mod preprocess;
 pub mod report;
 pub mod robot;

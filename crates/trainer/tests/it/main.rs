@@ -12,6 +12,7 @@ mod detect_symmetry;
 mod fixtures_data;
 mod hostile_input;
 mod import_roundtrip;
+mod predict;
 mod protocol;
 mod run_folder;
 mod settings;

@@ -1,0 +1,207 @@
+//! [`Predictor`]: a loaded run's network between physical windows and physical predictions.
+
+use super::columns::{input_columns, output_columns, OutputColumn};
+use super::heads::{contact_from_pairs, contact_from_states};
+use crate::checkpoint::{files, Checkpoint, CheckpointError};
+use crate::error::ModelError;
+use crate::frozen::{FrozenNet, Workspace};
+use crate::hgnn::network::Network;
+use crate::kinds::any_model::{AnyModel, HostInputs};
+use crate::spec::{ModelSpec, Task};
+use crate::standardize::Standardizer;
+use burn::tensor::Device;
+
+/// What runs the network: the frozen host path for the graph networks (a control loop's path),
+/// Burn on NdArray for the baselines, which the frozen path does not know.
+#[derive(Debug)]
+enum Engine {
+    Frozen(FrozenNet, Box<Workspace>),
+    Burn(Box<AnyModel>, Device),
+}
+
+/// A trained network that takes windows in physical units, in the column order of
+/// [`Predictor::input_columns`], and gives predictions in physical units, one row of
+/// [`Predictor::columns`] per window.
+///
+/// It applies what training applied around the network: the input standardisation of
+/// history-1 runs before it, and the inverse of the target standardisation (momentum) after
+/// it, so a momentum comes out in kg m/s and kg m^2/s; contact logits become a probability and a
+/// state per foot.
+#[derive(Debug)]
+pub struct Predictor {
+    net: Network,
+    engine: Engine,
+    inputs: Option<Standardizer>,
+    targets: Option<Standardizer>,
+    columns: Vec<OutputColumn>,
+    input_names: Vec<String>,
+    feet: usize,
+    scratch: Vec<f32>,
+    raw: Vec<f32>,
+    out: Vec<f32>,
+}
+
+impl Predictor {
+    /// The predictor of a loaded checkpoint.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::TensorRead`] if a graph network's weights cannot be read back.
+    pub fn new(checkpoint: &Checkpoint) -> Result<Self, ModelError> {
+        let net = checkpoint.net.clone();
+        let engine = match checkpoint.model.graph() {
+            Some(graph) => Engine::Frozen(FrozenNet::new(graph, &net.encoder)?, Box::default()),
+            None => Engine::Burn(
+                Box::new(checkpoint.model.clone()),
+                crate::backend::ndarray(),
+            ),
+        };
+        let tree = &checkpoint.robot.tree;
+        let (joints, feet) = (tree.joint_names(), tree.foot_names());
+        let columns = output_columns(&checkpoint.spec, &feet);
+        let input_names = input_columns(&net.encoder.layout, &joints, &feet);
+        Ok(Self {
+            engine,
+            inputs: checkpoint.standardization.inputs.clone(),
+            targets: checkpoint.standardization.targets.clone(),
+            columns,
+            input_names,
+            feet: feet.len(),
+            net,
+            scratch: Vec::new(),
+            raw: Vec::new(),
+            out: Vec::new(),
+        })
+    }
+
+    /// Loads the run folder (or weights file inside one) at `path` with its own robot copy, on
+    /// the CPU, refusing files changed since training.
+    ///
+    /// # Errors
+    ///
+    /// As [`crate::checkpoint::load_checkpoint`]; [`CheckpointError::Model`] when the
+    /// network's weights cannot be read back.
+    pub fn load(path: &std::path::Path) -> Result<Self, CheckpointError> {
+        let device = crate::backend::ndarray();
+        let checkpoint = crate::checkpoint::load_checkpoint(
+            path,
+            crate::checkpoint::RobotSource::RunFolder,
+            &device,
+        )?;
+        Self::new(&checkpoint).map_err(|source| CheckpointError::Model {
+            path: checkpoint.run_dir.join(files::CONFIG),
+            source,
+        })
+    }
+
+    /// The model spec of the run.
+    pub fn spec(&self) -> &ModelSpec {
+        &self.net.spec
+    }
+
+    /// Time steps per window.
+    pub fn history(&self) -> usize {
+        self.net.encoder.history
+    }
+
+    /// Columns per time step.
+    pub fn width(&self) -> usize {
+        self.net.encoder.layout.width
+    }
+
+    /// Values per window: `history * width`, time-major.
+    pub fn window_len(&self) -> usize {
+        self.history() * self.width()
+    }
+
+    /// The names of one time step's columns, in order.
+    pub fn input_columns(&self) -> &[String] {
+        &self.input_names
+    }
+
+    /// The physical output columns, in order.
+    pub fn columns(&self) -> &[OutputColumn] {
+        &self.columns
+    }
+
+    /// Numbers per window of [`Predictor::predict`]'s output.
+    pub fn n_out(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Predicts a batch of physical windows: `[batch, n_out]` row-major in physical units,
+    /// borrowed until the next call.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::EmptyBatch`], [`ModelError::WindowLength`] for a window of the wrong size,
+    /// [`ModelError::NonFinite`] naming the first window whose prediction is NaN or infinite.
+    pub fn predict(&mut self, windows: &[&[f32]]) -> Result<&[f32], ModelError> {
+        if windows.is_empty() {
+            return Err(ModelError::EmptyBatch);
+        }
+        let expected = self.window_len();
+        if let Some((index, w)) = windows
+            .iter()
+            .enumerate()
+            .find(|(_, w)| w.len() != expected)
+        {
+            return Err(ModelError::WindowLength {
+                index,
+                expected,
+                actual: w.len(),
+            });
+        }
+        self.scratch.clear();
+        for w in windows {
+            self.scratch.extend_from_slice(w);
+        }
+        if let Some(s) = &self.inputs {
+            s.apply(&mut self.scratch);
+        }
+        let refs: Vec<&[f32]> = self.scratch.chunks(expected).collect();
+        let batch = refs.len();
+        let mut states = None;
+        match &mut self.engine {
+            Engine::Frozen(frozen, ws) => {
+                let raw = frozen.predict(&refs, ws)?;
+                self.raw.clear();
+                self.raw.extend_from_slice(raw);
+            }
+            Engine::Burn(model, device) => {
+                let out = model.forward(HostInputs::of(&self.net, &refs).into_tensors(device));
+                self.raw = out.prediction.try_into_vec_as::<f32>()?;
+                if let Some(s) = out.states {
+                    states = Some(s.try_into_vec_as::<f32>()?);
+                }
+            }
+        }
+        let n_out = self.columns.len();
+        self.out.clear();
+        self.out.resize(batch * n_out, 0.0);
+        match self.net.spec.task {
+            Task::Contact => match &states {
+                Some(states) => {
+                    let per = states.len() / batch;
+                    for (s, o) in states.chunks(per).zip(self.out.chunks_mut(n_out)) {
+                        contact_from_states(s, self.feet, o);
+                    }
+                }
+                None => contact_from_pairs(&self.raw, &mut self.out),
+            },
+            Task::Grf | Task::Com => {
+                self.out.copy_from_slice(&self.raw);
+                if let Some(t) = &self.targets {
+                    t.invert(&mut self.out);
+                }
+            }
+        }
+        if let Some(at) = self.out.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite {
+                index: at / n_out,
+                column: self.columns[at % n_out].name.clone(),
+            });
+        }
+        Ok(&self.out)
+    }
+}
