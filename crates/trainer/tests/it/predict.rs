@@ -135,18 +135,55 @@ fn simulate(out: &Path, seconds: &str) {
     ]);
 }
 
+/// Checks that the per-leg F1 of predict's `rows` on `store` is `eval --data store`'s.
+fn assert_f1_is_evals(run: &Path, store: &Path, rows: &[Row]) {
+    let o = ok(&["eval", "--json", "--checkpoint", s(run), "--data", s(store)]);
+    let want: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (_, seqs) = load_store(store).unwrap();
+    let feet = 4;
+    let mut f1 = Vec::new();
+    for f in 0..feet {
+        let (mut tp, mut fp, mut fneg) = (0.0, 0.0, 0.0);
+        for (name, k, v) in rows {
+            let seq = seqs.iter().find(|q| &q.name == name).unwrap();
+            let truth = seq.targets[k * feet + f] > 0.5;
+            let pred = v[2 * f + 1] > 0.5;
+            match (pred, truth) {
+                (true, true) => tp += 1.0,
+                (true, false) => fp += 1.0,
+                (false, true) => fneg += 1.0,
+                _ => {}
+            }
+        }
+        f1.push(if tp == 0.0 {
+            0.0
+        } else {
+            2.0 * tp / (2.0 * tp + fp + fneg)
+        });
+    }
+    let mean = f1.iter().sum::<f64>() / feet as f64;
+    let e = want["f1_avg"].as_f64().unwrap();
+    assert!((mean - e).abs() < 1e-9, "predict F1 {mean}, eval {e}");
+    assert_eq!(rows.len() as u64, want["test_windows"].as_u64().unwrap());
+}
+
 fn contact_config(dir: &Path, store: &Path) -> PathBuf {
+    contact_config_of(
+        dir,
+        store,
+        "kind = \"ms-hgnn\"\ngroup = \"c2\"\nhidden = 8\nlayers = 2",
+    )
+}
+
+fn contact_config_of(dir: &Path, store: &Path, kind: &str) -> PathBuf {
     let text = format!(
         r#"name = "tiny-contact"
 [model]
 task = "contact"
 robot = "mini_cheetah"
-kind = "ms-hgnn"
-group = "c2"
+{kind}
 inputs = ["imu_acc", "imu_omega", "q", "dq", "p", "v"]
 history = 8
-hidden = 8
-layers = 2
 window_norm = "per-channel"
 [data]
 store = {store:?}
@@ -158,7 +195,7 @@ epochs = 1
 seed = 0
 "#
     );
-    let path = dir.join("contact.toml");
+    let path = dir.join(format!("contact-{}.toml", kind.len()));
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -219,41 +256,7 @@ fn a_bags_contact_predictions_equal_its_stores_and_give_evals_f1() {
         }
     }
     // Every window of the store is a test window of eval --data: the same per-leg F1.
-    let o = ok(&[
-        "eval",
-        "--json",
-        "--checkpoint",
-        s(&run),
-        "--data",
-        s(&store),
-    ]);
-    let want: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let (_, seqs) = load_store(&store).unwrap();
-    let feet = 4;
-    let mut f1 = Vec::new();
-    for f in 0..feet {
-        let (mut tp, mut fp, mut fneg) = (0.0, 0.0, 0.0);
-        for (name, k, v) in &rows {
-            let seq = seqs.iter().find(|q| &q.name == name).unwrap();
-            let truth = seq.targets[k * feet + f] > 0.5;
-            let pred = v[2 * f + 1] > 0.5;
-            match (pred, truth) {
-                (true, true) => tp += 1.0,
-                (true, false) => fp += 1.0,
-                (false, true) => fneg += 1.0,
-                _ => {}
-            }
-        }
-        f1.push(if tp == 0.0 {
-            0.0
-        } else {
-            2.0 * tp / (2.0 * tp + fp + fneg)
-        });
-    }
-    let mean = f1.iter().sum::<f64>() / feet as f64;
-    let e = want["f1_avg"].as_f64().unwrap();
-    assert!((mean - e).abs() < 1e-9, "predict F1 {mean}, eval {e}");
-    assert_eq!(rows.len() as u64, want["test_windows"].as_u64().unwrap());
+    assert_f1_is_evals(&run, &store, &rows);
 
     // Bad input: each refused with exit 1 and nothing written.
     let out = d.join("never.csv");
@@ -385,4 +388,44 @@ fn a_store_of_another_robot_or_rate_is_refused_naming_what_differs() {
         s(&d.join("p.csv")),
     ]);
     assert!(e.contains("500 Hz") && e.contains("1000 Hz"), "{e}");
+}
+
+#[test]
+fn a_cnn_baselines_contact_state_logits_become_per_foot_probabilities_and_states() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let bag = d.join("trot.bag");
+    simulate(&bag, "0.12");
+    let mapping = root().join("configs/imports/sim-bag.toml");
+    let store = d.join("store");
+    ok(&[
+        "import",
+        "--mapping",
+        s(&mapping),
+        "--input",
+        s(&bag),
+        "--output",
+        s(&store),
+    ]);
+    let config = contact_config_of(d, &store, "kind = \"cnn\"");
+    let run = d.join("run");
+    train(&config, &run, &[]);
+    let out = d.join("p.csv");
+    ok(&[
+        "predict",
+        "--checkpoint",
+        s(&run),
+        "--input",
+        s(&store),
+        "--out",
+        s(&out),
+    ]);
+    let (header, rows) = read_csv(&out);
+    assert_eq!(header.len(), 3 + 8, "{header:?}");
+    for (_, _, v) in &rows {
+        for foot in v.chunks(2) {
+            assert!((0.0..=1.0).contains(&foot[0]), "{foot:?}");
+        }
+    }
+    assert_f1_is_evals(&run, &store, &rows);
 }
