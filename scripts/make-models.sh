@@ -16,6 +16,10 @@ declare -A config=(
   [sim-contact-mini_cheetah-k4]=configs/experiments/sim-contact-mini_cheetah-k4.toml
   [sim-grf-a1-c2-3d]=configs/experiments/sim-grf-a1-c2-3d.toml
 )
+# The contact model trains 15 epochs instead of its config's 30, to fit a session on 2 cores.
+declare -A extra=(
+  [sim-contact-mini_cheetah-k4]="--epochs 15"
+)
 names=("$@")
 if [[ ${#names[@]} -eq 0 ]]; then
   names=(solo-com-c2 solo-com-k4 sim-contact-mini_cheetah-k4 sim-grf-a1-c2-3d)
@@ -26,7 +30,8 @@ for name in "${names[@]}"; do
   out="models/$name"
   rm -rf "$out"
   start=$(date +%s)
-  "$bin" train --quiet --config "$cfg" --out "$out" --seed 0
+  # shellcheck disable=SC2086
+  "$bin" train --quiet --config "$cfg" --out "$out" --seed 0 ${extra[$name]:-}
   "$bin" eval --json --checkpoint "$out" > "models/$name.eval.json"
   rm -f "$out/last.bpk" "$out/last-optim.bpk"
   echo "$name: $(( $(date +%s) - start )) s; $(du -sh "$out" | cut -f1)" >&2

@@ -13,5 +13,6 @@ mod morphological_layout;
 mod param_counts;
 mod record;
 mod reference_agreement;
+mod shipped_models;
 mod training;
 mod validate;
