@@ -248,6 +248,35 @@ pub fn read_npz<T: ndarray_npy::ReadableElement>(
     bytes: &[u8],
     key: &str,
 ) -> Result<Array2<T>, DataError> {
+    let npy = npz_entry(path, bytes, key)?;
+    decode_npy::<T, ndarray::Ix2>(path, key, &npy)
+}
+
+/// The names of the arrays in npz `bytes` (their entries' names without `.npy`), in archive
+/// order.
+///
+/// # Errors
+/// [`DataError::Npz`] (key `*`) when `bytes` is not a zip archive.
+pub fn npz_keys(path: &Path, bytes: &[u8]) -> Result<Vec<String>, DataError> {
+    let zip = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| DataError::Npz {
+        path: path.to_path_buf(),
+        key: "*".into(),
+        problem: format!("not a readable .npz file: {e}"),
+    })?;
+    Ok(zip
+        .file_names()
+        .filter_map(|n| n.strip_suffix(".npy"))
+        .map(String::from)
+        .collect())
+}
+
+/// The `.npy` bytes of array `key` in npz `bytes` (stored or deflated), the entry's claimed size
+/// checked against the archive's before reading.
+///
+/// # Errors
+/// [`DataError::Npz`] naming the key: not an archive, no such entry, an entry that claims more
+/// bytes than the archive holds or cannot be inflated.
+pub fn npz_entry(path: &Path, bytes: &[u8], key: &str) -> Result<Vec<u8>, DataError> {
     let npz_error = |key: &str, problem: String| DataError::Npz {
         path: path.to_path_buf(),
         key: key.to_string(),
@@ -259,11 +288,13 @@ pub fn read_npz<T: ndarray_npy::ReadableElement>(
         .by_name(&format!("{key}.npy"))
         .map_err(|e| npz_error(key, e.to_string()))?;
     let size = entry.size();
-    if size > bytes.len() as u64 {
+    // A deflated entry (`numpy.savez_compressed`) inflates past its own size, but deflate's
+    // ratio is at most about 1032:1 (zlib.net, "zlib Technical Details").
+    if size > (bytes.len() as u64).saturating_mul(1032) {
         return Err(npz_error(
             key,
             format!(
-                "its entry claims {size} bytes, more than the {} of the whole archive",
+                "its entry claims {size} bytes, more than the {} of the whole archive can hold",
                 bytes.len()
             ),
         ));
@@ -273,10 +304,31 @@ pub fn read_npz<T: ndarray_npy::ReadableElement>(
         .take(size)
         .read_to_end(&mut npy)
         .map_err(|e| npz_error(key, e.to_string()))?;
-    drop(entry);
-    let mut cursor = Cursor::new(&npy[..]);
+    Ok(npy)
+}
+
+/// Decodes `.npy` bytes as an array of element type `T` and dimension `D` (`IxDyn` for any).
+///
+/// The header's shape is checked against the bytes stored before anything is allocated:
+/// `ndarray-npy` allocates the shape's length first, so a header claiming a huge shape would
+/// otherwise end the process on a failed allocation instead of giving an error.
+///
+/// # Errors
+/// [`DataError::Npz`] naming the key: a bad header, a shape beyond the data, another element
+/// type or dimension.
+pub fn decode_npy<T: ndarray_npy::ReadableElement, D: ndarray::Dimension>(
+    path: &Path,
+    key: &str,
+    npy: &[u8],
+) -> Result<ndarray::Array<T, D>, DataError> {
+    let npz_error = |problem: String| DataError::Npz {
+        path: path.to_path_buf(),
+        key: key.to_string(),
+        problem,
+    };
+    let mut cursor = Cursor::new(npy);
     let header = ndarray_npy::npy::header::Header::from_reader(&mut cursor)
-        .map_err(|e| npz_error(key, e.to_string()))?;
+        .map_err(|e| npz_error(e.to_string()))?;
     let stored = npy.len() as u64 - cursor.position();
     let needed = header
         .shape
@@ -284,15 +336,12 @@ pub fn read_npz<T: ndarray_npy::ReadableElement>(
         .try_fold(1u64, |acc, &d| acc.checked_mul(d as u64))
         .and_then(|n| n.checked_mul(std::mem::size_of::<T>() as u64));
     if needed.is_none_or(|n| n > stored) {
-        return Err(npz_error(
-            key,
-            format!(
-                "its header claims shape {:?}, more values than the {stored} data bytes stored",
-                header.shape
-            ),
-        ));
+        return Err(npz_error(format!(
+            "its header claims shape {:?}, more values than the {stored} data bytes stored",
+            header.shape
+        )));
     }
-    Array2::<T>::read_npy(Cursor::new(&npy[..])).map_err(|e| npz_error(key, e.to_string()))
+    ndarray::Array::<T, D>::read_npy(Cursor::new(npy)).map_err(|e| npz_error(e.to_string()))
 }
 
 fn invalid(what: impl Into<String>, problem: impl Into<String>) -> DataError {
