@@ -7,7 +7,7 @@
 use super::error::ImportError;
 use super::mapping::{CsvOptions, QuatOrder};
 use super::plan::{Elem, Plan, PlannedSignal};
-use super::read::Read;
+use super::read::{Origin, Read};
 use super::resample::Series;
 use std::io::BufRead;
 use std::path::Path;
@@ -269,6 +269,7 @@ pub fn read(
                 series: s,
                 topic: String::new(),
                 field: signals[si].spec.column.clone().unwrap_or_default(),
+                origin: Origin::Csv,
             }
         })
         .collect())

@@ -5,7 +5,7 @@
 use super::error::ImportError;
 use super::mapping::{QuatOrder, Stamp};
 use super::plan::{Elem, Plan, PlannedSignal};
-use super::read::Read;
+use super::read::{Origin, Read};
 use super::resample::Series;
 use crate::logs::LogReader;
 use crate::msg::{self, FieldKind, FieldPath, MessageEncoding, Schema, Value};
@@ -463,6 +463,7 @@ pub fn read(
             dest: s.dest,
             topic: s.topic,
             field: s.field,
+            origin: Origin::Log,
         })
         .collect())
 }

@@ -104,6 +104,8 @@ pub struct SignalSpec {
     pub elements: Option<Vec<String>>,
     /// The CSV column pattern (`q.{joint}`, `imu_acc.{axis}`, `field.position{i}`).
     pub column: Option<String>,
+    /// The `.npz` array (`q`, `imu_acc`), or one per joint or foot (`force_{foot}`).
+    pub array: Option<String>,
     /// A signal computed, not read (`p` and `v`: `"forward-kinematics"`).
     pub compute: Option<Compute>,
     /// How it is aligned to the clock (default `linear`).
@@ -184,6 +186,18 @@ pub struct CsvOptions {
     pub time_unit: Option<String>,
 }
 
+/// `.npz` options: where the times come from.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NpzOptions {
+    /// The time array, one time per sample (default `time`, unless `rate_hz` is given).
+    pub time_array: Option<String>,
+    /// The time array's unit, `s` (default) or `ns`.
+    pub time_unit: Option<String>,
+    /// Instead of a time array: the samples are `1 / rate_hz` s apart, the first at 0.
+    pub rate_hz: Option<f64>,
+}
+
 /// A mapping file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -211,6 +225,9 @@ pub struct Mapping {
     /// CSV options.
     #[serde(default)]
     pub csv: CsvOptions,
+    /// `.npz` options.
+    #[serde(default)]
+    pub npz: NpzOptions,
     /// Where each signal comes from.
     pub signals: Signals,
     /// The file it was read from (for messages).
@@ -369,11 +386,11 @@ impl Mapping {
                 "threshold_n, on_n, off_n and source apply only to [signals.contact]".into(),
             ));
         }
-        let reads = s.topic.is_some() || s.column.is_some();
+        let reads = s.topic.is_some() || s.column.is_some() || s.array.is_some();
         if let Some(c) = s.compute {
             if !matches!(name, "p" | "v") || reads || threshold {
                 return Err(bad(format!(
-                    "compute = {c:?} applies only to p and v, alone (no topic, field or column)"
+                    "compute = {c:?} applies only to p and v, alone (no topic, field, column or array)"
                 )));
             }
             return Ok(());
@@ -387,7 +404,7 @@ impl Mapping {
             }
             if reads {
                 return Err(bad(
-                    "contact from a foot force (threshold_n) reads no topic or column itself: map [signals.force] or [signals.foot_force]".into(),
+                    "contact from a foot force (threshold_n) reads no topic, column or array itself: map [signals.force] or [signals.foot_force]".into(),
                 ));
             }
             if s.on_n == Some(0) || s.off_n == Some(0) {
@@ -415,7 +432,7 @@ impl Mapping {
         }
         if !reads {
             return Err(bad(
-                "says neither where it comes from (topic and field, or column) nor how it is computed".into(),
+                "says neither where it comes from (topic and field, column, or array) nor how it is computed".into(),
             ));
         }
         if s.topic.is_some() && s.field.is_none() {

@@ -1,9 +1,9 @@
-//! `import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports) into the store
+//! `import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports, `.npz` archives) into the store
 //! `preprocess` writes, driven by a [mapping file](mapping::Mapping).
 //!
 //! - [`mapping`]: the TOML mapping file, checked on its own when read;
 //! - [`plan`]: the mapping checked against the robot's URDF names before any data is read;
-//! - [`log`] / [`csv`]: the readers, keeping only the mapped numbers (one `f64` per value);
+//! - [`log`] / [`csv`] / [`npz`]: the readers, keeping only the mapped numbers (one `f64` per value);
 //! - [`resample`]: the one clock (from the latest first sample to the earliest last one, at
 //!   `rate_hz`) and each signal aligned to it;
 //! - [`labels`]: contact from a foot force, by threshold with hysteresis;
@@ -17,13 +17,14 @@ mod error;
 pub mod labels;
 pub mod log;
 pub mod mapping;
+pub mod npz;
 pub mod plan;
 pub mod read;
 pub mod resample;
 
 pub use error::ImportError;
 pub use mapping::{Mapping, Split, Task};
-pub use read::Read;
+pub use read::{Origin, Read};
 
 use crate::convert::sequence_name;
 use crate::formats::{target_names, Format, TargetKind, CHANNEL_ORDER};
@@ -71,8 +72,11 @@ pub fn input_channels(mapping: &Mapping, robot: &Robot) -> Vec<(&'static str, us
         .collect()
 }
 
-/// The files of `inputs`: a file as given, a folder as its `.bag`, `.mcap` and `.csv` files
-/// (not recursive), sorted by name.
+/// The extensions a folder given as an input stands for.
+pub const INPUT_EXTENSIONS: [&str; 4] = ["bag", "mcap", "csv", "npz"];
+
+/// The files of `inputs`: a file as given, a folder as its `.bag`, `.mcap`, `.csv` and `.npz`
+/// files (not recursive), sorted by name.
 ///
 /// # Errors
 /// [`ImportError::File`] for a path that does not exist or a folder with none of those files.
@@ -88,16 +92,14 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, ImportError> {
                 .filter(|p| {
                     p.is_file()
                         && p.extension().is_some_and(|e| {
-                            ["bag", "mcap", "csv"]
-                                .iter()
-                                .any(|x| e.eq_ignore_ascii_case(x))
+                            INPUT_EXTENSIONS.iter().any(|x| e.eq_ignore_ascii_case(x))
                         })
                 })
                 .collect();
             if found.is_empty() {
                 return Err(ImportError::File {
                     file: input.clone(),
-                    problem: "folder holds no .bag, .mcap or .csv files".into(),
+                    problem: "folder holds no .bag, .mcap, .csv or .npz files".into(),
                 });
             }
             found.sort();
@@ -114,9 +116,21 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, ImportError> {
     Ok(out)
 }
 
-fn is_csv(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+/// How an input file is read: a table or an archive by its extension, a log (bag or MCAP, by
+/// its magic bytes) otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum InputKind {
+    Log,
+    Csv,
+    Npz,
+}
+
+fn input_kind(path: &Path) -> InputKind {
+    match path.extension() {
+        Some(e) if e.eq_ignore_ascii_case("csv") => InputKind::Csv,
+        Some(e) if e.eq_ignore_ascii_case("npz") => InputKind::Npz,
+        _ => InputKind::Log,
+    }
 }
 
 /// Reads every input through `mapping` onto `robot` and builds the store's header and sequences.
@@ -138,7 +152,7 @@ pub fn import(
     let mut bound = Vec::with_capacity(files.len());
     let mut total = 0u64;
     for file in &files {
-        if is_csv(file) {
+        if input_kind(file) != InputKind::Log {
             bound.push(None);
         } else {
             let reader = open_log(file)?;
@@ -155,6 +169,9 @@ pub fn import(
     for (file, b) in files.iter().zip(bound) {
         let reads = match b {
             Some(b) => log::read(b, &plan, signals, progress, &mut done, total, &mut messages)?,
+            None if input_kind(file) == InputKind::Npz => {
+                npz::read(file, &plan, &mapping.npz, signals)?
+            }
             None => csv::read(file, &plan, &mapping.csv, signals)?,
         };
         let (seqs, dropped) = assemble(mapping, robot, &plan, file, &reads)?;
@@ -197,10 +214,10 @@ pub fn import(
 }
 
 fn where_of(r: &Read) -> String {
-    if r.topic.is_empty() {
-        format!("column {}", r.field)
-    } else {
-        format!("topic {}: field {}", r.topic, r.field)
+    match r.origin {
+        Origin::Log => format!("topic {}: field {}", r.topic, r.field),
+        Origin::Csv => format!("column {}", r.field),
+        Origin::Npz => format!("array {}", r.field),
     }
 }
 
@@ -291,11 +308,6 @@ fn assemble(
         for (r, s) in reads.iter().zip(&sliced) {
             let sig = &plan.signals[r.signal];
             let aligned = align(s, &ticks, sig.align, sig.tolerance_ns).map_err(|m| {
-                let (topic, field) = if r.topic.is_empty() {
-                    ("(csv)".to_string(), r.field.clone())
-                } else {
-                    (r.topic.clone(), r.field.clone())
-                };
                 let problem = format!(
                     "no sample within tolerance_s = {} of the clock tick at {:.6} s ({}; align = {:?}){}",
                     secs(sig.tolerance_ns),
@@ -312,20 +324,24 @@ fn assemble(
                         ""
                     }
                 );
-                if r.topic.is_empty() {
-                    ImportError::Csv {
+                match r.origin {
+                    Origin::Csv => ImportError::Csv {
                         file: file.to_path_buf(),
                         location: String::new(),
-                        column: field,
+                        column: r.field.clone(),
                         problem,
-                    }
-                } else {
-                    ImportError::Field {
+                    },
+                    Origin::Npz => ImportError::Data(crate::DataError::Npz {
+                        path: file.to_path_buf(),
+                        key: r.field.clone(),
+                        problem,
+                    }),
+                    Origin::Log => ImportError::Field {
                         file: file.to_path_buf(),
-                        topic,
-                        field,
+                        topic: r.topic.clone(),
+                        field: r.field.clone(),
                         problem,
-                    }
+                    },
                 }
             })?;
             let w = sig.width();

@@ -13,6 +13,19 @@ pub struct Read {
     pub dest: Vec<usize>,
     /// The topic (empty for CSV).
     pub topic: String,
-    /// The field path or CSV column pattern.
+    /// The field path, CSV column pattern or `.npz` array pattern.
     pub field: String,
+    /// What kind of file it was read from.
+    pub origin: Origin,
+}
+
+/// The kind of file a [`Read`] comes from, for its messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Origin {
+    /// A ROS 1 bag or an MCAP file: a topic and a field.
+    Log,
+    /// A CSV file: a column.
+    Csv,
+    /// An `.npz` archive: an array.
+    Npz,
 }

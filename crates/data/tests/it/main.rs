@@ -5,6 +5,7 @@ mod errors;
 mod fixtures;
 mod fuzz;
 mod import;
+mod import_npz;
 mod logs;
 mod mat;
 mod matbytes;
