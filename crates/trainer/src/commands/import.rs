@@ -1,6 +1,6 @@
-//! `mshgnn import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports) -> the store
-//! `preprocess` writes, through a mapping file (docs/importing.md). Every input is read and
-//! checked before the store is written, so a bad input leaves no store behind.
+//! `mshgnn import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports, `.npz` archives) ->
+//! the store `preprocess` writes, through a mapping file (docs/importing.md). Every input is read
+//! and checked before the store is written, so a bad input leaves no store behind.
 
 use crate::outln;
 use crate::output::print_json;
@@ -17,7 +17,7 @@ pub struct ImportArgs {
     /// The mapping file (TOML; see docs/importing.md and configs/imports/).
     #[arg(long)]
     pub mapping: PathBuf,
-    /// Log files (.bag, .mcap, .csv) or folders of them (sorted by name).
+    /// Log files (.bag, .mcap, .csv, .npz) or folders of them (sorted by name).
     #[arg(long, required = true, num_args = 1..)]
     pub input: Vec<PathBuf>,
     /// Output folder (created; an existing store there is replaced).
