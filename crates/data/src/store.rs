@@ -220,11 +220,7 @@ pub fn npz_bytes<T: ndarray_npy::WritableElement>(
 }
 
 fn npz_writer(payload: usize) -> NpzWriter<Cursor<Vec<u8>>> {
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Stored)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644)
-        .large_file(payload as u64 >= u64::from(u32::MAX) / 2);
+    let options = npz_options(payload);
     NpzWriter::new_with_options(Cursor::new(Vec::with_capacity(payload + 1024)), options)
 }
 
@@ -351,27 +347,8 @@ fn invalid(what: impl Into<String>, problem: impl Into<String>) -> DataError {
     }
 }
 
-/// Writes a store into `dir` (created if needed); see [`write_store_with`].
-pub fn write_store(
-    dir: &Path,
-    header: &StoreHeader,
-    sequences: &[Sequence],
-) -> Result<Manifest, DataError> {
-    write_store_with(dir, header, sequences, &[])
-}
-
-/// Writes a store into `dir`, plus `extra` files (name, bytes) that are not sequences (e.g. the
-/// Solo set's `solo-com.npz`), and returns its manifest.
-///
-/// Order: the old manifest is removed, the `.npz` files are written (each atomically), the new
-/// manifest last; sequence files of the old manifest that the new one does not list are removed
-/// afterwards. Files in `dir` that no manifest names are left alone.
-pub fn write_store_with(
-    dir: &Path,
-    header: &StoreHeader,
-    sequences: &[Sequence],
-    extra: &[(String, Vec<u8>)],
-) -> Result<Manifest, DataError> {
+/// Checks a header on its own: contiguous channels, one name per target column; returns `W`.
+fn check_header(header: &StoreHeader) -> Result<usize, DataError> {
     let width = header.inputs_width();
     let mut offset = 0;
     for c in &header.channels {
@@ -396,6 +373,100 @@ pub fn write_store_with(
             ),
         ));
     }
+    Ok(width)
+}
+
+/// Writes the manifest of a store whose sequence files are in place (`entries`, their bytes fed
+/// to `hasher` in order), then removes the files of the old store (`old_files`) that neither the
+/// new manifest nor `keep` names.
+fn commit_manifest(
+    dir: &Path,
+    header: &StoreHeader,
+    width: usize,
+    entries: Vec<SequenceEntry>,
+    hasher: Sha256,
+    keep: &[&str],
+    old_files: Vec<String>,
+) -> Result<Manifest, DataError> {
+    let manifest_path = dir.join(MANIFEST);
+    let mut manifest = Manifest {
+        format: header.format,
+        robot: header.robot.clone(),
+        rate_hz: header.rate_hz,
+        channels: header.channels.clone(),
+        inputs_width: width,
+        targets: header.targets.clone(),
+        sequences: entries,
+        checksum: String::new(),
+        generator: header.generator.clone(),
+        digests: BTreeMap::new(),
+    };
+    manifest.digests = manifest_digests(&manifest, &hex(&hasher.finalize()))?;
+    manifest.checksum = checksum_of(&manifest.digests);
+    let mut json =
+        serde_json::to_vec_pretty(&manifest).map_err(|e| invalid("manifest", e.to_string()))?;
+    json.push(b'\n');
+    fsutil::sync_dir(dir);
+    fsutil::write_atomic(&manifest_path, &json)?;
+    fsutil::sync_dir(dir);
+    for file in old_files {
+        let kept =
+            manifest.sequences.iter().any(|s| s.file == file) || keep.contains(&file.as_str());
+        if !kept && plain_file_name(&file) {
+            let _ = std::fs::remove_file(dir.join(&file));
+        }
+    }
+    Ok(manifest)
+}
+
+/// The sequence files the store in `dir` names (none when it has no readable manifest).
+fn old_store_files(dir: &Path) -> Vec<String> {
+    fsutil::read_input_file(&dir.join(MANIFEST), MAX_MANIFEST_BYTES)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Manifest>(&b).ok())
+        .map(|m| m.sequences.into_iter().map(|s| s.file).collect())
+        .unwrap_or_default()
+}
+
+/// Removes `dir`'s manifest, so that the folder is no store until the new manifest is written.
+fn remove_manifest(dir: &Path) -> Result<(), DataError> {
+    let manifest_path = dir.join(MANIFEST);
+    match std::fs::remove_file(&manifest_path) {
+        Ok(()) => {
+            fsutil::sync_dir(dir);
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(DataError::io(
+            &manifest_path,
+            "cannot remove the old manifest",
+            e,
+        )),
+    }
+}
+
+/// Writes a store into `dir` (created if needed); see [`write_store_with`].
+pub fn write_store(
+    dir: &Path,
+    header: &StoreHeader,
+    sequences: &[Sequence],
+) -> Result<Manifest, DataError> {
+    write_store_with(dir, header, sequences, &[])
+}
+
+/// Writes a store into `dir`, plus `extra` files (name, bytes) that are not sequences (e.g. the
+/// Solo set's `solo-com.npz`), and returns its manifest.
+///
+/// Order: the old manifest is removed, the `.npz` files are written (each atomically), the new
+/// manifest last; sequence files of the old manifest that the new one does not list are removed
+/// afterwards. Files in `dir` that no manifest names are left alone.
+pub fn write_store_with(
+    dir: &Path,
+    header: &StoreHeader,
+    sequences: &[Sequence],
+    extra: &[(String, Vec<u8>)],
+) -> Result<Manifest, DataError> {
+    let width = check_header(header)?;
     if !header.sources.is_empty() && header.sources.len() != sequences.len() {
         return Err(invalid(
             "sources",
@@ -458,24 +529,9 @@ pub fn write_store_with(
 
     check_store_folder(dir)?;
     std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
-    let manifest_path = dir.join(MANIFEST);
     // The old store's files, to tidy up afterwards; then invalidate it before touching anything.
-    let old_files: Vec<String> = fsutil::read_input_file(&manifest_path, MAX_MANIFEST_BYTES)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<Manifest>(&b).ok())
-        .map(|m| m.sequences.into_iter().map(|s| s.file).collect())
-        .unwrap_or_default();
-    match std::fs::remove_file(&manifest_path) {
-        Ok(()) => fsutil::sync_dir(dir),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => {
-            return Err(DataError::io(
-                &manifest_path,
-                "cannot remove the old manifest",
-                e,
-            ))
-        }
-    }
+    let old_files = old_store_files(dir);
+    remove_manifest(dir)?;
 
     let mut hasher = Sha256::new();
     let mut entries = Vec::with_capacity(sequences.len());
@@ -512,34 +568,8 @@ pub fn write_store_with(
     for (name, bytes) in extra {
         fsutil::write_atomic(&dir.join(name), bytes)?;
     }
-    let mut manifest = Manifest {
-        format: header.format,
-        robot: header.robot.clone(),
-        rate_hz: header.rate_hz,
-        channels: header.channels.clone(),
-        inputs_width: width,
-        targets: header.targets.clone(),
-        sequences: entries,
-        checksum: String::new(),
-        generator: header.generator.clone(),
-        digests: BTreeMap::new(),
-    };
-    manifest.digests = manifest_digests(&manifest, &hex(&hasher.finalize()))?;
-    manifest.checksum = checksum_of(&manifest.digests);
-    let mut json =
-        serde_json::to_vec_pretty(&manifest).map_err(|e| invalid("manifest", e.to_string()))?;
-    json.push(b'\n');
-    fsutil::sync_dir(dir);
-    fsutil::write_atomic(&manifest_path, &json)?;
-    fsutil::sync_dir(dir);
-    for file in old_files {
-        let keep = manifest.sequences.iter().any(|s| s.file == file)
-            || extra.iter().any(|(n, _)| *n == file);
-        if !keep && plain_file_name(&file) {
-            let _ = std::fs::remove_file(dir.join(&file));
-        }
-    }
-    Ok(manifest)
+    let keep: Vec<&str> = extra.iter().map(|(n, _)| n.as_str()).collect();
+    commit_manifest(dir, header, width, entries, hasher, &keep, old_files)
 }
 
 /// Whether a file in a store folder without a manifest can be a leftover of an interrupted
@@ -902,4 +932,307 @@ fn read_checked(
 /// Where a store's manifest is.
 pub fn manifest_path(dir: &Path) -> PathBuf {
     dir.join(MANIFEST)
+}
+
+/// One array of a sequence being written: its rows as raw little-endian f32 in a temporary file.
+struct Part {
+    key: &'static str,
+    cols: usize,
+    path: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+}
+
+/// A sequence being written by a [`StoreWriter`].
+struct Pending {
+    name: String,
+    source: String,
+    samples: usize,
+    parts: Vec<Part>,
+}
+
+/// A store written a sequence at a time, each sequence a row block at a time, holding none of
+/// the rows in memory: the rows of each array go to a temporary file, which becomes the
+/// sequence's `.npz` (the same bytes [`write_store`] writes) when the sequence ends; nothing of the
+/// old store in the folder is touched until [`StoreWriter::finish`], which removes the old
+/// manifest, renames the new files into place and writes the new manifest last. Dropped without
+/// `finish` (an error on the way), it removes its temporary files and leaves the folder as it was.
+pub struct StoreWriter {
+    dir: PathBuf,
+    header: StoreHeader,
+    width: usize,
+    names: HashSet<String>,
+    current: Option<Pending>,
+    /// Finished sequences: their entries and their `.npz` under a temporary name.
+    done: Vec<(SequenceEntry, PathBuf)>,
+    hasher: Sha256,
+}
+
+impl StoreWriter {
+    /// Starts a store in `dir` (created if needed) with `header` (its `sources` unused: each
+    /// sequence names its own).
+    ///
+    /// # Errors
+    /// [`DataError::Invalid`] for an inconsistent header, [`DataError::NotAStore`] for a folder
+    /// that holds something else, [`DataError::Io`] when it cannot be created.
+    pub fn create(dir: &Path, header: StoreHeader) -> Result<Self, DataError> {
+        let width = check_header(&header)?;
+        check_store_folder(dir)?;
+        std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            header,
+            width,
+            names: HashSet::new(),
+            current: None,
+            done: Vec::new(),
+            hasher: Sha256::new(),
+        })
+    }
+
+    /// Starts sequence `name`, read from `source` (ending the one before, if any).
+    ///
+    /// # Errors
+    /// [`DataError::Invalid`] for a name that is not a plain file name or is taken;
+    /// [`DataError::Io`] when its temporary files cannot be created.
+    pub fn begin(&mut self, name: &str, source: &str) -> Result<(), DataError> {
+        self.end()?;
+        let file = format!("{name}.npz");
+        if !plain_file_name(&file) {
+            return Err(invalid(
+                format!("sequence \"{name}\""),
+                "its name must make a plain file name (no folders, not starting with '.')",
+            ));
+        }
+        if !self.names.insert(file) {
+            return Err(invalid(
+                format!("sequence \"{name}\""),
+                "two sequences have this name (rename one of the raw files)",
+            ));
+        }
+        let mut arrays = vec![
+            ("inputs", self.width),
+            ("targets", self.header.targets.columns),
+        ];
+        if !self.header.targets.vertical.is_empty() {
+            arrays.push(("vertical", self.header.targets.vertical.len()));
+        }
+        let mut parts = Vec::with_capacity(arrays.len());
+        for (key, cols) in arrays {
+            let path = fsutil::temp_beside(&self.dir.join(format!("{name}.{key}")));
+            let file = std::fs::File::create(&path)
+                .map_err(|e| DataError::io(&path, "cannot create", e))?;
+            parts.push(Part {
+                key,
+                cols,
+                path,
+                file: std::io::BufWriter::with_capacity(1 << 20, file),
+            });
+        }
+        self.current = Some(Pending {
+            name: name.to_string(),
+            source: source.to_string(),
+            samples: 0,
+            parts,
+        });
+        Ok(())
+    }
+
+    /// Appends rows to the current sequence: `inputs` `[n, W]`, `targets` `[n, T]`, `vertical`
+    /// `[n, V]` (empty without vertical labels), row-major.
+    ///
+    /// # Errors
+    /// [`DataError::Invalid`] with no sequence begun or for lengths that are not `n` rows of the
+    /// header's widths; [`DataError::Io`] when the rows cannot be written.
+    pub fn append(
+        &mut self,
+        inputs: &[f32],
+        targets: &[f32],
+        vertical: &[f32],
+    ) -> Result<(), DataError> {
+        let Some(seq) = self.current.as_mut() else {
+            return Err(invalid(
+                "store writer",
+                "rows appended before a sequence began",
+            ));
+        };
+        let n = inputs.len() / self.width.max(1);
+        let blocks = [inputs, targets, vertical];
+        for (part, rows) in seq.parts.iter().zip(blocks) {
+            if rows.len() != n * part.cols {
+                return Err(invalid(
+                    format!("sequence \"{}\"", seq.name),
+                    format!(
+                        "{} {} values for {n} rows of {} columns",
+                        rows.len(),
+                        part.key,
+                        part.cols
+                    ),
+                ));
+            }
+        }
+        let mut bytes = Vec::new();
+        for (part, rows) in seq.parts.iter_mut().zip(blocks) {
+            bytes.clear();
+            bytes.extend(rows.iter().flat_map(|x| x.to_le_bytes()));
+            std::io::Write::write_all(&mut part.file, &bytes)
+                .map_err(|e| DataError::io(&part.path, "cannot write", e))?;
+        }
+        seq.samples += n;
+        Ok(())
+    }
+
+    /// The rows appended to the current sequence so far.
+    pub fn samples(&self) -> usize {
+        self.current.as_ref().map_or(0, |s| s.samples)
+    }
+
+    /// Drops the current sequence (e.g. a piece found too short after all), freeing its name.
+    pub fn discard(&mut self) {
+        if let Some(seq) = self.current.take() {
+            self.names.remove(&format!("{}.npz", seq.name));
+            for part in seq.parts {
+                drop(part.file);
+                let _ = std::fs::remove_file(&part.path);
+            }
+        }
+    }
+
+    /// Ends the current sequence (if any): its `.npz` is written under a temporary name from its
+    /// rows' files, which are removed.
+    ///
+    /// # Errors
+    /// [`DataError::Io`] or [`DataError::Npz`] when the archive cannot be written.
+    pub fn end(&mut self) -> Result<(), DataError> {
+        let Some(mut seq) = self.current.take() else {
+            return Ok(());
+        };
+        for part in &mut seq.parts {
+            if let Err(e) = std::io::Write::flush(&mut part.file) {
+                let err = DataError::io(&part.path, "cannot write", e);
+                self.current = Some(seq);
+                self.discard();
+                return Err(err);
+            }
+        }
+        let file = format!("{}.npz", seq.name);
+        let target = self.dir.join(&file);
+        let tmp = fsutil::temp_beside(&target);
+        let result = self.write_npz(&seq, &target, &tmp);
+        for part in &seq.parts {
+            let _ = std::fs::remove_file(&part.path);
+        }
+        if let Err(e) = result {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(e);
+        }
+        self.done.push((
+            SequenceEntry {
+                name: seq.name.clone(),
+                file,
+                samples: seq.samples,
+                source: seq.source.clone(),
+                split: None,
+            },
+            tmp,
+        ));
+        Ok(())
+    }
+
+    /// Writes `seq`'s archive at `tmp` as [`npz_bytes`] lays it out (the same zip options, the
+    /// same `.npy` headers), then hashes it.
+    fn write_npz(&mut self, seq: &Pending, target: &Path, tmp: &Path) -> Result<(), DataError> {
+        use ndarray_npy::npy::header::{Header, Layout};
+        use ndarray_npy::WritableElement;
+        use std::io::Write;
+        let npz_error = |key: &str, problem: String| DataError::Npz {
+            path: target.to_path_buf(),
+            key: key.to_string(),
+            problem,
+        };
+        let payload: usize = seq.parts.iter().map(|p| seq.samples * p.cols * 4).sum();
+        let file =
+            std::fs::File::create(tmp).map_err(|e| DataError::io(tmp, "cannot create", e))?;
+        let mut zip = zip::ZipWriter::new(std::io::BufWriter::with_capacity(1 << 20, file));
+        for part in &seq.parts {
+            let mut raw = std::fs::File::open(&part.path)
+                .map_err(|e| DataError::io(&part.path, "cannot reopen", e))?;
+            zip.start_file(format!("{}.npy", part.key), npz_options(payload))
+                .map_err(|e| npz_error(part.key, e.to_string()))?;
+            Header {
+                type_descriptor: f32::type_descriptor(),
+                layout: Layout::Standard,
+                shape: vec![seq.samples, part.cols],
+            }
+            .write(&mut zip)
+            .map_err(|e| npz_error(part.key, e.to_string()))?;
+            std::io::copy(&mut raw, &mut zip)
+                .map_err(|e| DataError::io(&part.path, "cannot copy into the archive", e))?;
+        }
+        let mut out = zip.finish().map_err(|e| npz_error("*", e.to_string()))?;
+        out.flush()
+            .map_err(|e| DataError::io(tmp, "cannot write", e))?;
+        let file = out
+            .into_inner()
+            .map_err(|e| DataError::io(tmp, "cannot write", e.into_error()))?;
+        file.sync_all()
+            .map_err(|e| DataError::io(tmp, "cannot flush to disk", e))?;
+        let mut f = std::fs::File::open(tmp).map_err(|e| DataError::io(tmp, "cannot reopen", e))?;
+        std::io::copy(&mut f, &mut self.hasher)
+            .map_err(|e| DataError::io(tmp, "cannot read back", e))?;
+        Ok(())
+    }
+
+    /// Ends the current sequence and commits the store: the old manifest is removed, the new
+    /// `.npz` files renamed into place, the manifest written last, and the old store's files that
+    /// the new one does not name removed.
+    ///
+    /// # Errors
+    /// As [`write_store`].
+    pub fn finish(mut self) -> Result<Manifest, DataError> {
+        self.end()?;
+        let old_files = old_store_files(&self.dir);
+        remove_manifest(&self.dir)?;
+        let done = std::mem::take(&mut self.done);
+        let mut entries = Vec::with_capacity(done.len());
+        let mut pending = done.into_iter();
+        for (entry, tmp) in pending.by_ref() {
+            let path = self.dir.join(&entry.file);
+            if let Err(e) = std::fs::rename(&tmp, &path) {
+                let _ = std::fs::remove_file(&tmp);
+                for (_, rest) in pending {
+                    let _ = std::fs::remove_file(rest);
+                }
+                return Err(DataError::io(&path, "cannot rename into place", e));
+            }
+            entries.push(entry);
+        }
+        let hasher = std::mem::take(&mut self.hasher);
+        commit_manifest(
+            &self.dir,
+            &self.header,
+            self.width,
+            entries,
+            hasher,
+            &[],
+            old_files,
+        )
+    }
+}
+
+impl Drop for StoreWriter {
+    fn drop(&mut self) {
+        self.discard();
+        for (_, tmp) in self.done.drain(..) {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+/// The zip options of a store's `.npz` with `payload` data bytes.
+fn npz_options(payload: usize) -> zip::write::SimpleFileOptions {
+    zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644)
+        .large_file(payload as u64 >= u64::from(u32::MAX) / 2)
 }

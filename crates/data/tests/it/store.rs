@@ -464,3 +464,71 @@ proptest::proptest! {
         }
     }
 }
+
+/// The streaming writer, fed in row blocks, writes the bytes `write_store` writes for the same
+/// sequences, with the same checksum.
+#[test]
+fn the_streaming_store_writer_writes_the_bytes_write_store_writes() {
+    let seqs = vec![seq("one", 7, None), seq("two", 3, None)];
+    let whole = tempfile::tempdir().unwrap();
+    let expected = write_store(whole.path(), &header(), &seqs).unwrap();
+    let streamed = tempfile::tempdir().unwrap();
+    let mut w = mshgnn_data::store::StoreWriter::create(streamed.path(), header()).unwrap();
+    for (s, source) in seqs.iter().zip(["raw/one.mat", "raw/two.mat"]) {
+        w.begin(&s.name, source).unwrap();
+        for rows in [0..2, 2..3, 3..s.samples] {
+            w.append(
+                &s.inputs[rows.start * 5..rows.end * 5],
+                &s.targets[rows.start * 2..rows.end * 2],
+                &[],
+            )
+            .unwrap();
+        }
+        assert_eq!(w.samples(), s.samples);
+    }
+    let got = w.finish().unwrap();
+    assert_eq!(got, expected);
+    for f in ["one.npz", "two.npz"] {
+        assert_eq!(
+            std::fs::read(whole.path().join(f)).unwrap(),
+            std::fs::read(streamed.path().join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let (_, loaded) = load_store(streamed.path()).unwrap();
+    assert_eq!(loaded, seqs);
+}
+
+/// A streaming writer dropped before `finish` (an import that failed half-way) leaves the old
+/// store as it was and no temporary file.
+#[test]
+fn a_streaming_store_writer_dropped_unfinished_leaves_the_old_store_and_no_temporary_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = write_store(
+        dir.path(),
+        &header(),
+        &[seq("one", 4, None), seq("two", 3, None)],
+    )
+    .unwrap();
+    let listing = || {
+        let mut names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    let before = listing();
+    {
+        let mut w = mshgnn_data::store::StoreWriter::create(dir.path(), header()).unwrap();
+        let s = seq("one", 5, None);
+        w.begin("one", "raw/one.mat").unwrap();
+        w.append(&s.inputs, &s.targets, &[]).unwrap();
+        w.begin("three", "raw/three.mat").unwrap();
+        w.append(&s.inputs[..5], &s.targets[..2], &[]).unwrap();
+        assert!(w.append(&s.inputs[..4], &s.targets[..2], &[]).is_err());
+    }
+    assert_eq!(listing(), before);
+    let (m, _) = load_store(dir.path()).unwrap();
+    assert_eq!(m, old);
+}
