@@ -965,19 +965,21 @@ pub struct StoreWriter {
     /// Finished sequences: their entries and their `.npz` under a temporary name.
     done: Vec<(SequenceEntry, PathBuf)>,
     hasher: Sha256,
+    /// Whether this writer made the folder (removed again, if empty, when dropped unfinished).
+    made_dir: bool,
+    finished: bool,
 }
 
 impl StoreWriter {
-    /// Starts a store in `dir` (created if needed) with `header` (its `sources` unused: each
-    /// sequence names its own).
+    /// Starts a store in `dir` (created at the first sequence) with `header` (its `sources`
+    /// unused: each sequence names its own).
     ///
     /// # Errors
     /// [`DataError::Invalid`] for an inconsistent header, [`DataError::NotAStore`] for a folder
-    /// that holds something else, [`DataError::Io`] when it cannot be created.
+    /// that holds something else.
     pub fn create(dir: &Path, header: StoreHeader) -> Result<Self, DataError> {
         let width = check_header(&header)?;
         check_store_folder(dir)?;
-        std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, "cannot create folder", e))?;
         Ok(Self {
             dir: dir.to_path_buf(),
             header,
@@ -986,7 +988,18 @@ impl StoreWriter {
             current: None,
             done: Vec::new(),
             hasher: Sha256::new(),
+            made_dir: false,
+            finished: false,
         })
+    }
+
+    fn make_dir(&mut self) -> Result<(), DataError> {
+        if !self.dir.is_dir() {
+            std::fs::create_dir_all(&self.dir)
+                .map_err(|e| DataError::io(&self.dir, "cannot create folder", e))?;
+            self.made_dir = true;
+        }
+        Ok(())
     }
 
     /// Starts sequence `name`, read from `source` (ending the one before, if any).
@@ -1009,6 +1022,7 @@ impl StoreWriter {
                 "two sequences have this name (rename one of the raw files)",
             ));
         }
+        self.make_dir()?;
         let mut arrays = vec![
             ("inputs", self.width),
             ("targets", self.header.targets.columns),
@@ -1190,6 +1204,8 @@ impl StoreWriter {
     /// As [`write_store`].
     pub fn finish(mut self) -> Result<Manifest, DataError> {
         self.end()?;
+        self.make_dir()?;
+        self.finished = true;
         let old_files = old_store_files(&self.dir);
         remove_manifest(&self.dir)?;
         let done = std::mem::take(&mut self.done);
@@ -1224,6 +1240,9 @@ impl Drop for StoreWriter {
         self.discard();
         for (_, tmp) in self.done.drain(..) {
             let _ = std::fs::remove_file(tmp);
+        }
+        if self.made_dir && !self.finished {
+            let _ = std::fs::remove_dir(&self.dir); // only if empty
         }
     }
 }

@@ -5,25 +5,48 @@
 /// consecutive ticks are at or above `threshold`, and ends once `off_n` consecutive ticks are
 /// below it. The first tick's state is its own reading.
 pub fn hysteresis(values: &[f64], threshold: f64, on_n: usize, off_n: usize) -> Vec<bool> {
-    let mut out = Vec::with_capacity(values.len());
-    let Some(&first) = values.first() else {
-        return out;
-    };
-    let mut state = first >= threshold;
-    let mut run = 0;
-    for &v in values {
-        if (v >= threshold) != state {
-            run += 1;
-            if run >= if state { off_n } else { on_n } {
-                state = !state;
-                run = 0;
+    let mut h = Hysteresis::new(threshold, on_n, off_n);
+    values.iter().map(|&v| h.step(v)).collect()
+}
+
+/// [`hysteresis`] one tick at a time, so that a long log is labelled in blocks with the state
+/// carried from one block to the next.
+#[derive(Debug, Clone)]
+pub struct Hysteresis {
+    threshold: f64,
+    on_n: usize,
+    off_n: usize,
+    state: Option<bool>,
+    run: usize,
+}
+
+impl Hysteresis {
+    /// Before the first tick.
+    pub fn new(threshold: f64, on_n: usize, off_n: usize) -> Self {
+        Self {
+            threshold,
+            on_n,
+            off_n,
+            state: None,
+            run: 0,
+        }
+    }
+
+    /// The label of the next tick, whose force is `v`.
+    pub fn step(&mut self, v: f64) -> bool {
+        let above = v >= self.threshold;
+        let state = *self.state.get_or_insert(above);
+        if above != state {
+            self.run += 1;
+            if self.run >= if state { self.off_n } else { self.on_n } {
+                self.state = Some(!state);
+                self.run = 0;
             }
         } else {
-            run = 0;
+            self.run = 0;
         }
-        out.push(state);
+        self.state.unwrap_or(above)
     }
-    out
 }
 
 #[cfg(test)]

@@ -43,7 +43,8 @@ struct Source {
     layout: Layout,
     /// Signal columns the values fill.
     dest: Vec<usize>,
-    series: Series,
+    /// The last sample's time.
+    last: Option<i64>,
     /// For [`Order::Names`]: the last names seen and robot element -> array position.
     names_seen: Vec<String>,
     positions: Vec<usize>,
@@ -59,6 +60,21 @@ pub struct BoundLog {
 }
 
 impl BoundLog {
+    /// What each source reads, in the order [`stream`] numbers them, with empty series.
+    pub fn templates(&self) -> Vec<Read> {
+        self.sources
+            .iter()
+            .map(|s| Read {
+                signal: s.signal,
+                series: Series::new(s.dest.len()),
+                dest: s.dest.clone(),
+                topic: s.topic.clone(),
+                field: s.field.clone(),
+                origin: Origin::Log,
+            })
+            .collect()
+    }
+
     /// The messages the index counts on the mapped topics.
     pub fn message_count(&self) -> u64 {
         let topics: Vec<&str> = self.topics.iter().map(String::as_str).collect();
@@ -250,7 +266,7 @@ pub fn bind(
                 topic,
                 field: field.clone(),
                 layout,
-                series: Series::new(dest.len()),
+                last: None,
                 dest,
                 names_seen: Vec::new(),
                 positions: Vec::new(),
@@ -384,13 +400,16 @@ fn seconds(ns: i64) -> String {
     )
 }
 
-/// Streams the log, filling each source's series.
+/// What [`stream`] hands each sample to: `(source, time in ns, values)`.
+pub type SampleSink<'a> = dyn FnMut(usize, i64, &[f64]) -> Result<(), ImportError> + 'a;
+
+/// Streams the log, filling each source's series (all of the file's mapped values in memory; see
+/// [`stream`] for a bounded pass).
 ///
 /// # Errors
-/// [`ImportError::Field`] for a value that is missing, not finite, or an array of the wrong
-/// length; for names that do not match the robot; for times that go backwards.
+/// As [`stream`].
 pub fn read(
-    mut log: BoundLog,
+    log: BoundLog,
     plan: &Plan,
     signals: &[PlannedSignal],
     progress: &mut dyn Progress,
@@ -398,6 +417,43 @@ pub fn read(
     total: usize,
     counts: &mut BTreeMap<String, u64>,
 ) -> Result<Vec<Read>, ImportError> {
+    let mut reads = log.templates();
+    stream(
+        log,
+        plan,
+        signals,
+        progress,
+        done,
+        total,
+        counts,
+        &mut |s, t, values| {
+            let series = &mut reads[s].series;
+            series.times.push(t);
+            series.values.extend_from_slice(values);
+            Ok(())
+        },
+    )?;
+    Ok(reads)
+}
+
+/// Streams the log, handing each source's samples to `sink` as `(source, time in ns, values in
+/// its dest order)`, sources numbered as [`BoundLog::templates`] lists them, each source's times
+/// non-decreasing; the reader holds one chunk at a time.
+///
+/// # Errors
+/// [`ImportError::Field`] for a value that is missing, not finite, or an array of the wrong
+/// length; for names that do not match the robot; for times that go backwards; `sink`'s errors.
+#[allow(clippy::too_many_arguments)]
+pub fn stream(
+    mut log: BoundLog,
+    plan: &Plan,
+    signals: &[PlannedSignal],
+    progress: &mut dyn Progress,
+    done: &mut usize,
+    total: usize,
+    counts: &mut BTreeMap<String, u64>,
+    sink: &mut SampleSink,
+) -> Result<(), ImportError> {
     let file: PathBuf = log.reader.path().to_path_buf();
     let topics: Vec<&str> = log.topics.iter().map(String::as_str).collect();
     let mut values = Vec::new();
@@ -432,7 +488,7 @@ pub fn read(
             let sig = &signals[src.signal];
             values.clear();
             extract(&value, src, sig, plan, &file, t, &mut values)?;
-            if let Some(&last) = src.series.times.last() {
+            if let Some(last) = src.last {
                 if t < last {
                     return Err(field_err(
                         &file,
@@ -450,22 +506,11 @@ pub fn read(
                     ));
                 }
             }
-            src.series.times.push(t);
-            src.series.values.extend_from_slice(&values);
+            src.last = Some(t);
+            sink(s, t, &values)?;
         }
     }
-    Ok(log
-        .sources
-        .into_iter()
-        .map(|s| Read {
-            signal: s.signal,
-            series: s.series,
-            dest: s.dest,
-            topic: s.topic,
-            field: s.field,
-            origin: Origin::Log,
-        })
-        .collect())
+    Ok(())
 }
 
 /// The values of one message for one source, in its `dest` order.

@@ -53,10 +53,9 @@ pub fn clock(start: i64, end: i64, rate_hz: f64) -> Vec<i64> {
     if end < start {
         return ticks;
     }
-    let period = 1e9 / rate_hz;
     let mut k: u64 = 0;
     loop {
-        let t = start + (k as f64 * period).round() as i64;
+        let t = tick(start, k, rate_hz);
         if t > end {
             break;
         }
@@ -64,6 +63,11 @@ pub fn clock(start: i64, end: i64, rate_hz: f64) -> Vec<i64> {
         k += 1;
     }
     ticks
+}
+
+/// Tick `k` of the clock from `start`: `start + round(k * 1e9 / rate_hz)` ns.
+pub fn tick(start: i64, k: u64, rate_hz: f64) -> i64 {
+    start + (k as f64 * (1e9 / rate_hz)).round() as i64
 }
 
 /// A tick whose nearest usable sample is farther than the tolerance.

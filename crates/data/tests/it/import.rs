@@ -598,3 +598,41 @@ fn a_bag_written_by_python_rosbags_imports_to_the_values_its_script_wrote() {
         }
     }
 }
+
+/// A log streamed through the resampler (`split = "file"`: ticks made as the samples arrive,
+/// rows in blocks) imports to exactly the rows of the whole-file path (`split = "gap"` with no
+/// gap), over enough ticks for many drains and several blocks, for each alignment of the IMU
+/// (500 Hz against the 1 kHz clock) and threshold contacts whose hysteresis crosses blocks.
+#[test]
+fn a_streamed_log_imports_to_exactly_the_rows_of_the_whole_file_path() {
+    let (_d, bag) = fixture("long.bag", 20_000, &Faults::default());
+    for align in ["linear", "hold", "nearest"] {
+        let edit = |t: String, split: &str| {
+            let t = t
+                .replace(
+                    "field = \"linear_acceleration\"",
+                    &format!("field = \"linear_acceleration\"\nalign = \"{align}\""),
+                )
+                .replace("split = \"file\"", split);
+            let cut = t.find("[signals.contact]").unwrap();
+            format!(
+                "{}[signals.contact]\nthreshold_n = 20.0\non_n = 2\noff_n = 3\n",
+                &t[..cut]
+            )
+        };
+        let streamed = run(
+            &mapping(|t| edit(t, "split = \"file\"")),
+            std::slice::from_ref(&bag),
+        )
+        .unwrap();
+        let whole = run(
+            &mapping(|t| edit(t, "split = \"gap\"\nmax_gap_s = 1000.0")),
+            std::slice::from_ref(&bag),
+        )
+        .unwrap();
+        assert_eq!(streamed.sequences.len(), 1);
+        assert!(streamed.sequences[0].samples > 2 * mshgnn_data::import::BLOCK_TICKS);
+        assert_eq!(streamed.sequences, whole.sequences, "align = {align}");
+        assert_eq!(streamed.messages, whole.messages);
+    }
+}

@@ -532,3 +532,17 @@ fn a_streaming_store_writer_dropped_unfinished_leaves_the_old_store_and_no_tempo
     let (m, _) = load_store(dir.path()).unwrap();
     assert_eq!(m, old);
 }
+
+/// A streaming writer into a new folder that is dropped unfinished removes the folder it made.
+#[test]
+fn a_streaming_store_writer_dropped_unfinished_removes_the_folder_it_made() {
+    let parent = tempfile::tempdir().unwrap();
+    let dir = parent.path().join("new-store");
+    {
+        let mut w = mshgnn_data::store::StoreWriter::create(&dir, header()).unwrap();
+        assert!(!dir.exists());
+        w.begin("one", "raw/one.mat").unwrap();
+        assert!(dir.is_dir());
+    }
+    assert!(!dir.exists());
+}
