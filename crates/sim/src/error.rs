@@ -83,6 +83,14 @@ pub enum SimError {
         /// The extensions there are, comma-separated.
         known: String,
     },
+    /// ROS 2 CDR messages asked for in a format that does not hold them.
+    #[error("{}: CDR (ROS 2) messages are written into .mcap files only, not .{format}", path.display())]
+    EncodingFormat {
+        /// The file asked for.
+        path: PathBuf,
+        /// Its format's extension.
+        format: &'static str,
+    },
     /// A robot log (bag, MCAP) could not be written.
     #[error(transparent)]
     Log(Box<LogError>),

@@ -33,7 +33,10 @@ pub mod world;
 pub use controller::{BaseMotion, ControlParams, Controller};
 pub use error::SimError;
 pub use gait::{Gait, GaitTiming, GAITS};
-pub use log::{write_bag, write_csv, write_mcap, write_output, OutputFormat, OUTPUT_FORMATS};
+pub use log::{
+    write_bag, write_csv, write_mcap, write_mcap_with, write_output, write_output_with,
+    OutputFormat, OUTPUT_FORMATS,
+};
 pub use noise::SensorNoise;
 pub use record::{layout_for, recording_mat_bytes, write_recording, Recording, Summary};
 pub use terrain::{HeightMap, Terrain, TERRAINS};

@@ -27,7 +27,7 @@ pub fn write_bag(
     let conns: Vec<_> = layout
         .topics()
         .iter()
-        .map(|t| bag.add_connection(&t.topic, t.type_name, &t.md5sum, &t.definition))
+        .map(|t| bag.add_connection(&t.topic, &t.type_name, &t.md5sum, &t.definition))
         .collect();
     for k in 0..rec.len() {
         let t = stamp_ns(rec.time[k]);

@@ -7,6 +7,12 @@
 //! `geometry_msgs/Quaternion.msg`) and std_msgs (`std_msgs/Header.msg`), with their comments
 //! shortened; `mshgnn_msgs/FootContact` is the simulator's own type (`/work/sim-topics.md`
 //! layout: a header, the foot names and one bool per foot).
+//!
+//! [`definition_ros2`] gives the ROS 2 texts of the same types (`ros2msg`, the layout MCAP's
+//! ROS 2 profile stores): ROS 2's `std_msgs/Header` has no `seq` and stamps with
+//! `builtin_interfaces/Time` (`int32 sec`, `uint32 nanosec`), and the type names take `/msg/`
+//! (`sensor_msgs/msg/JointState`); the fields are those of ROS 2's common_interfaces, without
+//! their comments and default values.
 
 use mshgnn_data::msg::{FieldType, MsgType, Schema};
 
@@ -166,6 +172,88 @@ pub fn definition(type_name: &str) -> Option<String> {
     Some(text)
 }
 
+/// ROS 2 std_msgs/msg/Header.msg.
+const HEADER_MSG_ROS2: &str = "\
+builtin_interfaces/Time stamp
+string frame_id
+";
+
+/// ROS 2 builtin_interfaces/msg/Time.msg.
+const TIME_MSG_ROS2: &str = "\
+int32 sec
+uint32 nanosec
+";
+
+/// The ROS 2 type name of one of this module's (ROS 1) type names: `pkg/msg/Type`.
+pub fn ros2_type_name(type_name: &str) -> String {
+    match type_name.split_once('/') {
+        Some((pkg, ty)) => format!("{pkg}/msg/{ty}"),
+        None => type_name.to_string(),
+    }
+}
+
+/// The full ROS 2 `ros2msg` definition of `type_name` (one of this module's four types, named
+/// as in ROS 1): the same fields, ROS 2's header, each dependency once after a line of `=` and
+/// `MSG: pkg/Type`.
+pub fn definition_ros2(type_name: &str) -> Option<String> {
+    let header = [
+        ("std_msgs/Header", HEADER_MSG_ROS2),
+        ("builtin_interfaces/Time", TIME_MSG_ROS2),
+    ];
+    let strip = |text: &str| -> String {
+        text.lines()
+            .map(|l| l.split('#').next().unwrap_or_default().trim_end())
+            .filter(|l| !l.is_empty())
+            .map(|l| {
+                let l = l.split_whitespace().collect::<Vec<_>>().join(" ");
+                let l = match l.split_once(' ') {
+                    Some(("Header", rest)) => format!("std_msgs/Header {rest}"),
+                    Some(("Wrench", rest)) => format!("geometry_msgs/Wrench {rest}"),
+                    Some(("Vector3", rest)) => format!("geometry_msgs/Vector3 {rest}"),
+                    _ => l,
+                };
+                l + "\n"
+            })
+            .collect()
+    };
+    let (top, deps): (&str, Vec<(&str, &str)>) = match type_name {
+        JOINT_STATE => (JOINT_STATE_MSG, header.to_vec()),
+        IMU => (
+            IMU_MSG,
+            [
+                &header[..],
+                &[
+                    ("geometry_msgs/Quaternion", QUATERNION_MSG),
+                    ("geometry_msgs/Vector3", VECTOR3_MSG),
+                ],
+            ]
+            .concat(),
+        ),
+        WRENCH_STAMPED => (
+            WRENCH_STAMPED_MSG,
+            [
+                &header[..],
+                &[
+                    ("geometry_msgs/Wrench", WRENCH_MSG),
+                    ("geometry_msgs/Vector3", VECTOR3_MSG),
+                ],
+            ]
+            .concat(),
+        ),
+        FOOT_CONTACT => (FOOT_CONTACT_MSG, header.to_vec()),
+        _ => return None,
+    };
+    let mut text = strip(top);
+    for (name, body) in deps {
+        text.push_str(SEPARATOR);
+        text.push_str("MSG: ");
+        text.push_str(name);
+        text.push('\n');
+        text.push_str(&strip(body));
+    }
+    Some(text)
+}
+
 /// The ROS 1 MD5 sum of a schema's top type, as genmsg computes it: the MD5 of the type's
 /// "MD5 text" (constants `type NAME=value` first, then each field `type name`, a nested type
 /// written as its own MD5 sum without array brackets), lines joined by `\n`.
@@ -282,5 +370,26 @@ mod tests {
         )
         .unwrap();
         assert_eq!(fc.top().fields.len(), 3);
+    }
+
+    #[test]
+    fn the_ros2_definitions_parse_with_a_stamp_header_and_no_seq() {
+        for ty in [JOINT_STATE, IMU, WRENCH_STAMPED, FOOT_CONTACT] {
+            let text = definition_ros2(ty).unwrap();
+            let schema = Schema::parse(&ros2_type_name(ty), &text, SchemaEncoding::Ros2Msg)
+                .unwrap_or_else(|e| panic!("{ty}: {e}\n{text}"));
+            let p = mshgnn_data::msg::FieldPath::parse("header.stamp").unwrap();
+            assert!(
+                matches!(
+                    schema.resolve(&p),
+                    Ok(mshgnn_data::msg::FieldKind::Primitive(
+                        mshgnn_data::msg::Primitive::Time(_)
+                    ))
+                ),
+                "{ty}"
+            );
+            assert!(!text.contains("seq"), "{ty}");
+        }
+        assert_eq!(ros2_type_name(IMU), "sensor_msgs/msg/Imu");
     }
 }

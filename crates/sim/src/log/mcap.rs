@@ -22,24 +22,41 @@ pub fn write_mcap(
     robot: &Robot,
     compression: McapCompression,
 ) -> Result<(), SimError> {
-    let layout = LogLayout::new(rec, robot)?;
+    write_mcap_with(path, rec, robot, compression, MessageEncoding::Ros1)
+}
+
+/// As [`write_mcap`], the messages in `encoding`: `ros1msg` schemas and `ros1` messages, or
+/// (for [`MessageEncoding::Cdr`]) `ros2msg` schemas and `cdr` messages, as MCAP's ROS 2 profile
+/// and rosbag2 write them.
+///
+/// # Errors
+/// As [`write_mcap`].
+pub fn write_mcap_with(
+    path: &Path,
+    rec: &Recording,
+    robot: &Robot,
+    compression: McapCompression,
+    encoding: MessageEncoding,
+) -> Result<(), SimError> {
+    let layout = LogLayout::with_encoding(rec, robot, encoding)?;
+    let schema_encoding = match encoding {
+        MessageEncoding::Ros1 => SchemaEncoding::Ros1Msg,
+        MessageEncoding::Cdr => SchemaEncoding::Ros2Msg,
+    };
     let mut mcap = McapWriter::create(path, compression)?;
     let mut channels = Vec::with_capacity(layout.topics().len());
     for t in layout.topics() {
         channels.push(mcap.add_channel(
             &t.topic,
-            t.type_name,
-            SchemaEncoding::Ros1Msg,
+            &t.type_name,
+            schema_encoding,
             &t.definition,
-            MessageEncoding::Ros1,
+            encoding,
         )?);
     }
     for k in 0..rec.len() {
         let t = stamp_ns(rec.time[k]);
-        for (ch, bytes) in channels
-            .iter()
-            .zip(layout.encoded(rec, k, MessageEncoding::Ros1)?)
-        {
+        for (ch, bytes) in channels.iter().zip(layout.encoded(rec, k, encoding)?) {
             mcap.write(*ch, t, &bytes)?;
         }
     }

@@ -30,7 +30,7 @@ mod mcap;
 
 pub use bag::write_bag;
 pub use csv::{csv_bytes, write_csv};
-pub use mcap::write_mcap;
+pub use mcap::{write_mcap, write_mcap_with};
 
 use crate::error::SimError;
 use crate::record::{write_recording, Recording};
@@ -116,7 +116,8 @@ impl OutputFormat {
     }
 }
 
-/// Writes `rec` to `path` in the format its extension picks (bags LZ4, MCAP zstd), atomically.
+/// Writes `rec` to `path` in the format its extension picks (bags LZ4, MCAP zstd), atomically,
+/// ROS 1 messages in the logs; see [`write_output_with`] for ROS 2 CDR messages in an MCAP file.
 ///
 /// # Errors
 /// [`SimError::UnknownOutput`] for an extension that picks no writer; the writer's errors.
@@ -131,6 +132,32 @@ pub fn write_output(path: &Path, rec: &Recording, robot: &Robot) -> Result<Outpu
     Ok(format)
 }
 
+/// As [`write_output`], with a log's messages in `encoding`: [`MessageEncoding::Cdr`] writes an
+/// MCAP file of ROS 2 messages (`ros2msg` schemas, `cdr` messages; MCAP's ROS 2 profile), the
+/// layout rosbag2 records.
+///
+/// # Errors
+/// [`SimError::EncodingFormat`] for CDR into anything but `.mcap`; as [`write_output`].
+pub fn write_output_with(
+    path: &Path,
+    rec: &Recording,
+    robot: &Robot,
+    encoding: MessageEncoding,
+) -> Result<OutputFormat, SimError> {
+    let format = OutputFormat::from_path(path)?;
+    match (format, encoding) {
+        (_, MessageEncoding::Ros1) => write_output(path, rec, robot),
+        (OutputFormat::Mcap, MessageEncoding::Cdr) => {
+            write_mcap_with(path, rec, robot, McapCompression::Zstd, encoding)?;
+            Ok(format)
+        }
+        (other, MessageEncoding::Cdr) => Err(SimError::EncodingFormat {
+            path: path.to_path_buf(),
+            format: other.extension(),
+        }),
+    }
+}
+
 /// A sample's time as a log time: `round(t * 1e9)` ns (negative times clamp to 0).
 pub fn stamp_ns(t: f64) -> u64 {
     (t * 1e9).round().max(0.0) as u64
@@ -141,9 +168,11 @@ pub fn stamp_ns(t: f64) -> u64 {
 pub struct LogTopic {
     /// The topic, e.g. `/foot_force/FL_foot`.
     pub topic: String,
-    /// The message type, e.g. `geometry_msgs/WrenchStamped`.
-    pub type_name: &'static str,
-    /// The full ROS 1 `message_definition` ([`definitions::definition`]).
+    /// The message type, e.g. `geometry_msgs/WrenchStamped` (`geometry_msgs/msg/WrenchStamped`
+    /// in a ROS 2 layout).
+    pub type_name: String,
+    /// The full ROS 1 `message_definition` ([`definitions::definition`]), or the ROS 2 text
+    /// ([`definitions::definition_ros2`]).
     pub definition: String,
     /// The definition parsed.
     pub schema: Schema,
@@ -154,6 +183,7 @@ pub struct LogTopic {
 /// The topics of a robot's log and the names its messages carry.
 #[derive(Debug, Clone)]
 pub struct LogLayout {
+    encoding: MessageEncoding,
     topics: Vec<LogTopic>,
     joints: Vec<String>,
     feet: Vec<String>,
@@ -167,6 +197,20 @@ impl LogLayout {
     /// [`SimError::RecordingShape`] for an array of the wrong length; [`SimError::Message`] if a
     /// definition does not parse (a bug of [`definitions`]).
     pub fn new(rec: &Recording, robot: &Robot) -> Result<Self, SimError> {
+        Self::with_encoding(rec, robot, MessageEncoding::Ros1)
+    }
+
+    /// As [`Self::new`], with messages in `encoding`: ROS 1 types and definitions for
+    /// [`MessageEncoding::Ros1`], their ROS 2 forms (`ros2msg`, no header `seq`) for
+    /// [`MessageEncoding::Cdr`].
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn with_encoding(
+        rec: &Recording,
+        robot: &Robot,
+        encoding: MessageEncoding,
+    ) -> Result<Self, SimError> {
         let joints: Vec<String> = robot
             .tree
             .joint_names()
@@ -180,14 +224,27 @@ impl LogLayout {
             .map(String::from)
             .collect();
         check_shapes(rec, joints.len(), feet.len())?;
-        let topic = |topic: String, type_name: &'static str| -> Result<LogTopic, SimError> {
-            let definition = definitions::definition(type_name).unwrap_or_default();
-            let schema = Schema::parse(type_name, &definition, SchemaEncoding::Ros1Msg).map_err(
-                |source| SimError::Message {
-                    topic: type_name.to_string(),
-                    source: Box::new(source),
-                },
-            )?;
+        let topic = |topic: String, ros1_type: &'static str| -> Result<LogTopic, SimError> {
+            let (type_name, definition, schema_encoding) = match encoding {
+                MessageEncoding::Ros1 => (
+                    ros1_type.to_string(),
+                    definitions::definition(ros1_type),
+                    SchemaEncoding::Ros1Msg,
+                ),
+                MessageEncoding::Cdr => (
+                    definitions::ros2_type_name(ros1_type),
+                    definitions::definition_ros2(ros1_type),
+                    SchemaEncoding::Ros2Msg,
+                ),
+            };
+            let definition = definition.unwrap_or_default();
+            let schema =
+                Schema::parse(&type_name, &definition, schema_encoding).map_err(|source| {
+                    SimError::Message {
+                        topic: type_name.clone(),
+                        source: Box::new(source),
+                    }
+                })?;
             let md5sum = definitions::md5sum(&schema);
             Ok(LogTopic {
                 topic,
@@ -209,6 +266,7 @@ impl LogLayout {
         }
         topics.push(topic(FOOT_CONTACT_TOPIC.into(), definitions::FOOT_CONTACT)?);
         Ok(Self {
+            encoding,
             topics,
             joints,
             feet,
@@ -224,18 +282,21 @@ impl LogLayout {
     pub fn sample(&self, rec: &Recording, k: usize) -> Vec<Value> {
         let (nj, nf) = (self.joints.len(), self.feet.len());
         let ns = stamp_ns(rec.time[k]);
+        let ros1 = self.encoding == MessageEncoding::Ros1;
         let header = |frame: &str| {
-            Value::Struct(vec![
-                ("seq".into(), Value::U64(k as u64)),
-                (
-                    "stamp".into(),
-                    Value::Time {
-                        sec: (ns / 1_000_000_000) as i64,
-                        nsec: (ns % 1_000_000_000) as u32,
-                    },
-                ),
-                ("frame_id".into(), Value::String(frame.into())),
-            ])
+            let mut fields = Vec::with_capacity(3);
+            if ros1 {
+                fields.push(("seq".into(), Value::U64(k as u64)));
+            }
+            fields.push((
+                "stamp".into(),
+                Value::Time {
+                    sec: (ns / 1_000_000_000) as i64,
+                    nsec: (ns % 1_000_000_000) as u32,
+                },
+            ));
+            fields.push(("frame_id".into(), Value::String(frame.into())));
+            Value::Struct(fields)
         };
         let floats = |xs: &[f64]| Value::Array(xs.iter().map(|&x| Value::F64(x)).collect());
         let names = |xs: &[String]| Value::Array(xs.iter().cloned().map(Value::String).collect());
@@ -306,6 +367,11 @@ impl LogLayout {
             ),
         ]));
         out
+    }
+
+    /// The encoding its messages are built for.
+    pub fn encoding(&self) -> MessageEncoding {
+        self.encoding
     }
 
     /// Sample `k`'s messages encoded in `encoding`, one per topic in [`Self::topics`] order.

@@ -379,3 +379,40 @@ fn an_inconsistent_recording_is_refused_naming_the_array() {
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 }
+
+/// `--encoding cdr`: the recording as an MCAP file of ROS 2 messages (`ros2msg` schemas named
+/// `pkg/msg/Type`, `cdr` messages, a header without `seq`) imports through the shipped
+/// `configs/imports/sim-bag.toml` to exactly the store the ROS 1 bag of the same recording gives.
+#[test]
+fn a_ros2_cdr_mcap_imports_to_exactly_the_store_the_ros1_bag_gives() {
+    use mshgnn_data::import::{import, Mapping};
+    use mshgnn_data::msg::{MessageEncoding, SchemaEncoding};
+    let (robot, rec) = cheetah();
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("trot.bag");
+    let cdr = dir.path().join("cdr").join("trot.mcap");
+    std::fs::create_dir(dir.path().join("cdr")).unwrap();
+    write_bag(&bag, rec, robot, BagCompression::Lz4).unwrap();
+    let format = mshgnn_sim::write_output_with(&cdr, rec, robot, MessageEncoding::Cdr).unwrap();
+    assert_eq!(format, OutputFormat::Mcap);
+    let log = open_log(&cdr).unwrap();
+    let js: Vec<_> = log.channels_on(JOINT_STATES_TOPIC).collect();
+    assert_eq!(js[0].type_name, "sensor_msgs/msg/JointState");
+    assert_eq!(js[0].schema_encoding, SchemaEncoding::Ros2Msg);
+    assert_eq!(js[0].message_encoding, MessageEncoding::Cdr);
+    assert!(!js[0].schema.contains("seq"));
+    let mapping = Mapping::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/imports/sim-bag.toml"),
+    )
+    .unwrap();
+    let from_bag = import(&mapping, robot, &[bag], &mut ()).unwrap();
+    let from_cdr = import(&mapping, robot, std::slice::from_ref(&cdr), &mut ()).unwrap();
+    assert_eq!(from_cdr.sequences, from_bag.sequences);
+    assert_eq!(from_cdr.messages, from_bag.messages);
+    // CDR is for MCAP only.
+    let e =
+        mshgnn_sim::write_output_with(&dir.path().join("x.bag"), rec, robot, MessageEncoding::Cdr)
+            .unwrap_err()
+            .to_string();
+    assert!(e.contains("x.bag") && e.contains(".mcap"), "{e}");
+}
