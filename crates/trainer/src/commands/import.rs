@@ -7,8 +7,8 @@ use crate::output::print_json;
 use crate::robots::load_robot;
 use crate::solo::StderrProgress;
 use anyhow::{Context, Result};
-use mshgnn_data::import::{import, Mapping};
-use mshgnn_data::store::write_store;
+use mshgnn_data::import::{expand_inputs, import_into, store_header, Mapping};
+use mshgnn_data::store::StoreWriter;
 use std::path::PathBuf;
 
 /// Arguments of `mshgnn import`.
@@ -41,13 +41,20 @@ pub fn run(args: &ImportArgs) -> Result<()> {
         Some(p) => load_robot(&p.to_string_lossy(), None)?,
         None => load_robot(&mapping.robot, None)?,
     };
-    let imported = import(
+    // Rows go to the store as they are made (the old store stays until `finish`; an error drops
+    // the writer, which removes what it wrote), so memory stays bounded however long the log.
+    let files = expand_inputs(&args.input)?;
+    let mut writer = StoreWriter::create(&args.output, store_header(&mapping, &robot, &files))
+        .with_context(|| format!("writing the store in {}", args.output.display()))?;
+    let imported = import_into(
         &mapping,
         &robot,
         &args.input,
         &mut StderrProgress::default(),
+        &mut writer,
     )?;
-    let manifest = write_store(&args.output, &imported.header, &imported.sequences)
+    let manifest = writer
+        .finish()
         .with_context(|| format!("writing the store in {}", args.output.display()))?;
     let output = args.output.display().to_string();
     if args.json {

@@ -2,16 +2,18 @@
 //! rough ground; optional sensor noise) and write the recording, in the format the `--out` file's
 //! extension picks: `.mat` (the real data sets' table, which the umich-contact and quadsdk-grf
 //! readers accept; only robots whose joints and feet match it), or a robot log for any robot:
-//! `.bag` (ROS 1, LZ4 chunks), `.mcap` (`ros1msg`/`ros1`, zstd chunks) or `.csv`, in standard
-//! ROS messages ([`mshgnn_sim::log`]). Any other extension is refused naming these. The flags
+//! `.bag` (ROS 1, LZ4 chunks), `.mcap` (`ros1msg`/`ros1`, zstd chunks; with `--encoding cdr`
+//! `ros2msg`/`cdr`, ROS 2 messages as rosbag2 records them) or `.csv`, in standard ROS messages
+//! ([`mshgnn_sim::log`]). Any other extension is refused naming these. The flags
 //! become [`SimOptions`]; where the simulator refuses an option, the message names the flag it
 //! came from; the output format and whether it fits the robot are checked before the run.
 
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{Context, Result};
+use mshgnn_data::msg::MessageEncoding;
 use mshgnn_sim::{
-    layout_for, simulate, write_output, Gait, OutputFormat, SimError, SimOptions, Terrain,
+    layout_for, simulate, write_output_with, Gait, OutputFormat, SimError, SimOptions, Terrain,
 };
 use serde_json::json;
 use std::path::PathBuf;
@@ -55,6 +57,10 @@ pub struct SimulateArgs {
     /// `.bag` (ROS 1, LZ4), `.mcap` (ros1 messages, zstd) or `.csv` (one row per sample).
     #[arg(long)]
     pub out: PathBuf,
+    /// The messages of a `.mcap` log: ros1 (ROS 1 serialisation, the default) or cdr (ROS 2
+    /// messages, `ros2msg` schemas and CDR, as rosbag2 records them).
+    #[arg(long, default_value = "ros1", value_parser = ["ros1", "cdr"])]
+    pub encoding: String,
 }
 
 /// Runs `mshgnn simulate`.
@@ -68,6 +74,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         .parse()
         .with_context(|| format!("--terrain {}", args.terrain))?;
     let format = OutputFormat::from_path(&args.out).context("--out")?;
+    let encoding = match args.encoding.as_str() {
+        "cdr" if format == OutputFormat::Mcap => MessageEncoding::Cdr,
+        "cdr" => anyhow::bail!(
+            "--encoding cdr: ROS 2 CDR messages are written into .mcap files only (--out {})",
+            args.out.display()
+        ),
+        _ => MessageEncoding::Ros1,
+    };
     let robot = load_robot(&args.robot, None)?;
     format.check_robot(&robot).with_context(|| {
         format!(
@@ -89,7 +103,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         ..SimOptions::default()
     };
     let rec = simulate(&robot, &config).map_err(with_flag)?;
-    write_output(&args.out, &rec, &robot)?;
+    write_output_with(&args.out, &rec, &robot, encoding)?;
     // The leg order of the `.mat` table; logs keep the robot's own order.
     let leg_order = (format == OutputFormat::Mat).then(|| layout_for(&robot).legs);
     print_json(&json!({

@@ -1,6 +1,7 @@
-//! The importer's main check: the simulator's recording written as a ROS 1 bag, an MCAP file and
-//! a CSV file and imported through the shipped mappings gives the same store, to f32 round-off,
-//! as the same recording written as `.mat` and preprocessed.
+//! The importer's main check: the simulator's recording written as a ROS 1 bag, an MCAP file (of
+//! ROS 1 and of ROS 2 CDR messages) and a CSV file and imported through the shipped mappings
+//! gives the same store, to f32 round-off, as the same recording written as `.mat` and
+//! preprocessed.
 
 use super::train_eval::mshgnn;
 use mshgnn_data::store::load_store;
@@ -19,8 +20,8 @@ fn run(args: &[&str]) {
     );
 }
 
-fn simulate(out: &Path) {
-    run(&[
+fn simulate(out: &Path, extra: &[&str]) {
+    let mut args = vec![
         "simulate",
         "--robot",
         "mini_cheetah",
@@ -32,7 +33,9 @@ fn simulate(out: &Path) {
         "1",
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    run(&args);
 }
 
 /// Largest `|a - b| / max(1, |a|)` over two equally long arrays.
@@ -51,8 +54,11 @@ fn simulated_logs_import_to_the_store_the_mat_file_preprocesses_to() {
     // One recording per format, all of the same seed and so of the same motion.
     for ext in ["mat", "bag", "mcap", "csv"] {
         std::fs::create_dir(d.join(ext)).unwrap();
-        simulate(&d.join(ext).join(format!("trot.{ext}")));
+        simulate(&d.join(ext).join(format!("trot.{ext}")), &[]);
     }
+    // ROS 2: CDR messages in an MCAP file, read through the same mapping.
+    std::fs::create_dir(d.join("cdr")).unwrap();
+    simulate(&d.join("cdr/trot.mcap"), &["--encoding", "cdr"]);
     let reference = d.join("from-mat");
     run(&[
         "preprocess",
@@ -64,10 +70,11 @@ fn simulated_logs_import_to_the_store_the_mat_file_preprocesses_to() {
         reference.to_str().unwrap(),
     ]);
     let (want, want_seqs) = load_store(&reference).unwrap();
-    for (ext, mapping) in [
-        ("bag", "sim-bag.toml"),
-        ("mcap", "sim-bag.toml"),
-        ("csv", "sim-csv.toml"),
+    for (ext, file, mapping) in [
+        ("bag", "bag/trot.bag", "sim-bag.toml"),
+        ("mcap", "mcap/trot.mcap", "sim-bag.toml"),
+        ("cdr", "cdr/trot.mcap", "sim-bag.toml"),
+        ("csv", "csv/trot.csv", "sim-csv.toml"),
     ] {
         let store = d.join(format!("from-{ext}"));
         run(&[
@@ -79,7 +86,7 @@ fn simulated_logs_import_to_the_store_the_mat_file_preprocesses_to() {
                 .to_str()
                 .unwrap(),
             "--input",
-            d.join(ext).join(format!("trot.{ext}")).to_str().unwrap(),
+            d.join(file).to_str().unwrap(),
             "--output",
             store.to_str().unwrap(),
         ]);
