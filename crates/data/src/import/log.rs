@@ -524,12 +524,13 @@ fn extract(
     out: &mut Vec<f64>,
 ) -> Result<(), ImportError> {
     let at = || format!(" (message at {})", seconds(t));
-    let number = |v: Option<&Value>, what: &str| -> Result<f64, ImportError> {
+    // `what` names the field in an error only, so it is made only then (this runs per value).
+    let number = |v: Option<&Value>, what: &dyn Fn() -> String| -> Result<f64, ImportError> {
         let x = v.and_then(Value::as_f64).ok_or_else(|| {
             field_err(
                 file,
                 &src.topic,
-                what,
+                &what(),
                 format!("missing or not a number{}", at()),
             )
         })?;
@@ -537,7 +538,7 @@ fn extract(
             return Err(field_err(
                 file,
                 &src.topic,
-                what,
+                &what(),
                 format!("value {x} is not finite{}", at()),
             ));
         }
@@ -546,7 +547,7 @@ fn extract(
     match &src.layout {
         Layout::Single(comps) => {
             for c in comps {
-                out.push(number(value.get_path(c), c.as_str())?);
+                out.push(number(value.get_path(c), &|| c.as_str().to_string())?);
             }
         }
         Layout::Array {
@@ -633,7 +634,7 @@ fn extract(
                     ));
                 };
                 for c in comps {
-                    let what = join(&format!("{array}[{p}]"), c.as_str());
+                    let what = || join(&format!("{array}[{p}]"), c.as_str());
                     out.push(number(item.get_path(c), &what)?);
                 }
             }

@@ -183,6 +183,7 @@ impl BagIndex {
             limit: self.limit,
             offsets: self.chunks.iter().map(|c| c.span.offset).collect(),
             conns,
+            bytes: Vec::new(),
         };
         Ok(Merger::new(loader, &spans))
     }
@@ -245,6 +246,8 @@ pub(crate) struct BagLoader {
     offsets: Vec<u64>,
     /// Every connection the index defines, with its channel where it is wanted.
     conns: HashMap<u32, Option<Arc<LogChannel>>>,
+    /// The decompressed chunk, its allocation kept from one chunk to the next.
+    bytes: Vec<u8>,
 }
 
 impl ChunkLoader for BagLoader {
@@ -262,7 +265,8 @@ impl ChunkLoader for BagLoader {
         let compression = h.string("compression").map_err(bad)?;
         let size = u64::from(h.u32("size").map_err(bad)?);
         check_limit(&path, at, size, self.limit, "decompressed chunk")?;
-        let bytes = decompress(&compression, &rec.data, size).map_err(|what| LogError::Chunk {
+        let mut bytes = std::mem::take(&mut self.bytes);
+        decompress(&compression, &rec.data, size, &mut bytes).map_err(|what| LogError::Chunk {
             path: path.clone(),
             offset: at,
             compression: compression.clone(),
@@ -291,13 +295,15 @@ impl ChunkLoader for BagLoader {
             }
             pos = next;
         }
+        self.bytes = bytes;
         Ok(())
     }
 }
 
-/// Decompresses a chunk's data to exactly `size` bytes.
-fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, String> {
-    let mut out = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
+/// Decompresses a chunk's data to exactly `size` bytes into `out` (cleared first).
+fn decompress(compression: &str, data: &[u8], size: u64, out: &mut Vec<u8>) -> Result<(), String> {
+    out.clear();
+    out.reserve(usize::try_from(size).unwrap_or(0));
     let read = match compression {
         "none" => {
             out.extend_from_slice(data);
@@ -305,11 +311,11 @@ fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, Stri
         }
         "bz2" => bzip2::read::BzDecoder::new(data)
             .take(size + 1)
-            .read_to_end(&mut out)
+            .read_to_end(out)
             .map(drop),
         "lz4" => lz4_flex::frame::FrameDecoder::new(data)
             .take(size + 1)
-            .read_to_end(&mut out)
+            .read_to_end(out)
             .map(drop),
         other => {
             return Err(format!(
@@ -325,5 +331,5 @@ fn decompress(compression: &str, data: &[u8], size: u64) -> Result<Vec<u8>, Stri
             if out.len() as u64 > size { "+" } else { "" }
         ));
     }
-    Ok(out)
+    Ok(())
 }
