@@ -1,14 +1,14 @@
-//! `mshgnn import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports) -> the store
-//! `preprocess` writes, through a mapping file (docs/importing.md). Every input is read and
-//! checked before the store is written, so a bad input leaves no store behind.
+//! `mshgnn import`: a robot's own logs (ROS 1 bags, MCAP files, CSV exports, `.npz` archives) ->
+//! the store `preprocess` writes, through a mapping file (docs/importing.md). Every input is read
+//! and checked before the store is written, so a bad input leaves no store behind.
 
 use crate::outln;
 use crate::output::print_json;
 use crate::robots::mapping_robot;
 use crate::solo::StderrProgress;
 use anyhow::{Context, Result};
-use mshgnn_data::import::{import, Mapping};
-use mshgnn_data::store::write_store;
+use mshgnn_data::import::{expand_inputs, import_into, store_header, Mapping};
+use mshgnn_data::store::StoreWriter;
 use std::path::PathBuf;
 
 /// Arguments of `mshgnn import`.
@@ -17,7 +17,7 @@ pub struct ImportArgs {
     /// The mapping file (TOML; see docs/importing.md and configs/imports/).
     #[arg(long)]
     pub mapping: PathBuf,
-    /// Log files (.bag, .mcap, .csv) or folders of them (sorted by name).
+    /// Log files (.bag, .mcap, .csv, .npz) or folders of them (sorted by name).
     #[arg(long, required = true, num_args = 1..)]
     pub input: Vec<PathBuf>,
     /// Output folder (created; an existing store there is replaced).
@@ -32,13 +32,20 @@ pub struct ImportArgs {
 pub fn run(args: &ImportArgs) -> Result<()> {
     let mapping = Mapping::load(&args.mapping)?;
     let robot = mapping_robot(&args.mapping, &mapping.robot)?;
-    let imported = import(
+    // Rows go to the store as they are made (the old store stays until `finish`; an error drops
+    // the writer, which removes what it wrote), so memory stays bounded however long the log.
+    let files = expand_inputs(&args.input)?;
+    let mut writer = StoreWriter::create(&args.output, store_header(&mapping, &robot, &files))
+        .with_context(|| format!("writing the store in {}", args.output.display()))?;
+    let imported = import_into(
         &mapping,
         &robot,
         &args.input,
         &mut StderrProgress::default(),
+        &mut writer,
     )?;
-    let manifest = write_store(&args.output, &imported.header, &imported.sequences)
+    let manifest = writer
+        .finish()
         .with_context(|| format!("writing the store in {}", args.output.display()))?;
     let output = args.output.display().to_string();
     if args.json {
