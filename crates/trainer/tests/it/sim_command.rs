@@ -19,6 +19,7 @@ fn args(out: PathBuf) -> SimulateArgs {
         noise: false,
         seed: 3,
         out,
+        encoding: "ros1".into(),
     }
 }
 
