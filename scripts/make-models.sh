@@ -33,6 +33,6 @@ for name in "${names[@]}"; do
   # shellcheck disable=SC2086
   "$bin" train --quiet --config "$cfg" --out "$out" --seed 0 ${extra[$name]:-}
   "$bin" eval --json --checkpoint "$out" > "models/$name.eval.json"
-  rm -f "$out/last.bpk" "$out/last-optim.bpk"
+  rm -f "$out/last.bpk" "$out/last-optim.bpk" "$out/.lock"
   echo "$name: $(( $(date +%s) - start )) s; $(du -sh "$out" | cut -f1)" >&2
 done
