@@ -141,3 +141,19 @@ pub enum ModelError {
         column: String,
     },
 }
+
+/// Refuses an empty batch and a window of another length than `expected`: what every path that
+/// takes physical windows checks first ([`crate::FrozenNet::predict`], [`crate::Predictor`]).
+pub(crate) fn check_windows(windows: &[&[f32]], expected: usize) -> Result<(), ModelError> {
+    if windows.is_empty() {
+        return Err(ModelError::EmptyBatch);
+    }
+    match windows.iter().position(|w| w.len() != expected) {
+        Some(index) => Err(ModelError::WindowLength {
+            index,
+            expected,
+            actual: windows[index].len(),
+        }),
+        None => Ok(()),
+    }
+}

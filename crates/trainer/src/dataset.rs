@@ -5,7 +5,7 @@
 use crate::experiment::Experiment;
 use crate::standardize::Standardizer;
 use anyhow::{bail, Context, Result};
-use mshgnn_data::store::{load_store, Manifest, Sequence};
+use mshgnn_data::store::{load_store, Channel, Manifest, Sequence};
 use mshgnn_model::{Network, Task};
 use mshgnn_morphology::Representation;
 use rand::seq::SliceRandom;
@@ -104,30 +104,7 @@ impl Dataset {
                 spec.task.name()
             );
         }
-        let mut columns = Vec::new();
-        for &(channel, _) in &net.encoder.layout.channels {
-            let Some(c) = manifest.channel(channel.name()) else {
-                bail!(
-                    "the data set has no channel \"{}\" (it has: {}); drop it from model.inputs",
-                    channel.name(),
-                    manifest
-                        .channels
-                        .iter()
-                        .map(|c| c.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            };
-            let want = channel.columns(net.encoder.layout.n_joints, net.encoder.layout.n_feet);
-            if c.columns != want {
-                bail!(
-                    "channel \"{}\" has {} columns in the data set, the robot needs {want}",
-                    c.name,
-                    c.columns
-                );
-            }
-            columns.extend(c.offset..c.offset + c.columns);
-        }
+        let columns = model_columns(&manifest.channels, net)?;
         let t = manifest.targets.columns;
         // The 1-D force label is the stored (world-frame) z of each foot, unrotated, as the
         // reference takes it (docs/reference.md#data-formats); the store keeps it apart.
@@ -322,6 +299,38 @@ impl Dataset {
     pub fn sequence_name(&self, w: WindowRef) -> &str {
         &self.sequences[w.seq].name
     }
+}
+
+/// For each model input column (time-step order), the store column it reads: the store must
+/// have every channel the model reads, with the robot's column counts.
+///
+/// # Errors
+/// Naming the missing channel (and those there are) or the one of another width.
+pub fn model_columns(channels: &[Channel], net: &Network) -> Result<Vec<usize>> {
+    let mut columns = Vec::new();
+    for &(channel, _) in &net.encoder.layout.channels {
+        let Some(c) = channels.iter().find(|c| c.name == channel.name()) else {
+            bail!(
+                "the data set has no channel \"{}\" (it has: {}); drop it from model.inputs",
+                channel.name(),
+                channels
+                    .iter()
+                    .map(|c| c.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        };
+        let want = channel.columns(net.encoder.layout.n_joints, net.encoder.layout.n_feet);
+        if c.columns != want {
+            bail!(
+                "channel \"{}\" has {} columns in the data set, the robot needs {want}",
+                c.name,
+                c.columns
+            );
+        }
+        columns.extend(c.offset..c.offset + c.columns);
+    }
+    Ok(columns)
 }
 
 /// Refuses a store made for another robot than the experiment's `model.robot`: the two are the

@@ -27,6 +27,19 @@ pub enum Weights {
     Last,
 }
 
+/// The weights file `checkpoint` means: in a run folder, its `weights`; a file, itself.
+pub fn weights_path(checkpoint: &Path, weights: Weights) -> PathBuf {
+    if checkpoint.is_dir() {
+        let run = RunDir::new(checkpoint);
+        match weights {
+            Weights::Best => run.best(),
+            Weights::Last => run.last(),
+        }
+    } else {
+        checkpoint.to_path_buf()
+    }
+}
+
 /// What to evaluate.
 #[derive(Debug, Clone)]
 pub struct EvalOptions {
@@ -131,15 +144,7 @@ impl RunResults {
 /// Evaluates a checkpoint.
 pub fn evaluate(opts: &EvalOptions) -> Result<EvalReport> {
     let device = opts.backend.device();
-    let path = if opts.checkpoint.is_dir() {
-        let run = RunDir::new(&opts.checkpoint);
-        match opts.weights {
-            Weights::Best => run.best(),
-            Weights::Last => run.last(),
-        }
-    } else {
-        opts.checkpoint.clone()
-    };
+    let path = weights_path(&opts.checkpoint, opts.weights);
     let c = load_checkpoint(&path, &device, opts.force)?;
     let run_dir = RunDir::new(&c.run_dir);
     let mut experiment = Experiment::from_file(&run_dir.config())?;

@@ -123,22 +123,8 @@ impl FrozenNet {
         windows: &[&[f32]],
         ws: &'w mut Workspace,
     ) -> Result<&'w [f32], ModelError> {
+        crate::error::check_windows(windows, self.window_len())?;
         let batch = windows.len();
-        if batch == 0 {
-            return Err(ModelError::EmptyBatch);
-        }
-        let expected = self.window_len();
-        if let Some((index, w)) = windows
-            .iter()
-            .enumerate()
-            .find(|(_, w)| w.len() != expected)
-        {
-            return Err(ModelError::WindowLength {
-                index,
-                expected,
-                actual: w.len(),
-            });
-        }
         let net = &*self.0;
         let two_thread = ws.threads > 1 && net.split > 0;
         let two = two_thread && !ws.in_spell();

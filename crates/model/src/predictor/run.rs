@@ -137,21 +137,8 @@ impl Predictor {
     /// [`ModelError::EmptyBatch`], [`ModelError::WindowLength`] for a window of the wrong size,
     /// [`ModelError::NonFinite`] naming the first window whose prediction is NaN or infinite.
     pub fn predict(&mut self, windows: &[&[f32]]) -> Result<&[f32], ModelError> {
-        if windows.is_empty() {
-            return Err(ModelError::EmptyBatch);
-        }
         let expected = self.window_len();
-        if let Some((index, w)) = windows
-            .iter()
-            .enumerate()
-            .find(|(_, w)| w.len() != expected)
-        {
-            return Err(ModelError::WindowLength {
-                index,
-                expected,
-                actual: w.len(),
-            });
-        }
+        crate::error::check_windows(windows, expected)?;
         self.scratch.clear();
         for w in windows {
             self.scratch.extend_from_slice(w);

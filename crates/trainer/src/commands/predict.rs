@@ -2,7 +2,7 @@
 //! a store, in physical units, one row per window end (docs/predicting.md).
 
 use crate::checkpoint::load_checkpoint;
-use crate::evaluation::Weights;
+use crate::evaluation::{weights_path, Weights};
 use crate::outln;
 use crate::output::print_json;
 use crate::prediction::source::Source;
@@ -51,15 +51,7 @@ pub fn run(args: &PredictArgs) -> Result<()> {
         bail!("{}: exists; pass --force to replace it", args.out.display());
     }
     check_output_path(&args.out)?;
-    let path = if args.checkpoint.is_dir() {
-        let run = RunDir::new(&args.checkpoint);
-        match args.weights {
-            Weights::Best => run.best(),
-            Weights::Last => run.last(),
-        }
-    } else {
-        args.checkpoint.clone()
-    };
+    let path = weights_path(&args.checkpoint, args.weights);
     let device = mshgnn_model::backend::ndarray();
     let c = load_checkpoint(&path, &device, false)?;
     let mut predictor = Predictor::new(&c)

@@ -1,6 +1,7 @@
 //! The input of `mshgnn predict`: sequences from a store or from logs read through a mapping,
 //! checked against the checkpoint's robot, rate and inputs before any window is predicted.
 
+use crate::dataset::model_columns;
 use crate::robots::{load_robot, mapping_robot};
 use crate::solo::StderrProgress;
 use anyhow::{bail, Context, Result};
@@ -63,30 +64,8 @@ impl Source {
                 );
             }
         }
-        let mut columns = Vec::with_capacity(predictor.width());
-        let layout = &net.encoder.layout;
-        for &(channel, _) in &layout.channels {
-            let want = channel.columns(layout.n_joints, layout.n_feet);
-            let Some(c) = channels.iter().find(|c| c.name == channel.name()) else {
-                bail!(
-                    "{what} has no channel \"{}\", which the model reads (it has: {})",
-                    channel.name(),
-                    channels
-                        .iter()
-                        .map(|c| c.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            };
-            if c.columns != want {
-                bail!(
-                    "{what}: channel \"{}\" has {} columns, the model's robot needs {want}",
-                    c.name,
-                    c.columns
-                );
-            }
-            columns.extend(c.offset..c.offset + c.columns);
-        }
+        let columns = model_columns(&channels, net)
+            .with_context(|| format!("{what} does not hold the model's inputs"))?;
         let history = predictor.history();
         if !sequences.iter().any(|s| s.samples >= history) {
             let longest = sequences.iter().map(|s| s.samples).max().unwrap_or(0);

@@ -200,14 +200,13 @@ seed = 0
     path
 }
 
-#[test]
-fn a_bags_contact_predictions_equal_its_stores_and_give_evals_f1() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let bag = d.join("trot.bag");
-    simulate(&bag, "0.6");
+/// A simulated trot of `seconds` as a bag in `dir`, the shipped mapping that reads it, and the
+/// store it imports to.
+fn simulated_store(dir: &Path, seconds: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let bag = dir.join("trot.bag");
+    simulate(&bag, seconds);
     let mapping = root().join("configs/imports/sim-bag.toml");
-    let store = d.join("store");
+    let store = dir.join("store");
     ok(&[
         "import",
         "--mapping",
@@ -217,6 +216,14 @@ fn a_bags_contact_predictions_equal_its_stores_and_give_evals_f1() {
         "--output",
         s(&store),
     ]);
+    (bag, mapping, store)
+}
+
+#[test]
+fn a_bags_contact_predictions_equal_its_stores_and_give_evals_f1() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (bag, mapping, store) = simulated_store(d, "0.6");
     let config = contact_config(d, &store);
     let run = d.join("run");
     train(&config, &run, &[]);
@@ -394,19 +401,7 @@ fn a_store_of_another_robot_or_rate_is_refused_naming_what_differs() {
 fn a_cnn_baselines_contact_state_logits_become_per_foot_probabilities_and_states() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let bag = d.join("trot.bag");
-    simulate(&bag, "0.12");
-    let mapping = root().join("configs/imports/sim-bag.toml");
-    let store = d.join("store");
-    ok(&[
-        "import",
-        "--mapping",
-        s(&mapping),
-        "--input",
-        s(&bag),
-        "--output",
-        s(&store),
-    ]);
+    let (_, _, store) = simulated_store(d, "0.12");
     let config = contact_config_of(d, &store, "kind = \"cnn\"");
     let run = d.join("run");
     train(&config, &run, &[]);
