@@ -141,6 +141,34 @@ impl PackedWeight {
         self.n - self.tail.len() / self.k.max(1)
     }
 
+    /// The weight's shape `[k, n]`.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.k, self.n)
+    }
+
+    /// The weight back as `[k, n]` row-major values, exactly as packed: for executors that run
+    /// the folded weights elsewhere (the ONNX export), so they read the very numbers this path
+    /// multiplies with.
+    pub fn to_row_major(&self) -> Vec<f32> {
+        let (k, n) = (self.k, self.n);
+        let full = self.full();
+        let p = self.isa.panel();
+        let panels = self.panel_values();
+        let mut w = vec![0.0; k * n];
+        for (pi, j) in (0..full).step_by(p.max(1)).enumerate() {
+            let panel = &panels[pi * k * p..(pi + 1) * k * p];
+            for kk in 0..k {
+                w[kk * n + j..kk * n + j + p].copy_from_slice(&panel[kk * p..(kk + 1) * p]);
+            }
+        }
+        let tail_w = n - full;
+        for kk in 0..k {
+            w[kk * n + full..(kk + 1) * n]
+                .copy_from_slice(&self.tail[kk * tail_w..(kk + 1) * tail_w]);
+        }
+        w
+    }
+
     /// The panels as one slice of values.
     fn panel_values(&self) -> &[f32] {
         // SAFETY: `Line` is `repr(C)` over `[f32; 16]` with no padding (64 bytes, align 64), so
@@ -493,6 +521,18 @@ mod tests {
                 (h % 2001) as f32 / 1000.0 - 1.0
             })
             .collect()
+    }
+
+    #[test]
+    fn unpacking_gives_back_the_row_major_weight_for_every_packing() {
+        for isa in [Isa::Avx512, Isa::Avx2, Isa::Portable] {
+            for (k, n) in [(1, 1), (5, 16), (33, 37), (64, 150), (3, 128)] {
+                let w = values(k * n, 4);
+                let packed = PackedWeight::for_isa(&w, k, n, isa);
+                assert_eq!(packed.shape(), (k, n));
+                assert_eq!(packed.to_row_major(), w, "{isa:?} [{k}, {n}]");
+            }
+        }
     }
 
     #[test]

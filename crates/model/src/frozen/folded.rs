@@ -40,7 +40,7 @@ pub(super) struct StepWeights {
 
 /// The folded weights behind a [`FrozenNet`](super::FrozenNet), in the order of the network's [`Plan`].
 #[derive(Debug)]
-pub(super) struct Folded {
+pub(crate) struct Folded {
     pub(super) encoder: InputEncoder,
     pub(super) plan: Arc<Plan>,
     /// Per node type the plan encodes.
@@ -55,6 +55,73 @@ pub(super) struct Folded {
     pub(super) n_out: usize,
     /// Column where a two-thread forward splits every hidden product (0: no split).
     pub(super) split: usize,
+}
+
+/// A folded `Linear` as plain values: `y = x w + b`, `w` row-major `[d_in, d_out]`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PlainLinear {
+    pub(crate) w: Vec<f32>,
+    pub(crate) b: Vec<f32>,
+    pub(crate) d_in: usize,
+    pub(crate) d_out: usize,
+}
+
+impl Dense {
+    fn plain(&self) -> PlainLinear {
+        let (d_in, d_out) = self.w.shape();
+        PlainLinear {
+            w: self.w.to_row_major(),
+            b: self.b.clone(),
+            d_in,
+            d_out,
+        }
+    }
+}
+
+/// Read access for other executors of the same folded weights (the ONNX export,
+/// `crate::export`): they walk the [`Plan`] and take each step's weights from here, so the folds
+/// (summed roots, composed decoder) are made once, in [`FrozenNet::fold`](super::FrozenNet).
+impl Folded {
+    /// The plan these weights follow.
+    pub(crate) fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The window normalisation and morphological encoder.
+    pub(crate) fn input_encoder(&self) -> &InputEncoder {
+        &self.encoder
+    }
+
+    /// The encoder `Linear` of node type `t`, if the plan encodes it.
+    pub(crate) fn encoder_linear(&self, t: mshgnn_graph::NodeType) -> Option<PlainLinear> {
+        self.encoders[t].as_ref().map(Dense::plain)
+    }
+
+    /// Layer `l`, step `s`: the summed root weight and bias, and each message's `W_rel` (`[H,
+    /// H]` row-major) in the step's order.
+    pub(crate) fn step_weights(&self, l: usize, s: usize) -> (PlainLinear, Vec<Vec<f32>>) {
+        let sw = &self.steps[l][s];
+        (
+            sw.root.plain(),
+            sw.rels.iter().map(PackedWeight::to_row_major).collect(),
+        )
+    }
+
+    /// The base MLP's two `Linear`s.
+    pub(crate) fn base_mlp_linears(&self) -> Option<(PlainLinear, PlainLinear)> {
+        self.base_mlp.as_ref().map(|(a, b)| (a.plain(), b.plain()))
+    }
+
+    /// The folded decoder: per output node `W_dec P_p` (`[H, n_out]` row-major), and the bias.
+    pub(crate) fn decoder_matrices(&self) -> (Vec<Vec<f32>>, &[f32]) {
+        (
+            self.decoder
+                .iter()
+                .map(PackedWeight::to_row_major)
+                .collect(),
+            &self.decoder_bias,
+        )
+    }
 }
 
 /// The window-encoding scratch of one call (the caller's alone).

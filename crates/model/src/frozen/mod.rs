@@ -36,6 +36,7 @@ mod shared;
 mod two_thread_tests;
 mod workspace;
 
+pub(crate) use folded::Folded;
 pub use helper::SPIN as HELPER_SPIN;
 pub use net::FrozenNet;
 pub use workspace::{Workspace, HELPER_PATIENCE};

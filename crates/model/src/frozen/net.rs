@@ -100,6 +100,11 @@ impl FrozenNet {
         })))
     }
 
+    /// The folded weights, for other executors of them (`crate::export`).
+    pub(crate) fn folded(&self) -> &Folded {
+        &self.0
+    }
+
     /// Outputs per sample (the width of [`MsHgnn`]'s `prediction`).
     pub fn n_out(&self) -> usize {
         self.0.n_out
