@@ -20,7 +20,9 @@
 //! - [`kinds`]: [`AnyModel`], every model kind behind one type, and the equivariance check over
 //!   any of them;
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
-//!   read back without the trainer.
+//!   read back without the trainer;
+//! - [`export`]: the frozen network as an ONNX graph ([`export::to_onnx`]), one more executor of
+//!   the plan.
 
 pub mod backend;
 pub mod channels;
@@ -38,6 +40,8 @@ pub mod frozen;
 pub mod kinds;
 
 pub mod checkpoint;
+
+pub mod export;
 
 pub use crate::error::{ModelError, TopologyError};
 pub use crate::hgnn::conv::{RelationConv, RelationConvConfig};

@@ -1,0 +1,45 @@
+//! Why a network cannot be exported.
+
+use crate::checkpoint::CheckpointError;
+use crate::error::ModelError;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Why a network cannot be exported.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ExportError {
+    /// The run is a baseline: the export lowers the graph networks' plan.
+    #[error(
+        "{}: an {kind} model; export covers the graph networks (ms-hgnn, mi-hgnn)",
+        path.display()
+    )]
+    NotGraph {
+        /// The weights file.
+        path: PathBuf,
+        /// The model kind's name.
+        kind: &'static str,
+    },
+    /// The frozen network could not be built from the model.
+    #[error("{}: cannot freeze the network: {source}", path.display())]
+    Freeze {
+        /// The weights file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: ModelError,
+    },
+    /// A saved standardisation does not fit the network's inputs or outputs.
+    #[error("the {which} standardisation has {actual} columns, the network {expected}")]
+    StandardizationWidth {
+        /// `input` or `target`.
+        which: &'static str,
+        /// The network's columns.
+        expected: usize,
+        /// The standardisation's.
+        actual: usize,
+    },
+    /// The run folder's manifest or weights could not be read for the checksum.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+}
