@@ -10,6 +10,7 @@ mod equivariance;
 mod frozen;
 mod host_adam;
 mod morphological_layout;
+mod onnx;
 mod param_counts;
 mod record;
 mod reference_agreement;

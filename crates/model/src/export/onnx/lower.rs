@@ -217,8 +217,8 @@ fn window_norm(b: &mut Builder, x: &str, net: &Folded) -> String {
     let mut inside = vec![false; w];
     for (start, size, kind) in layout.groups() {
         let joint_like = kind == ChannelKind::JointScalar || mode == WindowNorm::PerChannel;
+        inside[start..start + size].fill(true);
         for c in start..start + size {
-            inside[c] = true;
             if joint_like {
                 share[c * w + c] = 1.0;
             } else {
