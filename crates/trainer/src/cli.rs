@@ -34,6 +34,8 @@ pub enum Command {
     Train(commands::train::TrainArgs),
     /// Evaluate a checkpoint.
     Eval(commands::eval::EvalArgs),
+    /// Write a trained graph network as an ONNX file.
+    Export(commands::export::ExportArgs),
     /// The paper's tables and figures from finished runs and sweeps.
     Report(commands::report::ReportArgs),
     /// Train an experiment at every combination of seeds, training ratios and model sizes.
@@ -58,6 +60,7 @@ impl Cli {
             Command::Import(a) => commands::import::run(a),
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
+            Command::Export(a) => commands::export::run(a),
             Command::Sweep(a) => commands::sweep::run(a),
             Command::Report(a) => commands::report::run(a),
             Command::Bench(a) => commands::bench::run(a),

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod check;
 pub mod detect_symmetry;
 pub mod eval;
+pub mod export;
 pub mod graph;
 pub mod import;
 pub mod params;

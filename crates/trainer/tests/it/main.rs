@@ -7,6 +7,7 @@ mod baselines;
 mod cli_robot_graph;
 mod data_preprocess;
 mod detect_symmetry;
+mod export;
 /// The data crate's `.mat` fixtures, one copy for both crates.
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
