@@ -96,7 +96,7 @@ fn run(model: &Runnable, windows: &[Vec<f32>], history: usize, width: usize) -> 
     let x = Tensor::from_shape(&[windows.len(), history, width], &data).unwrap();
     let out = model.run(tvec!(x.into())).unwrap();
     out[0]
-        .to_array_view::<f32>()
+        .to_plain_array_view::<f32>()
         .unwrap()
         .iter()
         .copied()

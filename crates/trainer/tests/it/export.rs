@@ -70,7 +70,7 @@ fn export_writes_an_onnx_file_tract_runs_like_the_run_and_refuses_to_overwrite_i
     let x = Tensor::from_shape(&[5, 1, width], &windows.concat()).unwrap();
     let got = model.run(tvec!(x.into())).unwrap();
     let got: Vec<f32> = got[0]
-        .to_array_view::<f32>()
+        .to_plain_array_view::<f32>()
         .unwrap()
         .iter()
         .copied()
