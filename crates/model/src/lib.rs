@@ -21,6 +21,8 @@
 //!   any of them;
 //! - [`checkpoint`]: [`load_checkpoint`](checkpoint::load_checkpoint), a trained run folder
 //!   read back without the trainer;
+//! - [`export`]: the frozen network as an ONNX graph ([`export::to_onnx`]), one more executor of
+//!   the plan;
 //! - [`predictor`]: [`Predictor`], a loaded run between physical windows and physical
 //!   predictions, with the names and units of both.
 
@@ -40,6 +42,8 @@ pub mod frozen;
 pub mod kinds;
 
 pub mod checkpoint;
+
+pub mod export;
 
 pub mod predictor;
 

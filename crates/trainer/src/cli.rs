@@ -36,6 +36,8 @@ pub enum Command {
     Eval(commands::eval::EvalArgs),
     /// A trained run's predictions over logs or stores, in physical units, to CSV or .npz.
     Predict(commands::predict::PredictArgs),
+    /// Write a trained graph network as an ONNX file.
+    Export(commands::export::ExportArgs),
     /// The paper's tables and figures from finished runs and sweeps.
     Report(commands::report::ReportArgs),
     /// Train an experiment at every combination of seeds, training ratios and model sizes.
@@ -61,6 +63,7 @@ impl Cli {
             Command::Train(a) => commands::train::run(a),
             Command::Eval(a) => commands::eval::run(a),
             Command::Predict(a) => commands::predict::run(a),
+            Command::Export(a) => commands::export::run(a),
             Command::Sweep(a) => commands::sweep::run(a),
             Command::Report(a) => commands::report::run(a),
             Command::Bench(a) => commands::bench::run(a),
