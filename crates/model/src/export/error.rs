@@ -40,6 +40,13 @@ pub enum ExportError {
         actual: usize,
     },
     /// The run folder's manifest or weights could not be read for the checksum.
+    // Boxed: a checkpoint error is large, and every export result would carry its size.
     #[error(transparent)]
-    Checkpoint(#[from] CheckpointError),
+    Checkpoint(Box<CheckpointError>),
+}
+
+impl From<CheckpointError> for ExportError {
+    fn from(e: CheckpointError) -> Self {
+        Self::Checkpoint(Box::new(e))
+    }
 }
