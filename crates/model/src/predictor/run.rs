@@ -37,6 +37,9 @@ pub struct Predictor {
     input_names: Vec<String>,
     feet: usize,
     scratch: Vec<f32>,
+    /// The window slices of the last call, emptied: only its allocation is kept (see
+    /// [`recycle`]).
+    refs: Vec<&'static [f32]>,
     raw: Vec<f32>,
     out: Vec<f32>,
 }
@@ -69,6 +72,7 @@ impl Predictor {
             feet: feet.len(),
             net,
             scratch: Vec::new(),
+            refs: Vec::new(),
             raw: Vec::new(),
             out: Vec::new(),
         })
@@ -156,10 +160,45 @@ impl Predictor {
         for w in windows {
             self.scratch.extend_from_slice(w);
         }
+        self.run()
+    }
+
+    /// Predicts windows laid end to end in one buffer, `[batch, history, width]` row-major (as a
+    /// C array or a NumPy array holds them): the same as [`Predictor::predict`] on its
+    /// `window_len()` chunks.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::EmptyBatch`] for an empty buffer, [`ModelError::WindowLength`] naming the
+    /// last window when the length is not a multiple of `window_len()`, and
+    /// [`ModelError::NonFinite`] as [`Predictor::predict`].
+    pub fn predict_flat(&mut self, windows: &[f32]) -> Result<&[f32], ModelError> {
+        if windows.is_empty() {
+            return Err(ModelError::EmptyBatch);
+        }
+        let expected = self.window_len();
+        if windows.len() % expected != 0 {
+            return Err(ModelError::WindowLength {
+                index: windows.len() / expected,
+                expected,
+                actual: windows.len() % expected,
+            });
+        }
+        self.scratch.clear();
+        self.scratch.extend_from_slice(windows);
+        self.run()
+    }
+
+    /// Runs the windows in `scratch` (a positive number of whole windows): the input
+    /// standardisation, the network, the heads. In a steady loop it allocates nothing on the
+    /// frozen path: every buffer, the window slices' included, is kept from the last call.
+    fn run(&mut self) -> Result<&[f32], ModelError> {
+        let expected = self.window_len();
         if let Some(s) = &self.inputs {
             s.apply(&mut self.scratch);
         }
-        let refs: Vec<&[f32]> = self.scratch.chunks(expected).collect();
+        let mut refs = recycle(std::mem::take(&mut self.refs));
+        refs.extend(self.scratch.chunks(expected));
         let batch = refs.len();
         let mut states = None;
         match &mut self.engine {
@@ -176,6 +215,7 @@ impl Predictor {
                 }
             }
         }
+        self.refs = recycle(refs);
         let n_out = self.columns.len();
         self.out.clear();
         self.out.resize(batch * n_out, 0.0);
@@ -204,4 +244,14 @@ impl Predictor {
         }
         Ok(&self.out)
     }
+}
+
+/// An emptied vector of slices with another lifetime, on the same allocation: collecting a
+/// `Vec`'s own `into_iter().map(..)` reuses its buffer when the element layouts match (the
+/// standard library's docs of `impl FromIterator for Vec`, "In-place iteration optimization"),
+/// and an empty vector holds no borrow to outlive. Were that ever not done, this would only
+/// allocate again, never be wrong.
+fn recycle<'a, 'b>(mut refs: Vec<&'a [f32]>) -> Vec<&'b [f32]> {
+    refs.clear();
+    refs.into_iter().map(|_| -> &'b [f32] { &[] }).collect()
 }
