@@ -363,8 +363,8 @@ pub unsafe extern "C" fn mshgnn_predict(
         // SAFETY: `windows` is not NULL and the caller promises `batch * window_len` readable
         // floats (the product did not overflow); nothing writes to them during the call.
         let input = unsafe { std::slice::from_raw_parts(windows, in_len) };
-        // A NaN can pass a ReLU as 0 (`max`), so a non-finite input is refused here rather than
-        // trusted to surface in the prediction.
+        // A NaN input was seen to come out as a finite prediction (the network does not carry
+        // it through), so a non-finite input is refused here, not trusted to surface.
         if let Some(at) = input.iter().position(|v| !v.is_finite()) {
             let names = p.input_columns();
             let column = names.get(at % window_len % names.len().max(1));
