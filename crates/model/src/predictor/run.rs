@@ -177,7 +177,7 @@ impl Predictor {
             return Err(ModelError::EmptyBatch);
         }
         let expected = self.window_len();
-        if windows.len() % expected != 0 {
+        if !windows.len().is_multiple_of(expected) {
             return Err(ModelError::WindowLength {
                 index: windows.len() / expected,
                 expected,
