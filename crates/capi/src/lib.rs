@@ -363,20 +363,6 @@ pub unsafe extern "C" fn mshgnn_predict(
         // SAFETY: `windows` is not NULL and the caller promises `batch * window_len` readable
         // floats (the product did not overflow); nothing writes to them during the call.
         let input = unsafe { std::slice::from_raw_parts(windows, in_len) };
-        // A NaN input was seen to come out as a finite prediction (the network does not carry
-        // it through), so a non-finite input is refused here, not trusted to surface.
-        if let Some(at) = input.iter().position(|v| !v.is_finite()) {
-            let names = p.input_columns();
-            let column = names.get(at % window_len % names.len().max(1));
-            return fail(
-                MshgnnStatus::NonFinite,
-                &format!(
-                    "mshgnn_predict: window {} is not finite (input column {})",
-                    at / window_len,
-                    column.map_or("?", String::as_str)
-                ),
-            );
-        }
         match p.predict_flat(input) {
             Ok(pred) => {
                 // SAFETY: `out` is not NULL and the caller promises `out_len` writable floats,
@@ -387,7 +373,9 @@ pub unsafe extern "C" fn mshgnn_predict(
             }
             Err(e) => {
                 let status = match &e {
-                    ModelError::NonFinite { .. } => MshgnnStatus::NonFinite,
+                    ModelError::NonFinite { .. } | ModelError::NonFiniteInput { .. } => {
+                        MshgnnStatus::NonFinite
+                    }
                     ModelError::EmptyBatch | ModelError::WindowLength { .. } => {
                         MshgnnStatus::WrongLength
                     }

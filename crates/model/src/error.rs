@@ -132,6 +132,16 @@ pub enum ModelError {
     /// A weight tensor could not be read back to the host.
     #[error("cannot read a weight tensor: {0}")]
     TensorRead(#[from] burn::tensor::TensorReadError),
+    /// A window handed to a predictor holds a NaN or an infinity.
+    #[error("window {index} holds a value that is not finite (time step {step}, column {column})")]
+    NonFiniteInput {
+        /// Position of the window in the batch.
+        index: usize,
+        /// The time step within the window.
+        step: usize,
+        /// The column's name.
+        column: String,
+    },
     /// A prediction came out NaN or infinite (a non-finite input, or weights that overflow).
     #[error("the prediction of window {index} is not finite (column {column})")]
     NonFinite {

@@ -121,15 +121,7 @@ impl Predictor {
                 &owned
             }
         };
-        // A NaN input was seen to come out as a finite prediction (the network does not carry
-        // it through), so a non-finite input is refused here, as the C API refuses it.
-        if let Some(at) = flat.iter().position(|v| !v.is_finite()) {
-            let column = &self.inner.input_columns()[at % width];
-            return Err(PyValueError::new_err(format!(
-                "window {} is not finite (input column {column})",
-                at / (history * width)
-            )));
-        }
+        // A non-finite input is refused by the Predictor (ModelError::NonFiniteInput).
         let inner = &mut self.inner;
         let out = py
             .detach(|| inner.predict_flat(flat).map(<[f32]>::to_vec))

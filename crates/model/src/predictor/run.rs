@@ -181,6 +181,16 @@ impl Predictor {
     /// frozen path: every buffer, the window slices' included, is kept from the last call.
     fn run(&mut self) -> Result<&[f32], ModelError> {
         let expected = self.window_len();
+        // A NaN must not reach the network: the per-window normalisation's min/max would drop
+        // it, and the prediction would look finite.
+        if let Some(at) = self.scratch.iter().position(|v| !v.is_finite()) {
+            let width = self.width();
+            return Err(ModelError::NonFiniteInput {
+                index: at / expected,
+                step: at % expected / width,
+                column: self.input_names[at % width].clone(),
+            });
+        }
         if let Some(s) = &self.inputs {
             s.apply(&mut self.scratch);
         }

@@ -105,6 +105,19 @@ pub fn run(args: &PredictArgs) -> Result<()> {
                     source.sequences[s].name
                 )
             }
+            ModelError::NonFiniteInput {
+                index,
+                step,
+                column,
+            } => {
+                let (s, end) = ends[index];
+                anyhow::anyhow!(
+                    "{}: sample {} of sequence \"{}\" is not finite (column {column})",
+                    source.what,
+                    end + 1 + step - history,
+                    source.sequences[s].name
+                )
+            }
             e => e.into(),
         })?;
         table.values.extend_from_slice(out);
