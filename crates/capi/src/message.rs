@@ -1,25 +1,9 @@
 //! Error messages into a caller's buffer: the pure-Rust half ([`fill`], checked by Miri where a
 //! nightly with Miri is installed) and the pointer half.
 
-use std::error::Error;
 use std::ffi::c_char;
 
-/// `e` and its sources, joined by ": " as the command line prints them (`{:#}` of anyhow). A
-/// source whose text the message already ends with (a `#[error("{0}")]` wrapper) is not
-/// repeated.
-pub fn error_chain(e: &dyn Error) -> String {
-    let mut msg = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        let text = s.to_string();
-        if !msg.ends_with(&text) {
-            msg.push_str(": ");
-            msg.push_str(&text);
-        }
-        source = s.source();
-    }
-    msg
-}
+pub use mshgnn_model::error::error_chain;
 
 /// Writes `msg` into `dst` as a C string: at most `dst.len() - 1` bytes, cut at a UTF-8
 /// character boundary, then a NUL (C11 7.24.1: a string is terminated by the first null
@@ -58,6 +42,7 @@ pub unsafe fn write_message_into(err: *mut c_char, err_len: usize, msg: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::error::Error;
 
     #[test]
     fn a_message_that_fits_is_written_whole_and_terminated() {

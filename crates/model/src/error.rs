@@ -167,3 +167,20 @@ pub(crate) fn check_windows(windows: &[&[f32]], expected: usize) -> Result<(), M
         None => Ok(()),
     }
 }
+
+/// `e` and its sources, joined by ": " as the command line prints them (`{:#}` of anyhow). A
+/// source whose text the message already ends with (a `#[error("{0}")]` wrapper) is not
+/// repeated.
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut msg = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let text = s.to_string();
+        if !msg.ends_with(&text) {
+            msg.push_str(": ");
+            msg.push_str(&text);
+        }
+        source = s.source();
+    }
+    msg
+}

@@ -4,28 +4,12 @@
 //! run folder) raises `OSError`, a bad array or a non-finite prediction `ValueError`, each with
 //! the library's message and its sources.
 
+use mshgnn_model::error::error_chain as chain;
 use mshgnn_model::Predictor as Inner;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::error::Error;
-
-/// `e` and its sources joined by ": ", as the command line prints them; a source the message
-/// already ends with is not repeated.
-fn chain(e: &dyn Error) -> String {
-    let mut msg = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        let text = s.to_string();
-        if !msg.ends_with(&text) {
-            msg.push_str(": ");
-            msg.push_str(&text);
-        }
-        source = s.source();
-    }
-    msg
-}
 
 /// A trained run folder's network between physical windows and physical predictions.
 ///
