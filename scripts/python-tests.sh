@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The Python package's tests: a venv, the wheel built by maturin, installed, and pytest
-# (docs/bindings.md). The wheel builds in the `test` profile into the workspace's target folder,
-# but cargo resolves `-p mshgnn-python`'s features apart from the workspace's (dev-dependencies
-# such as cbindgen add syn features, numpy adds num-traits' `default`), so its dependencies,
-# Burn included, compile once more: docs/bindings.md, "What the wheel costs CI".
+# (docs/bindings.md). The wheel builds in the `dev` profile into the workspace's target folder
+# (`--profile test` would make `cargo rustc` build the module as a test harness, without its
+# PyInit symbol). Cargo resolves `-p mshgnn-python`'s features apart from the workspace's
+# (dev-dependencies such as cbindgen add syn features), so after `cargo test --workspace` its
+# dependencies, Burn included, compile once more: docs/bindings.md, "What the wheel costs CI".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-$PWD/target}"
@@ -16,8 +17,17 @@ venv="${MSHGNN_VENV:-$target/python-venv}"
 bin="${MSHGNN_BIN:-$target/debug/mshgnn}"
 [ -x "$bin" ] || cargo build --quiet --profile test -p mshgnn-trainer --bin mshgnn
 rm -rf "$target/wheels"
-"$venv/bin/maturin" build --quiet --profile test -m crates/python/Cargo.toml \
+"$venv/bin/maturin" build --quiet -m crates/python/Cargo.toml \
     -i "$venv/bin/python" --out "$target/wheels"
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps \
     "$target"/wheels/mshgnn-*.whl
+# pytest exits 5 when it collected no tests: that is a failure here, not a pass.
+set +e
 MSHGNN_BIN="$bin" "$venv/bin/python" -m pytest -q crates/python/tests
+rc=$?
+set -e
+if [ "$rc" -eq 5 ]; then
+    echo "pytest collected no tests from crates/python/tests" >&2
+    exit 1
+fi
+exit "$rc"

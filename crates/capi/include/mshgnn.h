@@ -55,6 +55,14 @@ extern "C" {
 MshgnnPredictor *mshgnn_load(const char *path, char *err, size_t err_len);
 
 /*
+ The message of this thread's last failed call (`mshgnn_load` returning NULL, `mshgnn_predict`
+ returning non-zero), also when it was given no `err` buffer; an empty string before any.
+
+ The string belongs to the library and stays valid until the next failure on this thread.
+ */
+const char *mshgnn_last_error(void);
+
+/*
  Frees a handle from `mshgnn_load`; NULL is ignored. The strings it gave are freed with it.
 
  # Safety

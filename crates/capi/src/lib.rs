@@ -18,6 +18,7 @@ use std::path::Path;
 
 mod message;
 
+use message::report;
 pub use message::{error_chain, write_message_into};
 
 /// What `mshgnn_predict` returns: 0 on success, a negative code otherwise (the message, when an
@@ -97,7 +98,7 @@ fn guard<T>(err: *mut c_char, err_len: usize, fallback: T, f: impl FnOnce() -> T
                 .unwrap_or_default();
             // SAFETY: `err` and `err_len` are the caller's, under the contract of the entry
             // point that called `guard` (NULL or writable for `err_len` bytes).
-            unsafe { write_message_into(err, err_len, &format!("internal error: panic: {what}")) };
+            unsafe { report(err, err_len, &format!("internal error: panic: {what}")) };
             fallback
         }
     }
@@ -121,7 +122,7 @@ pub unsafe extern "C" fn mshgnn_load(
     guard(err, err_len, std::ptr::null_mut(), || {
         let fail = |msg: &str| {
             // SAFETY: `err`/`err_len` as this function's contract says.
-            unsafe { write_message_into(err, err_len, msg) };
+            unsafe { report(err, err_len, msg) };
             std::ptr::null_mut()
         };
         if path.is_null() {
@@ -143,6 +144,15 @@ pub unsafe extern "C" fn mshgnn_load(
             Err(msg) => fail(&msg),
         }
     })
+}
+
+/// The message of this thread's last failed call (`mshgnn_load` returning NULL, `mshgnn_predict`
+/// returning non-zero), also when it was given no `err` buffer; an empty string before any.
+///
+/// The string belongs to the library and stays valid until the next failure on this thread.
+#[no_mangle]
+pub extern "C" fn mshgnn_last_error() -> *const c_char {
+    message::last_error()
 }
 
 /// Frees a handle from `mshgnn_load`; NULL is ignored. The strings it gave are freed with it.
@@ -325,7 +335,7 @@ pub unsafe extern "C" fn mshgnn_predict(
     guard(err, err_len, MshgnnStatus::Internal as c_int, || {
         let fail = |status: MshgnnStatus, msg: &str| {
             // SAFETY: `err`/`err_len` as this function's contract says.
-            unsafe { write_message_into(err, err_len, msg) };
+            unsafe { report(err, err_len, msg) };
             status as c_int
         };
         // SAFETY: `h` is NULL or a live handle no other thread uses now (the contract).

@@ -1,7 +1,8 @@
 //! Error messages into a caller's buffer: the pure-Rust half ([`fill`], checked by Miri where a
 //! nightly with Miri is installed) and the pointer half.
 
-use std::ffi::c_char;
+use std::cell::RefCell;
+use std::ffi::{c_char, CString};
 
 pub use mshgnn_model::error::error_chain;
 
@@ -37,6 +38,32 @@ pub unsafe fn write_message_into(err: *mut c_char, err_len: usize, msg: &str) {
     // else touches now; `u8` and `c_char` have the same size and alignment.
     let dst = unsafe { std::slice::from_raw_parts_mut(err.cast::<u8>(), err_len) };
     fill(dst, msg);
+}
+
+thread_local! {
+    /// The last failed call's message on this thread (`mshgnn_last_error`), NUL-terminated.
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+/// Reports a failure: `msg` into the caller's buffer (see [`write_message_into`]) and kept as
+/// this thread's last error. The copy allocates, on the failing path only.
+///
+/// # Safety
+///
+/// As [`write_message_into`].
+pub unsafe fn report(err: *mut c_char, err_len: usize, msg: &str) {
+    // SAFETY: the caller's promise on `err`/`err_len`.
+    unsafe { write_message_into(err, err_len, msg) };
+    // An interior NUL ends the C string there, as the buffer's copy does.
+    let text = msg.split('\0').next().unwrap_or_default();
+    let c = CString::new(text).unwrap_or_default();
+    LAST_ERROR.with(|last| *last.borrow_mut() = c);
+}
+
+/// This thread's last failure message, empty before any; the pointer stays valid until the next
+/// failure on this thread.
+pub fn last_error() -> *const c_char {
+    LAST_ERROR.with(|last| last.borrow().as_ptr())
 }
 
 #[cfg(test)]

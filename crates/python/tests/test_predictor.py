@@ -2,56 +2,18 @@
 shapes and names are the run's, and bad input raises OSError or ValueError with the library's
 message.
 
-Run by scripts/python-tests.sh, which builds the wheel and the `mshgnn` binary (MSHGNN_BIN)."""
+Run by scripts/python-tests.sh, which builds the wheel and the `mshgnn` binary (MSHGNN_BIN);
+the fixtures are conftest.py's."""
 
 import csv
 import json
-import os
 import shutil
-import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPO, cli
 
 import mshgnn
-
-TINY = """name = "tiny"
-[model]
-task = "com"
-robot = "solo"
-kind = "ms-hgnn"
-group = "c2"
-inputs = ["q", "dq"]
-history = 1
-hidden = 8
-layers = 2
-window_norm = "none"
-[data]
-store = "{store}"
-generate = {{ samples = 200, seed = 3 }}
-[train]
-batch_size = 64
-lr = 3e-3
-epochs = 1
-seed = 1
-"""
-
-
-def cli(*args):
-    exe = os.environ.get("MSHGNN_BIN", "mshgnn")
-    done = subprocess.run([exe, *args], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return done.stdout
-
-
-@pytest.fixture(scope="session")
-def trained(tmp_path_factory):
-    """A tiny momentum run (history 1: standardisation on both sides) and its store."""
-    d = tmp_path_factory.mktemp("tiny")
-    (d / "tiny.toml").write_text(TINY.format(store=d / "store"))
-    cli("train", "--quiet", "--config", str(d / "tiny.toml"), "--out", str(d / "run"))
-    return d / "run", d / "store"
 
 
 def store_windows(store, predictor):
@@ -94,6 +56,32 @@ def test_predictions_equal_the_cli_predict_csv(trained, tmp_path):
             np.testing.assert_allclose(row, cli_rows[(name, k)], rtol=1e-5, atol=1e-6)
             compared += 1
     assert compared == len(body)
+
+
+def test_a_shipped_model_predicts_what_the_cli_predicts(trained, tmp_path):
+    """models/solo-com-k4 on the tiny run's store (the same robot, inputs and rate)."""
+    _, store = trained
+    model = REPO / "models" / "solo-com-k4"
+    p = mshgnn.load(model)
+    cli("predict", "--checkpoint", str(model), "--input", str(store), "--out", str(tmp_path / "p.csv"))
+    with open(tmp_path / "p.csv", newline="") as f:
+        body = list(csv.reader(f))[1:]
+    cli_rows = {(r[0], int(r[1])): np.array([float(v) for v in r[3:]]) for r in body}
+    compared = 0
+    for name, (ends, windows) in store_windows(store, p).items():
+        for k, row in zip(ends, p.predict(windows)):
+            np.testing.assert_allclose(row, cli_rows[(name, k)], rtol=1e-5, atol=1e-5)
+            compared += 1
+    assert compared == len(body) > 0
+
+
+def test_input_shape_and_names_are_the_runs(trained):
+    run, _ = trained
+    p = mshgnn.load(run)
+    assert p.input_shape == (p.history, p.width)
+    assert p.input_names == p.input_columns
+    assert p.output_names == [c["name"] for c in p.columns]
+    assert p.output_units == [c["unit"] for c in p.columns]
 
 
 def test_names_shapes_and_one_window_without_a_batch_axis(trained):

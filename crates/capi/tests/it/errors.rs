@@ -194,3 +194,59 @@ fn columns_are_the_predictors_and_out_of_range_is_null() {
         mshgnn_free(h);
     }
 }
+
+/// `mshgnn_last_error()` as a C string.
+fn last_error() -> String {
+    // SAFETY: the library returns a NUL-terminated string valid until this thread's next failure.
+    unsafe { CStr::from_ptr(mshgnn_capi::mshgnn_last_error()) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+#[test]
+fn the_last_error_names_the_failure_without_an_err_buffer() {
+    // On a thread of its own, whose last error starts empty.
+    std::thread::spawn(last_error_on_a_fresh_thread)
+        .join()
+        .unwrap();
+}
+
+fn last_error_on_a_fresh_thread() {
+    assert_eq!(last_error(), "");
+    let missing = run_folder().with_file_name("no-such-run-either");
+    let c = std::ffi::CString::new(missing.to_str().unwrap()).unwrap();
+    // SAFETY: `c` is a C string; a NULL err buffer is allowed.
+    let h = unsafe { mshgnn_capi::mshgnn_load(c.as_ptr(), std::ptr::null_mut(), 0) };
+    assert!(h.is_null());
+    assert!(
+        last_error().contains("no-such-run-either"),
+        "{}",
+        last_error()
+    );
+
+    let h = load(run_folder()).unwrap();
+    // SAFETY: `h` is live; sizes with a live handle.
+    let (len, n_out) = unsafe { (mshgnn_window_len(h), mshgnn_n_out(h)) };
+    let input = windows(1, len);
+    let mut out = vec![0.0; n_out + 1];
+    // SAFETY: `h` is live; the slices are what their lengths say; a NULL err buffer is allowed.
+    let rc = unsafe {
+        mshgnn_predict(
+            h,
+            input.as_ptr(),
+            1,
+            out.as_mut_ptr(),
+            out.len(),
+            std::ptr::null_mut(),
+            0,
+        )
+    };
+    assert_eq!(rc, MshgnnStatus::WrongLength as i32);
+    assert!(last_error().contains("out_len"), "{}", last_error());
+    // A success leaves the last failure's message as it was.
+    let (rc, _) = predict(h, &input, 1, &mut out[..n_out]);
+    assert_eq!(rc, MshgnnStatus::Ok as i32);
+    assert!(last_error().contains("out_len"));
+    // SAFETY: `h` is live and freed once.
+    unsafe { mshgnn_free(h) };
+}

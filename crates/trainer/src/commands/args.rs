@@ -52,3 +52,20 @@ pub struct ComputeArgs {
     #[arg(long, default_value_t = 0, value_parser = parse_threads)]
     pub threads: usize,
 }
+
+/// The command line's defaults (`--backend ndarray`, the default engine, one thread per core),
+/// read from the flags' own declarations, so a caller without a command line (the Python
+/// module's `train`) computes as `mshgnn train` does with no flags.
+impl Default for ComputeArgs {
+    fn default() -> Self {
+        #[derive(clap::Parser)]
+        struct Defaults {
+            #[command(flatten)]
+            compute: ComputeArgs,
+        }
+        // No arguments: every field takes its declared default, which parses by construction.
+        <Defaults as clap::Parser>::try_parse_from(["mshgnn"])
+            .map(|d| d.compute)
+            .expect("the compute flags' declared defaults parse")
+    }
+}

@@ -8,8 +8,8 @@ use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::{bail, Result};
 use mshgnn_model::Backend;
-use mshgnn_model::{check_equivariance_any, Network};
-use serde_json::json;
+use mshgnn_model::{check_equivariance_any, EquivarianceReport, Network};
+use serde_json::{json, Value};
 use std::path::PathBuf;
 
 /// The largest relative error that still passes.
@@ -44,8 +44,21 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
-/// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
-pub fn run(args: &CheckArgs) -> Result<()> {
+/// What one check found: the report and what `--json` prints of it.
+pub struct Checked {
+    /// The per-element errors.
+    pub report: EquivarianceReport,
+    /// Every output finite and the largest error within [`TOLERANCE`].
+    pub ok: bool,
+    /// Whether the kind is equivariant by construction (a baseline MLP or CNN is not).
+    pub by_construction: bool,
+    /// The JSON object `--json` prints (and the Python module returns).
+    pub json: Value,
+}
+
+/// Checks a config's random weights or a checkpoint's; the result says whether it passed
+/// ([`run`] turns a failure into an error, the Python module returns it).
+pub fn check(args: &CheckArgs) -> Result<Checked> {
     if !(1..=MAX_SAMPLES).contains(&args.samples) {
         bail!(
             "--samples {}: the check takes from 1 to {MAX_SAMPLES} input windows",
@@ -72,17 +85,34 @@ pub fn run(args: &CheckArgs) -> Result<()> {
     // (MLP, CNN, augmented or not) reports its true errors and fails the tolerance.
     let report = check_equivariance_any(&net, &model, args.samples, args.seed, &device);
     let ok = report.finite && report.max_rel_error <= TOLERANCE;
+    let json = json!({
+        "max_rel_error": report.max_rel_error,
+        "per_element": report.per_element.iter().map(|(n, e)| (n.clone(), json!(e))).collect::<serde_json::Map<_, _>>(),
+        "ok": ok,
+        "finite": report.finite,
+        "tolerance": TOLERANCE,
+        "group": net.graph.group.name,
+        "kind": net.spec.kind.name(),
+        "task": net.spec.task.name(),
+    });
+    Ok(Checked {
+        report,
+        ok,
+        by_construction: net.spec.kind.needs_group(),
+        json,
+    })
+}
+
+/// Runs `mshgnn check-equivariance`; fails when the error exceeds [`TOLERANCE`].
+pub fn run(args: &CheckArgs) -> Result<()> {
+    let Checked {
+        report,
+        ok,
+        by_construction,
+        json,
+    } = check(args)?;
     if args.json {
-        print_json(&json!({
-            "max_rel_error": report.max_rel_error,
-            "per_element": report.per_element.iter().map(|(n, e)| (n.clone(), json!(e))).collect::<serde_json::Map<_, _>>(),
-            "ok": ok,
-            "finite": report.finite,
-            "tolerance": TOLERANCE,
-            "group": net.graph.group.name,
-            "kind": net.spec.kind.name(),
-            "task": net.spec.task.name(),
-        }))?;
+        print_json(&json)?;
     } else {
         for (name, e) in &report.per_element {
             outln!("{name:>12}: max relative error {e:.3e}");
@@ -91,7 +121,7 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             "{}: max relative error {:.3e} (tolerance {TOLERANCE:e}){}",
             if ok { "equivariant" } else { "NOT equivariant" },
             report.max_rel_error,
-            if net.spec.kind.needs_group() {
+            if by_construction {
                 ""
             } else {
                 " (this kind is not equivariant by construction)"
