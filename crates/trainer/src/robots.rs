@@ -63,12 +63,23 @@ pub fn load_robot(name_or_path: &str, urdf: Option<&Path>) -> Result<Robot> {
 /// The robot a mapping file names (docs/importing.md): a path beside the mapping file, else a
 /// name or path as [`load_robot`] takes it.
 pub fn mapping_robot(mapping: &Path, robot: &str) -> Result<Robot> {
+    mapping_robot_reference(mapping, robot).map(|(r, _)| r)
+}
+
+/// [`mapping_robot`], with the reference a store records for it: the path beside the mapping
+/// file as found from the current folder, else `robot` as written. `train` resolves a store's
+/// robot from the current folder, so a bare `symmetry.toml` beside the mapping would not
+/// resolve there.
+pub fn mapping_robot_reference(mapping: &Path, robot: &str) -> Result<(Robot, String)> {
     let beside = mapping
         .parent()
         .map(|d| d.join(robot))
         .filter(|p| p.exists());
     match beside {
-        Some(p) => load_robot(&p.to_string_lossy(), None),
-        None => load_robot(robot, None),
+        Some(p) => {
+            let reference = p.to_string_lossy().into_owned();
+            Ok((load_robot(&reference, None)?, reference))
+        }
+        None => Ok((load_robot(robot, None)?, robot.to_string())),
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::outln;
 use crate::output::print_json;
-use crate::robots::mapping_robot;
+use crate::robots::mapping_robot_reference;
 use crate::solo::StderrProgress;
 use anyhow::{Context, Result};
 use mshgnn_data::import::{expand_inputs, import_into, store_header, Mapping};
@@ -30,8 +30,10 @@ pub struct ImportArgs {
 
 /// Runs `mshgnn import`.
 pub fn run(args: &ImportArgs) -> Result<()> {
-    let mapping = Mapping::load(&args.mapping)?;
-    let robot = mapping_robot(&args.mapping, &mapping.robot)?;
+    let mut mapping = Mapping::load(&args.mapping)?;
+    let (robot, reference) = mapping_robot_reference(&args.mapping, &mapping.robot)?;
+    // The store names the robot so that `train`, run from this folder, finds it again.
+    mapping.robot = reference;
     // Rows go to the store as they are made (the old store stays until `finish`; an error drops
     // the writer, which removes what it wrote), so memory stays bounded however long the log.
     let files = expand_inputs(&args.input)?;

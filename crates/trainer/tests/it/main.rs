@@ -11,7 +11,9 @@ mod export;
 /// The data crate's `.mat` fixtures, one copy for both crates.
 #[path = "../../../data/tests/it/fixtures.rs"]
 mod fixtures_data;
+mod go1_walkthrough;
 mod hostile_input;
+mod import_momentum;
 mod import_roundtrip;
 mod predict;
 mod protocol;
