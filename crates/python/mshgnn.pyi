@@ -46,8 +46,8 @@ class Predictor:
     def columns(self) -> list[OutputColumn]: ...
     def predict(self, windows: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
         """`[batch, history, width]` or `[history, width]` float32 in, `[batch, n_out]` float32
-        out, physical units. ValueError on a wrong shape or a non-finite input; TypeError on
-        another dtype. The GIL is released while the network runs."""
+        out, physical units. ValueError on a wrong shape or dtype (naming the expected shape) or a
+        non-finite input. The GIL is released while the network runs."""
 
 def load(path: str | PathLike[str]) -> Predictor:
     """The same as `Predictor(path)`."""

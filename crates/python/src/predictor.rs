@@ -122,9 +122,22 @@ impl Predictor {
     fn predict<'py>(
         &mut self,
         py: Python<'py>,
-        windows: PyReadonlyArrayDyn<'py, f32>,
+        windows: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let (history, width) = (self.inner.history(), self.inner.width());
+        // Anything but a float32 array (float64, a list, ...) is refused naming what is expected,
+        // not converted: a silent cast would hide a caller's wrong units or layout.
+        let windows: PyReadonlyArrayDyn<'py, f32> = windows.extract().map_err(|_| {
+            let got = windows
+                .getattr("dtype")
+                .map(|d| format!("a {d} array"))
+                .or_else(|_| windows.get_type().name().map(|n| format!("a {n}")))
+                .unwrap_or_else(|_| "another object".to_string());
+            PyValueError::new_err(format!(
+                "windows must be a float32 numpy array of shape [batch, {history}, {width}] or \
+                 [{history}, {width}], got {got}"
+            ))
+        })?;
         let shape = windows.shape();
         let batch = match *shape {
             [h, w] if (h, w) == (history, width) => 1,

@@ -127,8 +127,10 @@ def test_bad_arrays_raise_valueerror(trained):
         p.predict(np.zeros((2, p.history, p.width + 1), dtype=np.float32))
     with pytest.raises(ValueError, match="expected"):
         p.predict(np.zeros((0, p.history, p.width), dtype=np.float32))
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match=r"float32 numpy array of shape \[batch, 1, .*got a float64 array"):
         p.predict(np.zeros((1, p.history, p.width), dtype=np.float64))
+    with pytest.raises(ValueError, match="got a list"):
+        p.predict([[0.0] * p.width])
     nan = np.zeros((2, p.history, p.width), dtype=np.float32)
     nan[1, 0, 0] = np.nan
     with pytest.raises(ValueError, match="window 1"):
