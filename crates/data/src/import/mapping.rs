@@ -19,6 +19,10 @@ pub enum Task {
     Contact,
     /// Per-foot 3-D ground reaction force in the base frame (the store format `quadsdk-grf`).
     Grf,
+    /// Centroidal momentum `[linear(3), angular about the CoM(3)]` computed from the logged joint
+    /// positions and velocities through the URDF, the base fixed at the identity (the store
+    /// format `generated-com`, as the generated Solo set; the experiments' `task = "com"`).
+    Momentum,
 }
 
 /// Where one input file's sequences end.
@@ -303,7 +307,8 @@ impl Mapping {
     }
 
     /// The mapping without its labels: the inputs of a log that has no contact or force topic
-    /// (what `mshgnn predict` reads), giving sequences with no target columns.
+    /// (what `mshgnn predict` reads), giving sequences with no target columns. With `task =
+    /// "momentum"` the joint states stay (they are inputs); only the labels are not computed.
     pub fn inputs_only(mut self) -> Self {
         self.labels = false;
         self.signals.contact = None;
@@ -369,6 +374,11 @@ impl Mapping {
                     "orientation",
                     "task = \"grf\" rotates forces between the world and base frames with it",
                 )?;
+            }
+            Task::Momentum => {
+                let why = "task = \"momentum\" computes its labels (the centroidal momentum through the URDF) from the joint positions q and velocities dq";
+                need("q", why)?;
+                need("dq", why)?;
             }
         }
         for name in ["p", "v"] {
@@ -479,5 +489,50 @@ impl Mapping {
             None if self.signals.foot_force.is_some() => "foot_force",
             None => "force",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Mapping, Task};
+    use crate::import::error::ImportError;
+    use std::path::Path;
+
+    const JOINTS: &str = r#"
+[signals.q]
+topic = "/joint_states"
+field = "position"
+names = "name"
+"#;
+    const VELOCITIES: &str = r#"
+[signals.dq]
+topic = "/joint_states"
+field = "velocity"
+names = "name"
+"#;
+
+    fn momentum(signals: &str) -> Result<Mapping, ImportError> {
+        let text = format!("robot = \"solo\"\ntask = \"momentum\"\nrate_hz = 100.0\n{signals}");
+        Mapping::parse(&text, Path::new("m.toml"))
+    }
+
+    #[test]
+    fn a_momentum_mapping_reads_q_and_dq() {
+        let m = momentum(&format!("{JOINTS}{VELOCITIES}")).expect("valid");
+        assert_eq!(m.task, Task::Momentum);
+        let inputs = m.inputs_only();
+        assert!(!inputs.labels);
+        assert!(inputs.signal("q").is_some() && inputs.signal("dq").is_some());
+    }
+
+    #[test]
+    fn a_momentum_mapping_without_q_or_dq_is_refused_naming_it() {
+        for (signals, missing) in [(JOINTS, "dq"), (VELOCITIES, "q")] {
+            let e = momentum(signals).expect_err("refused").to_string();
+            assert!(
+                e.contains(&format!("[signals.{missing}] is missing")) && e.contains("momentum"),
+                "{e}"
+            );
+        }
     }
 }

@@ -7,6 +7,9 @@
 //! - [`resample`]: the one clock (from the latest first sample to the earliest last one, at
 //!   `rate_hz`) and each signal aligned to it;
 //! - [`labels`]: contact from a foot force, by threshold with hysteresis;
+//! - `task = "momentum"`: labels computed, not read: each tick's centroidal momentum from its
+//!   joint positions and velocities through the URDF, the base at the identity (as the generated
+//!   Solo set's);
 //! - [`ImportError`]: every error names the file, the topic or column and the field.
 //!
 //! The store is the caller's to write, after [`import`] has read and checked every input, so a
@@ -197,6 +200,7 @@ pub fn store_header(mapping: &Mapping, robot: &Robot, files: &[PathBuf]) -> Stor
     let kind = match mapping.task {
         Task::Contact => TargetKind::Contact,
         Task::Grf => TargetKind::Grf,
+        Task::Momentum => TargetKind::Com,
     };
     let names = if mapping.labels {
         target_names(kind, robot)
@@ -207,6 +211,7 @@ pub fn store_header(mapping: &Mapping, robot: &Robot, files: &[PathBuf]) -> Stor
         format: match mapping.task {
             Task::Contact => Format::UmichContact,
             Task::Grf => Format::QuadsdkGrf,
+            Task::Momentum => Format::GeneratedCom,
         },
         robot: mapping.robot.clone(),
         rate_hz: Some(mapping.rate_hz),
@@ -796,6 +801,10 @@ fn rows(
             Vec::new(),
         ),
         Task::Grf => grf_targets(mapping, plan, file, data, base, n)?,
+        Task::Momentum => (
+            momentum_targets(mapping, robot, plan, file, data, base, n)?,
+            Vec::new(),
+        ),
     };
     for (what, values) in [
         ("inputs", &inputs),
@@ -925,6 +934,43 @@ fn grf_targets(
         }
     }
     Ok((targets, vertical))
+}
+
+/// The centroidal momentum labels, `[n, 6]`: `tree.centroidal_momentum(q, dq)` of each tick's
+/// joint positions and velocities (after the mapping's sign, scale and offset, so the values the
+/// store's q and dq columns hold, before their rounding to f32), the base fixed at the identity:
+/// linear (kg m/s) then angular about the CoM (kg m^2/s), as the generated Solo set's labels.
+fn momentum_targets(
+    mapping: &Mapping,
+    robot: &Robot,
+    plan: &Plan,
+    file: &Path,
+    data: &[Vec<f64>],
+    base: usize,
+    n: usize,
+) -> Result<Vec<f32>, ImportError> {
+    let nj = plan.joints.len();
+    let index = |s: &str| plan.signals.iter().position(|p| p.name == s);
+    let missing = |s: &str| ImportError::Mapping {
+        path: mapping.path.clone(),
+        problem: format!("task = \"momentum\" needs [signals.{s}] read from the file"),
+    };
+    let qi = index("q").ok_or_else(|| missing("q"))?;
+    let dqi = index("dq").ok_or_else(|| missing("dq"))?;
+    let mut targets = Vec::with_capacity(n * 6);
+    for k in 0..n {
+        let q = &data[qi][k * nj..(k + 1) * nj];
+        let dq = &data[dqi][k * nj..(k + 1) * nj];
+        let h = robot
+            .tree
+            .centroidal_momentum(q, dq)
+            .map_err(|e| ImportError::File {
+                file: file.to_path_buf(),
+                problem: format!("sample {}: centroidal momentum: {e}", base + k),
+            })?;
+        targets.extend(h.iter().map(|&x| x as f32));
+    }
+    Ok(targets)
 }
 
 /// The planned signal named `name`, if read from files.
