@@ -71,6 +71,11 @@ impl Mlp {
         }
     }
 
+    /// The `layers + 1` linear maps, input first (what [`super::dense::DenseMlp`] reads).
+    pub fn linears(&self) -> &[Linear] {
+        &self.linears
+    }
+
     /// `[batch, 1, width]` (or `[batch, history, width]` with history 1) to `[batch, n_out]`.
     pub fn forward(&self, x: Tensor<3>) -> Tensor<2> {
         let [batch, history, width] = x.dims();

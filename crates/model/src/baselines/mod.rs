@@ -11,6 +11,7 @@
 
 pub mod augment;
 pub mod cnn;
+pub mod dense;
 pub mod equivariant;
 pub mod mlp;
 

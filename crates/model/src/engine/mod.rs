@@ -41,7 +41,7 @@
 //! one join per step, and every product stays large enough to run near the core's peak.
 
 mod adam;
-mod gemm;
+pub(crate) mod gemm;
 mod linear;
 mod loss;
 mod net;

@@ -2,9 +2,11 @@
 
 use super::columns::{input_columns, output_columns, OutputColumn};
 use super::heads::{contact_from_pairs, contact_from_states};
+use crate::baselines::dense::DenseMlp;
 use crate::checkpoint::{files, Checkpoint, CheckpointError};
 use crate::error::ModelError;
 use crate::frozen::{FrozenNet, Workspace};
+use crate::hgnn::batch::normalize_host;
 use crate::hgnn::network::Network;
 use crate::kinds::any_model::{AnyModel, HostInputs};
 use crate::spec::{ModelSpec, Task};
@@ -12,10 +14,12 @@ use crate::standardize::Standardizer;
 use burn::tensor::Device;
 
 /// What runs the network: the frozen host path for the graph networks (a control loop's path),
-/// Burn on NdArray for the baselines, which the frozen path does not know.
+/// dense host layers for the momentum MLPs (MLP, MLP-Aug, EMLP), Burn on NdArray for the CNNs,
+/// which neither host path knows.
 #[derive(Debug)]
 enum Engine {
     Frozen(FrozenNet, Box<Workspace>),
+    Dense(Box<DenseMlp>),
     Burn(Box<AnyModel>, Device),
 }
 
@@ -52,12 +56,14 @@ impl Predictor {
     /// [`ModelError::TensorRead`] if a graph network's weights cannot be read back.
     pub fn new(checkpoint: &Checkpoint) -> Result<Self, ModelError> {
         let net = checkpoint.net.clone();
-        let engine = match checkpoint.model.graph() {
-            Some(graph) => Engine::Frozen(FrozenNet::new(graph, &net.encoder)?, Box::default()),
-            None => Engine::Burn(
-                Box::new(checkpoint.model.clone()),
-                crate::backend::ndarray(),
-            ),
+        let device = crate::backend::ndarray();
+        let engine = match &checkpoint.model {
+            AnyModel::Graph(graph) => {
+                Engine::Frozen(FrozenNet::new(graph, &net.encoder)?, Box::default())
+            }
+            AnyModel::Mlp(mlp) => Engine::Dense(Box::new(DenseMlp::from_mlp(mlp)?)),
+            AnyModel::Emlp(emlp) => Engine::Dense(Box::new(DenseMlp::from_emlp(emlp, &device)?)),
+            other => Engine::Burn(Box::new(other.clone()), device),
         };
         let tree = &checkpoint.robot.tree;
         let (joints, feet) = (tree.joint_names(), tree.foot_names());
@@ -201,6 +207,13 @@ impl Predictor {
         match &mut self.engine {
             Engine::Frozen(frozen, ws) => {
                 let raw = frozen.predict(&refs, ws)?;
+                self.raw.clear();
+                self.raw.extend_from_slice(raw);
+            }
+            Engine::Dense(dense) => {
+                // The same per-window normalisation the Burn model's inputs get.
+                let windows = normalize_host(&self.net.encoder, &refs);
+                let raw = dense.forward(&windows.data, batch);
                 self.raw.clear();
                 self.raw.extend_from_slice(raw);
             }

@@ -6,6 +6,7 @@ mod backprop;
 mod baselines;
 mod checkpoint;
 mod common;
+mod dense_mlp;
 mod equivariance;
 mod frozen;
 mod host_adam;

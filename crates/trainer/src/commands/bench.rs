@@ -8,9 +8,10 @@ use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
+use mshgnn_model::baselines::dense::DenseMlp;
 use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::Backend;
-use mshgnn_model::{FrozenNet, HostInputs, Network, Task, Workspace};
+use mshgnn_model::{normalize_host, AnyModel, FrozenNet, HostInputs, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -177,8 +178,20 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         false
     });
 
-    let frozen = match inference.graph() {
-        Some(graph) => {
+    // The host path: the frozen graph network, or the momentum MLPs as dense host layers
+    // (`DenseMlp`, what `predict` runs for them); the CNNs have none yet.
+    let dense = match &inference {
+        AnyModel::Mlp(m) => Some(DenseMlp::from_mlp(m)?),
+        AnyModel::Emlp(m) => Some(DenseMlp::from_emlp(m, &device)?),
+        _ => None,
+    };
+    let host_path = if inference.graph().is_some() {
+        "frozen"
+    } else {
+        "dense"
+    };
+    let frozen = match (inference.graph(), dense) {
+        (Some(graph), _) => {
             let frozen = FrozenNet::new(graph, &net.encoder)?;
             let mut ws = Workspace::with_threads(args.infer_threads);
             let rate = batch_rate(rounds, batch, || {
@@ -191,7 +204,20 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             });
             Some((rate, lat))
         }
-        None => None,
+        (None, Some(mut dense)) => {
+            // Normalisation included, as `predict` runs it; one thread.
+            let rate = batch_rate(rounds, batch, || {
+                let x = normalize_host(&net.encoder, &refs);
+                let _ = dense.forward(&x.data, refs.len());
+            });
+            let lat = latencies(args.calls, || {
+                let x = normalize_host(&net.encoder, &refs[..1]);
+                let _ = dense.forward(&x.data, 1);
+                false
+            });
+            Some((rate, lat))
+        }
+        (None, None) => None,
     };
 
     let report = json!({
@@ -204,6 +230,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "params": net.num_params_any()?,
         "batch": batch,
         "train_samples_per_s": train_rate,
+        "host_path": frozen.as_ref().map(|_| host_path),
         "infer_samples_per_s": frozen.as_ref().map(|f| f.0),
         "latency_ms_p50": frozen.as_ref().map(|f| f.1.p50),
         "latency_ms_p99": frozen.as_ref().map(|f| f.1.p99),
@@ -235,10 +262,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         );
         match &frozen {
             Some((rate, _)) => outln!(
-                "  inference, frozen    {rate:8.0} samples/s (batch {batch}, {} thread(s))",
-                args.infer_threads
+                "  inference, {host_path:<9} {rate:8.0} samples/s (batch {batch}, {} thread(s))",
+                if host_path == "dense" { 1 } else { args.infer_threads }
             ),
-            None => outln!("  inference, frozen    -        (the frozen path is graph-only)"),
+            None => outln!(
+                "  inference, host      -        (no host path for this kind: graph networks and MLPs only)"
+            ),
         }
         outln!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",
@@ -246,7 +275,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         );
         if let Some((_, lat)) = &frozen {
             outln!(
-                "  latency, frozen      p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
+                "  latency, {host_path:<10} p50 {:.3} ms, p99 {:.3} ms (batch 1, {} calls{})",
                 lat.p50,
                 lat.p99,
                 args.calls,

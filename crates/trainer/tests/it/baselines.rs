@@ -66,7 +66,7 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     // One epoch, then resumed to two: the same bytes as two at once (augmentation included).
     assert_resume_gives_the_bytes_of(&config, dir.path(), &whole);
 
-    // bench measures it through Burn: autodiff training, no frozen path.
+    // bench trains it through Burn's autodiff and infers on Burn and on the dense host path.
     let (ok, bench) = json_of(&[
         "bench",
         "--json",
@@ -84,7 +84,9 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     );
     assert!(bench["train_samples_per_s"].as_f64().unwrap() > 0.0);
     assert!(bench["backend_infer_samples_per_s"].as_f64().unwrap() > 0.0);
-    assert!(bench["infer_samples_per_s"].is_null());
+    assert_eq!(bench["host_path"], "dense");
+    assert!(bench["infer_samples_per_s"].as_f64().unwrap() > 0.0);
+    assert!(bench["latency_ms_p50"].as_f64().unwrap() > 0.0);
 
     let (ok, check) = json_of(&[
         "check-equivariance",

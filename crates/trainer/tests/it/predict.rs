@@ -53,8 +53,22 @@ fn cosine(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn momentum_predictions_are_in_kg_m_s_and_give_evals_cosines() {
+    momentum_rows_give_evals_cosines("ms-hgnn", "k4");
+}
+
+/// The MLP and EMLP predict on the dense host path (`DenseMlp`), eval on Burn: the same
+/// cosines.
+#[test]
+fn an_mlp_and_an_emlp_predict_on_the_host_path_with_evals_cosines() {
+    momentum_rows_give_evals_cosines("mlp", "c2");
+    momentum_rows_give_evals_cosines("emlp", "k4");
+}
+
+/// A tiny momentum run of `kind`: predict's rows over its store are in kg m/s and kg m^2/s, give
+/// eval's cosines on the test split to 1e-4, and the .npz holds the CSV's numbers.
+fn momentum_rows_give_evals_cosines(kind: &str, group: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let config = tiny_config(dir.path(), "ms-hgnn", "k4", 2);
+    let config = tiny_config(dir.path(), kind, group, 2);
     let run = dir.path().join("run");
     train(&config, &run, &[]);
     let want = eval(&run);
@@ -99,7 +113,10 @@ fn momentum_predictions_are_in_kg_m_s_and_give_evals_cosines() {
             .sum::<f64>()
             / rows.len() as f64;
         let e = want[key].as_f64().unwrap();
-        assert!((mean - e).abs() < 1e-4, "{key}: predict {mean}, eval {e}");
+        assert!(
+            (mean - e).abs() < 1e-4,
+            "{kind} {key}: predict {mean}, eval {e}"
+        );
     }
     // The same run written as .npz holds the same numbers, one array per column.
     let npz = dir.path().join("p.npz");
