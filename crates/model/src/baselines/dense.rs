@@ -49,12 +49,72 @@ impl Dense {
     }
 }
 
-/// The reference's ELU (alpha 1), as Burn's: `x` for `x > 0`, else `exp(x) - 1`.
+/// The reference's ELU (alpha 1), as Burn's: `x` for `x > 0`, else `exp(x) - 1`, with `exp`
+/// evaluated by [`exp_nonpositive`] so the loop vectorises (a libm call per element was most of
+/// a batch's time at the reference's width).
 fn elu_inplace(x: &mut [f32]) {
     for v in x {
-        if *v <= 0.0 {
-            *v = v.exp() - 1.0;
+        let e = exp_nonpositive(v.min(0.0)) - 1.0;
+        *v = if *v > 0.0 { *v } else { e };
+    }
+}
+
+/// `e^t` for `t <= 0`, within 1e-6 relative (the test's bound): `e^t = 2^n e^r` with
+/// `n = floor(t log2 e)` placed in the exponent bits and `r = t - n ln 2` in `[0, ln 2)`, reduced
+/// in two parts (Cody and Waite: `ln 2 = LN2_HI + LN2_LO` with `LN2_HI` short enough that
+/// `n LN2_HI` is exact), and `e^r` from its Taylor series to degree 7 (remainder below
+/// `(ln 2)^8 / 8! < 1.4e-7`). Below -87 (where `e^t` leaves f32's normal range) it returns about
+/// `e^-87`, which `exp(x) - 1` cannot tell from 0 anyway. Written without branches or calls, so
+/// it vectorises on plain SSE2.
+#[inline]
+fn exp_nonpositive(t: f32) -> f32 {
+    const LN2_HI: f32 = 0.693_359_4;
+    const LN2_LO: f32 = -2.121_944_4e-4;
+    let t = t.max(-87.0);
+    let z = t * std::f32::consts::LOG2_E;
+    // floor(z) through truncation (z <= 0 truncates upwards).
+    let trunc = z as i32;
+    let n = if (trunc as f32) > z { trunc - 1 } else { trunc };
+    let nf = n as f32;
+    let r = (t - nf * LN2_HI) - nf * LN2_LO;
+    // e^r: Horner on 1/k!.
+    let p = 1.0
+        + r * (1.0
+            + r * (1.0 / 2.0
+                + r * (1.0 / 6.0
+                    + r * (1.0 / 24.0
+                        + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
+    // 2^n for n in [-126, 0]: the exponent bits of a normal f32.
+    let two_n = f32::from_bits(((n + 127) as u32) << 23);
+    p * two_n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_nonpositive_is_exp_to_f32_round_off() {
+        let mut worst = 0f64;
+        for k in 0..=200_000 {
+            let t = -87.0 * k as f32 / 200_000.0;
+            let want = f64::from(t).exp();
+            let got = f64::from(exp_nonpositive(t));
+            worst = worst.max((got - want).abs() / want);
         }
+        assert!(worst < 1e-6, "worst relative error {worst:e}");
+        assert_eq!(exp_nonpositive(0.0), 1.0);
+    }
+
+    #[test]
+    fn elu_is_the_identity_above_zero_and_exp_minus_one_below() {
+        let mut x = vec![2.5, 0.0, -0.5, -3.0, -100.0];
+        elu_inplace(&mut x);
+        assert_eq!(x[0], 2.5);
+        assert_eq!(x[1], 0.0);
+        assert!((x[2] - ((-0.5f32).exp() - 1.0)).abs() < 1e-7);
+        assert!((x[3] - ((-3.0f32).exp() - 1.0)).abs() < 1e-7);
+        assert!((x[4] + 1.0).abs() < 1e-7);
     }
 }
 
