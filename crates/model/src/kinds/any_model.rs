@@ -7,6 +7,7 @@
 //! ([`crate::hgnn::batch::encode_host`]), the baselines the normalised windows
 //! ([`crate::hgnn::batch::normalize_host`]); [`HostInputs`] holds either.
 
+use crate::baselines::dense::DenseMlp;
 use crate::baselines::equivariant::{Ecnn, Emlp};
 use crate::baselines::{Cnn, CnnConfig, Mlp, MlpConfig};
 use crate::error::ModelError;
@@ -145,6 +146,19 @@ impl AnyModel {
             }
             (Self::Ecnn(m), ModelInputs::Windows(x)) => from_states(m.forward(x)),
             _ => unreachable!("inputs of another model kind"),
+        }
+    }
+
+    /// The dense host path of this model where its kind has one (MLP, MLP-Aug, EMLP), else
+    /// None: the one place that decides which kinds run on it (`Predictor`, `mshgnn bench`).
+    ///
+    /// # Errors
+    /// [`ModelError::TensorRead`] when a weight cannot be read back.
+    pub fn dense_host(&self, device: &Device) -> Result<Option<DenseMlp>, ModelError> {
+        match self {
+            Self::Mlp(m) => DenseMlp::from_mlp(m).map(Some),
+            Self::Emlp(m) => DenseMlp::from_emlp(m, device).map(Some),
+            _ => Ok(None),
         }
     }
 

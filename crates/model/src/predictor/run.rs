@@ -57,13 +57,15 @@ impl Predictor {
     pub fn new(checkpoint: &Checkpoint) -> Result<Self, ModelError> {
         let net = checkpoint.net.clone();
         let device = crate::backend::ndarray();
-        let engine = match &checkpoint.model {
-            AnyModel::Graph(graph) => {
+        let engine = match (
+            checkpoint.model.graph(),
+            checkpoint.model.dense_host(&device)?,
+        ) {
+            (Some(graph), _) => {
                 Engine::Frozen(FrozenNet::new(graph, &net.encoder)?, Box::default())
             }
-            AnyModel::Mlp(mlp) => Engine::Dense(Box::new(DenseMlp::from_mlp(mlp)?)),
-            AnyModel::Emlp(emlp) => Engine::Dense(Box::new(DenseMlp::from_emlp(emlp, &device)?)),
-            other => Engine::Burn(Box::new(other.clone()), device),
+            (None, Some(dense)) => Engine::Dense(Box::new(dense)),
+            (None, None) => Engine::Burn(Box::new(checkpoint.model.clone()), device),
         };
         let tree = &checkpoint.robot.tree;
         let (joints, feet) = (tree.joint_names(), tree.foot_names());

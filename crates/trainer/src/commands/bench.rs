@@ -8,10 +8,9 @@ use crate::outln;
 use crate::output::print_json;
 use crate::robots::load_robot;
 use anyhow::Result;
-use mshgnn_model::baselines::dense::DenseMlp;
 use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::Backend;
-use mshgnn_model::{normalize_host, AnyModel, FrozenNet, HostInputs, Network, Task, Workspace};
+use mshgnn_model::{normalize_host, FrozenNet, HostInputs, Network, Task, Workspace};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -180,11 +179,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
     // The host path: the frozen graph network, or the momentum MLPs as dense host layers
     // (`DenseMlp`, what `predict` runs for them); the CNNs have none yet.
-    let dense = match &inference {
-        AnyModel::Mlp(m) => Some(DenseMlp::from_mlp(m)?),
-        AnyModel::Emlp(m) => Some(DenseMlp::from_emlp(m, &device)?),
-        _ => None,
-    };
+    let dense = inference.dense_host(&device)?;
     let host_path = if inference.graph().is_some() {
         "frozen"
     } else {
