@@ -54,6 +54,7 @@ pub use crate::hgnn::topology::{Relation, Topology};
 
 pub use crate::backend::Backend;
 pub use crate::baselines::equivariant::{Ecnn, Emlp, EquivariantConv1d, EquivariantLinear};
+pub use crate::baselines::{BaselinePass, HostBaseline};
 pub use crate::channels::{Channel, ChannelKind};
 pub use crate::engine::{AdamSettings, Backprop, HostAdam};
 pub use crate::frozen::{FrozenNet, Workspace, HELPER_PATIENCE, HELPER_SPIN};

@@ -80,15 +80,7 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
             run.display()
         );
     }
-    let engine = opts.engine.for_kind(net.spec.kind);
-    if engine != opts.engine {
-        eprintln!(
-            "note: the {} engine trains the graph networks only; this {} model trains with Burn's {}",
-            opts.engine.name(),
-            net.spec.kind.name(),
-            engine.name()
-        );
-    }
+    let engine = opts.engine;
     // The fused pass splits each batch's sum over its threads, so the count is part of what the
     // weights' bytes are: recorded as the count used, not 0 for "one per core".
     let threads = (engine == Engine::Fused).then(|| resolve_threads(opts.threads));
@@ -152,8 +144,9 @@ pub fn train(config: &Path, opts: &TrainOptions) -> Result<PathBuf> {
     let mut stopped = "epochs";
     for epoch in progress.epoch..t.epochs {
         let started = std::time::Instant::now();
-        // Dropout (the CNN's) draws from the device's generator: seeded per epoch, a resumed run
-        // draws what the uninterrupted one drew. The graph networks draw nothing here.
+        // Dropout (the CNNs') on Burn's autodiff draws from the device's generator: seeded per
+        // epoch, a resumed run draws what the uninterrupted one drew. The fused engine's masks
+        // come from the run's seed and the step count instead; the graph networks draw nothing.
         device.seed(t.seed.wrapping_mul(1_000_033).wrapping_add(epoch as u64));
         let (trained, train_loss, windows_per_second) = train_epoch(
             &net,
@@ -412,12 +405,13 @@ fn train_epoch(
         });
         let mut stepper = Stepper::new(
             opts.engine,
-            net.spec.task,
+            net,
             &model,
             device,
             opts.threads,
             optim,
             t.optimizer.settings(),
+            t.seed,
         )?;
         for (b, host) in rx.iter().enumerate() {
             let rows = host.targets.len() / host.target_width.max(1);

@@ -123,6 +123,33 @@ impl Cnn {
         }
     }
 
+    /// This CNN with dropout probability `prob` everywhere (0: none, as the equivalence tests
+    /// of the host engine compare it with Burn's; training uses the reference's 0.5).
+    pub fn with_dropout(mut self, prob: f64) -> Self {
+        self.dropout.prob = prob;
+        self
+    }
+
+    /// The dropout probability.
+    pub fn dropout_prob(&self) -> f64 {
+        self.dropout.prob
+    }
+
+    /// Channels of the two convolution blocks.
+    pub(crate) fn block_channels(&self) -> [usize; 2] {
+        BLOCK_CHANNELS
+    }
+
+    /// The four convolutions, two per block.
+    pub(crate) fn convs(&self) -> &[Conv1d] {
+        &self.convs
+    }
+
+    /// The three fully connected layers.
+    pub(crate) fn fcs(&self) -> &[Linear] {
+        &self.fcs
+    }
+
     /// `[batch, history, channels]` windows to `[batch, 2^feet]` contact-state logits.
     /// Dropout is active only on an autodiff device (training), as Burn's `Dropout` does.
     pub fn forward(&self, x: Tensor<3>) -> Tensor<2> {

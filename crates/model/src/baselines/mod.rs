@@ -11,10 +11,11 @@
 
 pub mod augment;
 pub mod cnn;
-pub mod dense;
 pub mod equivariant;
+pub mod host;
 pub mod mlp;
 
 pub use augment::{AugmentPolicy, Augmenter};
 pub use cnn::{Cnn, CnnConfig};
+pub use host::{BaselinePass, HostBaseline};
 pub use mlp::{Mlp, MlpConfig};

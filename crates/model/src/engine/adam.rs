@@ -170,6 +170,11 @@ pub(crate) struct Moments {
 }
 
 impl Moments {
+    /// Steps taken.
+    pub(crate) fn time(&self) -> usize {
+        self.time
+    }
+
     /// One Adam step of `param` along `grad` with learning rate `lr` (`state` is `None` before
     /// the first step).
     /// The gradient is the batch's, `sum_k w_k g_k` over its shares' `parts`; two shares are
@@ -259,6 +264,41 @@ impl Moments {
     }
 }
 
+/// One parameter's Adam step: its state, its values and its shares' weighted gradients.
+pub(crate) type AdamJob<'a> = (
+    &'a mut Option<Moments>,
+    &'a mut [f32],
+    Vec<(f32, &'a [f32])>,
+);
+
+/// Takes every job's step on `threads` threads, the parameters dealt out in runs of about
+/// equal size (in order, so each thread's share of the memory traffic is about the same).
+pub(crate) fn step_jobs(jobs: Vec<AdamJob>, settings: &AdamSettings, lr: f64, threads: usize) {
+    let threads = threads.max(1);
+    let total: usize = jobs.iter().map(|j| j.1.len()).sum();
+    let mut runs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
+    let mut done = 0;
+    for job in jobs {
+        let run = (done * threads / total.max(1)).min(threads - 1);
+        done += job.1.len();
+        runs[run].push(job);
+    }
+    let step = |run: Vec<AdamJob>| {
+        let mut summed = Vec::new();
+        for (state, param, parts) in run {
+            Moments::step(state, settings, lr, param, &parts, &mut summed);
+        }
+    };
+    let mut runs = runs.into_iter();
+    let mine = runs.next().unwrap_or_default();
+    std::thread::scope(|scope| {
+        for run in runs {
+            scope.spawn(move || step(run));
+        }
+        step(mine);
+    });
+}
+
 /// The Adam state of every parameter of a pass, by [`HostLinear`] slot: weight, then bias.
 pub(crate) type AdamStates = Vec<[Option<Moments>; 2]>;
 
@@ -282,13 +322,27 @@ pub(crate) fn export(
     states: &AdamStates,
     device: &Device,
 ) -> (crate::hgnn::model::MsHgnn, OptimizerRecord) {
-    let mut grads = GradientsParams::new();
-    for (slot, which, id, shape) in params(linears) {
-        let Some(s) = &states[slot][which] else {
-            continue;
-        };
+    let entries = params(linears).into_iter().map(|(slot, which, id, shape)| {
         let lin = linears[slot];
         let value = if which == 0 { &lin.w } else { &lin.b };
+        (id, shape, value.as_slice(), states[slot][which].as_ref())
+    });
+    export_states(model, entries, device)
+}
+
+/// `model` with each parameter `(id, shape, values)` of `entries` that has Adam state set to
+/// `values`, and an Adam record holding that state; a parameter without state (never stepped)
+/// keeps its value and gets none. `model` may be any module the parameters belong to.
+pub(crate) fn export_states<'a, M: Module>(
+    model: M,
+    entries: impl Iterator<Item = (ParamId, Vec<usize>, &'a [f32], Option<&'a Moments>)>,
+    device: &Device,
+) -> (M, OptimizerRecord) {
+    let mut grads = GradientsParams::new();
+    for (id, shape, value, state) in entries {
+        let Some(s) = state else {
+            continue;
+        };
         let n = value.len();
         let mut stacked = Vec::with_capacity(3 * n + n / shape[0]);
         stacked.extend_from_slice(value);
@@ -303,9 +357,13 @@ pub(crate) fn export(
                 id,
                 Tensor::<1>::from_data(TensorData::new(stacked, dims), device),
             ),
-            _ => grads.register(
+            2 => grads.register(
                 id,
                 Tensor::<2>::from_data(TensorData::new(stacked, dims), device),
+            ),
+            _ => grads.register(
+                id,
+                Tensor::<3>::from_data(TensorData::new(stacked, dims), device),
             ),
         }
     }
@@ -328,25 +386,53 @@ pub(crate) fn import(
     device: &Device,
 ) -> Result<AdamStates, ModelError> {
     let all = params(linears);
+    let shapes: Vec<_> = all
+        .iter()
+        .map(|(_, _, id, shape)| (*id, shape.clone()))
+        .collect();
+    let read = import_states(model, &shapes, record, device)?;
+    let mut states: AdamStates = vec![Default::default(); linears.len()];
+    for ((slot, which, _, _), state) in all.into_iter().zip(read) {
+        states[slot][which] = state;
+    }
+    Ok(states)
+}
+
+/// The Adam state in `record` of each parameter `(id, shape)` of `params`, read through
+/// `model` (any module they belong to); `None` for one never stepped.
+///
+/// # Errors
+///
+/// [`ModelError::TensorRead`] if a state cannot be read back; [`ModelError::Spec`] if a state
+/// does not fit its parameter.
+pub(crate) fn import_states<M: Module + Clone>(
+    model: &M,
+    params: &[(ParamId, Vec<usize>)],
+    record: OptimizerRecord,
+    device: &Device,
+) -> Result<Vec<Option<Moments>>, ModelError> {
     let mut grads = GradientsParams::new();
-    for (_, _, id, shape) in &all {
+    for (id, shape) in params {
         match shape.len() {
             1 => grads.register(*id, Tensor::<1>::zeros(shape.clone(), device)),
-            _ => grads.register(*id, Tensor::<2>::zeros(shape.clone(), device)),
+            2 => grads.register(*id, Tensor::<2>::zeros(shape.clone(), device)),
+            _ => grads.register(*id, Tensor::<3>::zeros(shape.clone(), device)),
         }
     }
     let mut optim = ModuleOptimizer::from(Extract).load_record(record);
     let swapped = optim.step(0.0, model.clone(), grads);
     let mut read = ReadAll::default();
     swapped.visit(&mut read);
-    let mut states: AdamStates = vec![Default::default(); linears.len()];
-    for (slot, which, id, shape) in all {
-        let Some((dims, values)) = read.values.remove(&id) else {
+    let mut states = Vec::with_capacity(params.len());
+    for (id, shape) in params {
+        let Some((dims, values)) = read.values.remove(id) else {
+            states.push(None);
             continue;
         };
         let values = values?;
-        if dims == shape {
+        if dims == *shape {
             // No state: the parameter was never stepped.
+            states.push(None);
             continue;
         }
         let n: usize = shape.iter().product();
@@ -356,11 +442,11 @@ pub(crate) fn import(
                 "the optimiser state of a parameter of shape {shape:?} has shape {dims:?}"
             )));
         }
-        states[slot][which] = Some(Moments {
+        states.push(Some(Moments {
             time: values[2 * n] as usize,
             m: values[..n].to_vec(),
             v: values[n..2 * n].to_vec(),
-        });
+        }));
     }
     Ok(states)
 }

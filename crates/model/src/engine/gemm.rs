@@ -30,6 +30,27 @@ impl<'a> MatRef<'a> {
         }
     }
 
+    /// `rows` rows of `cols` values, row `r` starting at `r * row_stride`, which may be less
+    /// than `cols`: overlapping rows are the windows of a time-major sequence, a 1-D
+    /// convolution's im2col matrix without a copy (`crate::baselines::host`).
+    ///
+    /// # Panics
+    ///
+    /// If the last row runs past `data` (a bug of this crate, not user input).
+    pub(crate) fn strided(data: &'a [f32], rows: usize, cols: usize, row_stride: usize) -> Self {
+        assert!(
+            rows == 0 || (rows - 1) * row_stride + cols <= data.len(),
+            "strided matrix view out of bounds"
+        );
+        Self {
+            data,
+            rows,
+            cols,
+            row_stride: row_stride as isize,
+            col_stride: 1,
+        }
+    }
+
     /// The transpose, as a view of the same values.
     pub(crate) fn t(self) -> Self {
         Self {

@@ -40,14 +40,14 @@
 //! shares' sizes (every task loss is a mean over samples, so this is the whole batch's gradient):
 //! one join per step, and every product stays large enough to run near the core's peak.
 
-mod adam;
+pub(crate) mod adam;
 pub(crate) mod gemm;
-mod linear;
+pub(crate) mod linear;
 mod loss;
 mod net;
 
+use self::adam::AdamStates;
 pub use self::adam::{AdamSettings, HostAdam};
-use self::adam::{AdamStates, Moments};
 use self::linear::Grad;
 use self::loss::{loss_and_grad, Decoded};
 use self::net::{Cache, Net};
@@ -59,13 +59,6 @@ use crate::spec::Task;
 use burn::optim::{GradientsParams, OptimizerRecord};
 use burn::tensor::Device;
 use mshgnn_graph::NodeType;
-
-/// One parameter's Adam step: its state, its values and its shares' weighted gradients.
-type AdamJob<'a> = (
-    &'a mut Option<Moments>,
-    &'a mut [f32],
-    Vec<(f32, &'a [f32])>,
-);
 
 /// The last batch's gradients of `Linear` `slot`: each share's weight (`weights`, one per worker
 /// that ran) and that worker's gradient.
@@ -288,29 +281,8 @@ impl Backprop {
                 jobs.push((sb, lin.b.as_mut_slice(), part(|g| &g.b)));
             }
         }
-        let total: usize = jobs.iter().map(|j| j.1.len()).sum();
         let threads = self.workers.len().max(1);
-        let mut runs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
-        let mut done = 0;
-        for job in jobs {
-            let run = (done * threads / total.max(1)).min(threads - 1);
-            done += job.1.len();
-            runs[run].push(job);
-        }
-        let step = |run: Vec<AdamJob>| {
-            let mut summed = Vec::new();
-            for (state, param, parts) in run {
-                Moments::step(state, &settings, lr, param, &parts, &mut summed);
-            }
-        };
-        let mut runs = runs.into_iter();
-        let mine = runs.next().unwrap_or_default();
-        std::thread::scope(|scope| {
-            for run in runs {
-                scope.spawn(move || step(run));
-            }
-            step(mine);
-        });
+        adam::step_jobs(jobs, &settings, lr, threads);
         self.net.sum_roots(threads);
     }
 

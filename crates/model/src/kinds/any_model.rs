@@ -7,8 +7,9 @@
 //! ([`crate::hgnn::batch::encode_host`]), the baselines the normalised windows
 //! ([`crate::hgnn::batch::normalize_host`]); [`HostInputs`] holds either.
 
-use crate::baselines::dense::DenseMlp;
 use crate::baselines::equivariant::{Ecnn, Emlp};
+use crate::baselines::host::plan::Plan;
+use crate::baselines::host::{BaselinePass, HostBaseline};
 use crate::baselines::{Cnn, CnnConfig, Mlp, MlpConfig};
 use crate::error::ModelError;
 use crate::hgnn::batch::{encode_host, normalize_host, HostBatch, HostWindows};
@@ -149,17 +150,44 @@ impl AnyModel {
         }
     }
 
-    /// The dense host path of this model where its kind has one (MLP, MLP-Aug, EMLP), else
-    /// None: the one place that decides which kinds run on it (`Predictor`, `mshgnn bench`).
+    /// The baseline as a host plan over `net`'s windows, or None for a graph network: the one
+    /// place that maps a baseline kind to its host reader (inference and training).
+    fn host_plan(&self, net: &Network) -> Result<Option<Plan>, ModelError> {
+        let (history, width) = (net.spec.history, net.encoder.layout.width);
+        let feet = net.encoder.layout.n_feet;
+        Ok(Some(match self {
+            Self::Graph(_) => return Ok(None),
+            Self::Mlp(m) => Plan::of_mlp(m, history, width)?,
+            Self::Emlp(m) => Plan::of_emlp(m, history, width)?,
+            Self::Cnn(m) => Plan::of_cnn(m, history, width, feet)?,
+            Self::Ecnn(m) => Plan::of_ecnn(m, history, width, feet)?,
+        }))
+    }
+
+    /// The host inference path of a baseline (every baseline kind has one), or None for a
+    /// graph network (whose is [`crate::FrozenNet`]). `net` is the model's network.
     ///
     /// # Errors
-    /// [`ModelError::TensorRead`] when a weight cannot be read back.
-    pub fn dense_host(&self, device: &Device) -> Result<Option<DenseMlp>, ModelError> {
-        match self {
-            Self::Mlp(m) => DenseMlp::from_mlp(m).map(Some),
-            Self::Emlp(m) => DenseMlp::from_emlp(m, device).map(Some),
-            _ => Ok(None),
-        }
+    /// [`ModelError::TensorRead`] when a weight cannot be read back; [`ModelError::Spec`] when
+    /// the weights do not fit `net`'s sizes.
+    pub fn host_baseline(&self, net: &Network) -> Result<Option<HostBaseline>, ModelError> {
+        Ok(self.host_plan(net)?.map(HostBaseline::new))
+    }
+
+    /// The host training pass of a baseline on `threads` threads with dropout masks drawn from
+    /// `seed`, or None for a graph network (whose is [`crate::Backprop`]).
+    ///
+    /// # Errors
+    /// As [`AnyModel::host_baseline`].
+    pub fn host_pass(
+        &self,
+        net: &Network,
+        threads: usize,
+        seed: u64,
+    ) -> Result<Option<BaselinePass>, ModelError> {
+        Ok(self
+            .host_plan(net)?
+            .map(|plan| BaselinePass::new(plan, threads, seed)))
     }
 
     /// The graph network inside, for the paths only it has (fused training, frozen inference).

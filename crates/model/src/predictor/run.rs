@@ -2,25 +2,21 @@
 
 use super::columns::{input_columns, output_columns, OutputColumn};
 use super::heads::{contact_from_pairs, contact_from_states};
-use crate::baselines::dense::DenseMlp;
+use crate::baselines::host::HostBaseline;
 use crate::checkpoint::{files, Checkpoint, CheckpointError};
 use crate::error::ModelError;
 use crate::frozen::{FrozenNet, Workspace};
 use crate::hgnn::batch::normalize_host;
 use crate::hgnn::network::Network;
-use crate::kinds::any_model::{AnyModel, HostInputs};
 use crate::spec::{ModelSpec, Task};
 use crate::standardize::Standardizer;
-use burn::tensor::Device;
 
 /// What runs the network: the frozen host path for the graph networks (a control loop's path),
-/// dense host layers for the momentum MLPs (MLP, MLP-Aug, EMLP), Burn on NdArray for the CNNs,
-/// which neither host path knows.
+/// the baselines' host path for every baseline ([`HostBaseline`]).
 #[derive(Debug)]
 enum Engine {
     Frozen(FrozenNet, Box<Workspace>),
-    Dense(Box<DenseMlp>),
-    Burn(Box<AnyModel>, Device),
+    Host(Box<HostBaseline>),
 }
 
 /// A trained network that takes windows in physical units, in the column order of
@@ -56,16 +52,19 @@ impl Predictor {
     /// [`ModelError::TensorRead`] if a graph network's weights cannot be read back.
     pub fn new(checkpoint: &Checkpoint) -> Result<Self, ModelError> {
         let net = checkpoint.net.clone();
-        let device = crate::backend::ndarray();
         let engine = match (
             checkpoint.model.graph(),
-            checkpoint.model.dense_host(&device)?,
+            checkpoint.model.host_baseline(&net)?,
         ) {
             (Some(graph), _) => {
                 Engine::Frozen(FrozenNet::new(graph, &net.encoder)?, Box::default())
             }
-            (None, Some(dense)) => Engine::Dense(Box::new(dense)),
-            (None, None) => Engine::Burn(Box::new(checkpoint.model.clone()), device),
+            (None, Some(host)) => Engine::Host(Box::new(host)),
+            (None, None) => {
+                return Err(ModelError::Spec(
+                    "a model that is neither a graph network nor a baseline".into(),
+                ))
+            }
         };
         let tree = &checkpoint.robot.tree;
         let (joints, feet) = (tree.joint_names(), tree.foot_names());
@@ -205,26 +204,20 @@ impl Predictor {
         let mut refs = recycle(std::mem::take(&mut self.refs));
         refs.extend(self.scratch.chunks(expected));
         let batch = refs.len();
-        let mut states = None;
+        let mut states = false;
         match &mut self.engine {
             Engine::Frozen(frozen, ws) => {
                 let raw = frozen.predict(&refs, ws)?;
                 self.raw.clear();
                 self.raw.extend_from_slice(raw);
             }
-            Engine::Dense(dense) => {
+            Engine::Host(host) => {
                 // The same per-window normalisation the Burn model's inputs get.
                 let windows = normalize_host(&self.net.encoder, &refs);
-                let raw = dense.forward(&windows.data, batch);
+                states = host.predicts_states();
+                let raw = host.forward(&windows.data, batch);
                 self.raw.clear();
                 self.raw.extend_from_slice(raw);
-            }
-            Engine::Burn(model, device) => {
-                let out = model.forward(HostInputs::of(&self.net, &refs).into_tensors(device));
-                self.raw = out.prediction.try_into_vec_as::<f32>()?;
-                if let Some(s) = out.states {
-                    states = Some(s.try_into_vec_as::<f32>()?);
-                }
             }
         }
         self.refs = recycle(refs);
@@ -232,15 +225,13 @@ impl Predictor {
         self.out.clear();
         self.out.resize(batch * n_out, 0.0);
         match self.net.spec.task {
-            Task::Contact => match &states {
-                Some(states) => {
-                    let per = states.len() / batch;
-                    for (s, o) in states.chunks(per).zip(self.out.chunks_mut(n_out)) {
-                        contact_from_states(s, self.feet, o);
-                    }
+            Task::Contact if states => {
+                let per = self.raw.len() / batch;
+                for (s, o) in self.raw.chunks(per).zip(self.out.chunks_mut(n_out)) {
+                    contact_from_states(s, self.feet, o);
                 }
-                None => contact_from_pairs(&self.raw, &mut self.out),
-            },
+            }
+            Task::Contact => contact_from_pairs(&self.raw, &mut self.out),
             Task::Grf | Task::Com => {
                 self.out.copy_from_slice(&self.raw);
                 if let Some(t) = &self.targets {

@@ -112,14 +112,14 @@ fn latencies(calls: usize, mut call: impl FnMut() -> bool) -> Latency {
     }
 }
 
-/// Runs `mshgnn bench`. A baseline (MLP, CNN) trains with Burn's autodiff whatever `--engine`
-/// says and has no frozen path: its training and inference are measured through Burn, and the
-/// frozen figures are absent (`null` in `--json`).
+/// Runs `mshgnn bench`: training with the engine asked for (fused: the graph networks' or the
+/// baselines' host pass), inference on Burn and on the host path (the frozen graph network or
+/// the baseline's host plan).
 pub fn run(args: &BenchArgs) -> Result<()> {
     let e = Experiment::from_file(&args.config)?;
     let robot = load_robot(&e.model.robot, None)?;
     let net = Network::new(&e.model, &robot)?;
-    let engine = args.engine.for_kind(net.spec.kind);
+    let engine = args.engine;
     let device = args.backend.device();
     device.seed(0);
     let batch = args.batch;
@@ -141,12 +141,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let train_threads = (engine == Engine::Fused).then(|| resolve_threads(args.threads));
     let mut stepper = Stepper::new(
         engine,
-        net.spec.task,
+        &net,
         &model,
         &device,
         train_threads.unwrap_or(1),
         &optim,
         e.train.optimizer.settings(),
+        e.train.seed,
     )?;
     for _ in 0..2 {
         model = stepper.step(model, &mut optim, 1e-4, host.clone())?.1;
@@ -177,13 +178,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         false
     });
 
-    // The host path: the frozen graph network, or the momentum MLPs as dense host layers
-    // (`DenseMlp`, what `predict` runs for them); the CNNs have none yet.
-    let dense = inference.dense_host(&device)?;
+    // The host path: the frozen graph network, or a baseline's host plan (`HostBaseline`,
+    // what `predict` runs for them).
+    let dense = inference.host_baseline(&net)?;
     let host_path = if inference.graph().is_some() {
         "frozen"
     } else {
-        "dense"
+        "host"
     };
     let frozen = match (inference.graph(), dense) {
         (Some(graph), _) => {
@@ -246,23 +247,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             args.backend
         );
         outln!(
-            "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {}{})",
+            "  training, {:<10} {train_rate:8.0} samples/s (batch {batch}, forward + backward + Adam, {})",
             engine.name(),
             train_threads.map_or("Burn's threads".to_string(), |n| format!("{n} thread(s)")),
-            if engine == args.engine {
-                ""
-            } else {
-                "; the fused engine is graph-only"
-            }
         );
         match &frozen {
-            Some((rate, _)) => outln!(
+            Some((rate, _)) => {
+                outln!(
                 "  inference, {host_path:<9} {rate:8.0} samples/s (batch {batch}, {} thread(s))",
-                if host_path == "dense" { 1 } else { args.infer_threads }
-            ),
-            None => outln!(
-                "  inference, host      -        (no host path for this kind: graph networks and MLPs only)"
-            ),
+                if host_path == "host" { 1 } else { args.infer_threads }
+            )
+            }
+            None => outln!("  inference, host      -        (no host path for this kind)"),
         }
         outln!(
             "  inference, {:<9} {backend_infer:8.0} samples/s (batch {batch}, Burn, no autodiff)",

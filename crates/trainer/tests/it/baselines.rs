@@ -50,8 +50,8 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     let info: Value =
         serde_json::from_str(&std::fs::read_to_string(whole.join("run.json")).unwrap()).unwrap();
     assert_eq!(info["params"], params["params"]);
-    // The fused engine is graph-only: the baseline trained with autodiff, and says so.
-    assert_eq!(info["engine"], "autodiff");
+    // The baselines train on the fused engine too (their host pass), and the run says so.
+    assert_eq!(info["engine"], "fused");
     let v = eval(&whole);
     for key in ["lin_cos", "ang_cos", "mse", "loss"] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
@@ -66,7 +66,7 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     // One epoch, then resumed to two: the same bytes as two at once (augmentation included).
     assert_resume_gives_the_bytes_of(&config, dir.path(), &whole);
 
-    // bench trains it through Burn's autodiff and infers on Burn and on the dense host path.
+    // bench trains it on the fused engine and infers on Burn and on the host path.
     let (ok, bench) = json_of(&[
         "bench",
         "--json",
@@ -80,11 +80,11 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     assert!(ok, "{bench}");
     assert_eq!(
         (&bench["kind"], &bench["engine"]),
-        (&"mlp".into(), &"autodiff".into())
+        (&"mlp".into(), &"fused".into())
     );
     assert!(bench["train_samples_per_s"].as_f64().unwrap() > 0.0);
     assert!(bench["backend_infer_samples_per_s"].as_f64().unwrap() > 0.0);
-    assert_eq!(bench["host_path"], "dense");
+    assert_eq!(bench["host_path"], "host");
     assert!(bench["infer_samples_per_s"].as_f64().unwrap() > 0.0);
     assert!(bench["latency_ms_p50"].as_f64().unwrap() > 0.0);
 
@@ -98,6 +98,35 @@ fn an_augmented_mlp_trains_evaluates_resumes_and_fails_the_equivariance_check() 
     assert_eq!(check["ok"], false);
     assert_eq!(check["kind"], "mlp");
     assert!(check["max_rel_error"].as_f64().unwrap() > 1e-2, "{check}");
+}
+
+#[test]
+fn a_baseline_trains_alike_on_both_engines_and_resumes_across_them() {
+    // No dropout in an MLP: same seed, same batches, the same gradients to rounding, so the
+    // curves of the host pass and Burn's autodiff agree; a fused run resumes under autodiff.
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_mlp(dir.path(), 2);
+    let (fused, autodiff) = (dir.path().join("fused"), dir.path().join("autodiff"));
+    train(&config, &fused, &["--engine", "fused", "--threads", "2"]);
+    train(&config, &autodiff, &["--engine", "autodiff"]);
+    let (a, b) = (
+        crate::train_eval::losses(&fused),
+        crate::train_eval::losses(&autodiff),
+    );
+    assert_eq!(a.len(), 2);
+    for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
+        assert!(
+            (ta - tb).abs() <= 1e-4 * tb.abs(),
+            "train loss {ta} vs {tb}"
+        );
+        assert!((va - vb).abs() <= 1e-4 * vb.abs(), "val loss {va} vs {vb}");
+    }
+    train(
+        &config,
+        &fused,
+        &["--engine", "autodiff", "--resume", "--epochs", "3"],
+    );
+    assert_eq!(crate::train_eval::losses(&fused).len(), 3);
 }
 
 #[test]

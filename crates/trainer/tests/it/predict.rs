@@ -56,7 +56,7 @@ fn momentum_predictions_are_in_kg_m_s_and_give_evals_cosines() {
     momentum_rows_give_evals_cosines("ms-hgnn", "k4");
 }
 
-/// The MLP and EMLP predict on the dense host path (`DenseMlp`), eval on Burn: the same
+/// The MLP and EMLP predict on the host path (`HostBaseline`), eval on Burn: the same
 /// cosines.
 #[test]
 fn an_mlp_and_an_emlp_predict_on_the_host_path_with_evals_cosines() {

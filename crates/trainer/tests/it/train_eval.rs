@@ -243,7 +243,7 @@ fn an_unknown_backend_is_a_clear_error() {
 }
 
 /// `(train_loss, val_loss)` per epoch of a run's `metrics.csv`.
-fn losses(run: &Path) -> Vec<(f64, f64)> {
+pub fn losses(run: &Path) -> Vec<(f64, f64)> {
     std::fs::read_to_string(run.join("metrics.csv"))
         .unwrap()
         .lines()

@@ -13,6 +13,8 @@
 
 use crate::baselines::equivariant::basis::EquivariantBasis;
 use crate::baselines::equivariant::representation::GroupRep;
+use crate::baselines::host::source::Terms;
+use crate::error::ModelError;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
 use burn::tensor::{Device, Tensor, TensorData};
@@ -26,6 +28,27 @@ fn block_basis(a: &GroupRep, b: &GroupRep, fan_in: usize) -> Option<(Equivariant
     }
     let bound = ((a.dim * b.dim) as f64 / (fan_in.max(1) as f64 * k.norm_sq())).sqrt();
     Some((k, bound))
+}
+
+/// The non-zero `(k, K_k[alpha, beta])` of each block entry `alpha * b + beta`, from the basis
+/// rows `[dim, a b]`.
+fn block_terms(
+    basis: &Tensor<2>,
+    d: usize,
+    a: usize,
+    b: usize,
+) -> Result<Vec<Vec<(usize, f32)>>, ModelError> {
+    let rows = crate::hgnn::dense::read_host(basis.clone())?;
+    Ok((0..a * b)
+        .map(|e| {
+            (0..d)
+                .filter_map(|k| {
+                    let v = rows[k * a * b + e];
+                    (v != 0.0).then_some((k, v))
+                })
+                .collect()
+        })
+        .collect())
 }
 
 /// `I_n (x) B -> I_m (x) A` without assembling the weight (see the module docs).
@@ -86,6 +109,31 @@ impl CopiesLinear {
             .reshape([batch, a, m])
             .swap_dims(1, 2)
             .reshape([batch, m * a])
+    }
+
+    /// `W^T` `[n b, m a]` as host [`Terms`] over the coefficients: entry
+    /// `(j b + beta, i a + alpha)` is `sum_k theta[j dim + k, i] K_k[alpha, beta]`.
+    ///
+    /// # Errors
+    /// [`ModelError::TensorRead`] when the basis cannot be read back.
+    pub(crate) fn host_terms(&self) -> Result<Terms, ModelError> {
+        let [m, n, a, b, d] = self.shape;
+        let k = block_terms(&self.basis, d, a, b)?;
+        let mut lists = vec![Vec::new(); n * b * m * a];
+        for j in 0..n {
+            for beta in 0..b {
+                for i in 0..m {
+                    for alpha in 0..a {
+                        let e = (j * b + beta) * (m * a) + i * a + alpha;
+                        lists[e] = k[alpha * b + beta]
+                            .iter()
+                            .map(|&(kk, v)| ((j * d + kk) * m + i, v))
+                            .collect();
+                    }
+                }
+            }
+        }
+        Ok(Terms::from_lists(&lists))
     }
 
     /// `W^T`, `[n b, m a]`, assembled (for inspection and tests; the forward does without).
@@ -153,6 +201,33 @@ impl CopiesMap {
     pub fn dim(&self) -> usize {
         let [m, n, _, _, taps, d] = self.shape;
         taps * m * n * d
+    }
+
+    /// The convolution weight `[m a, n b, taps]` as host [`Terms`] over the coefficients: entry
+    /// `(i a + alpha, j b + beta, t)` is `sum_k theta[((t m + i) n + j) dim + k] K_k[alpha, beta]`.
+    ///
+    /// # Errors
+    /// [`ModelError::TensorRead`] when the basis cannot be read back.
+    pub(crate) fn host_terms(&self) -> Result<Terms, ModelError> {
+        let [m, n, a, b, taps, d] = self.shape;
+        let k = block_terms(&self.basis, d, a, b)?;
+        let mut lists = vec![Vec::new(); m * a * n * b * taps];
+        for i in 0..m {
+            for alpha in 0..a {
+                for j in 0..n {
+                    for beta in 0..b {
+                        for t in 0..taps {
+                            let e = ((i * a + alpha) * (n * b) + j * b + beta) * taps + t;
+                            lists[e] = k[alpha * b + beta]
+                                .iter()
+                                .map(|&(kk, v)| (((t * m + i) * n + j) * d + kk, v))
+                                .collect();
+                        }
+                    }
+                }
+            }
+        }
+        Ok(Terms::from_lists(&lists))
     }
 
     /// `[taps, m, n, a, b]`: block `(i, j)` of tap `t`.

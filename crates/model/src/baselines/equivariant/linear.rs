@@ -7,6 +7,8 @@
 use crate::baselines::equivariant::basis::EquivariantBasis;
 use crate::baselines::equivariant::copies::CopiesLinear;
 use crate::baselines::equivariant::representation::GroupRep;
+use crate::baselines::host::source::Terms;
+use crate::error::ModelError;
 use burn::module::{Module, Param};
 use burn::nn::Initializer;
 use burn::tensor::module::linear;
@@ -65,6 +67,33 @@ impl CoefficientMap {
             values: Tensor::<2>::from_data(TensorData::new(values, [terms, n]), device),
             entries: n,
             terms,
+        })
+    }
+
+    /// Free coefficients.
+    pub fn dim(&self) -> usize {
+        self.coefficients.val().dims()[0]
+    }
+
+    /// The map as host [`Terms`] over the coefficients (the host engine assembles with them and
+    /// maps gradients back through them).
+    ///
+    /// # Errors
+    /// [`ModelError::TensorRead`] when the fixed tensors cannot be read back.
+    pub(crate) fn host_terms(&self) -> Result<Terms, ModelError> {
+        let index = self
+            .index
+            .clone()
+            .into_data()
+            .convert::<i64>()
+            .try_into_vec::<i64>()
+            .map_err(|e| ModelError::Spec(format!("a basis index does not read back: {e:?}")))?;
+        let value = crate::hgnn::dense::read_host(self.values.clone())?;
+        Ok(Terms {
+            entries: self.entries,
+            terms: self.terms,
+            index: index.into_iter().map(|i| i.max(0) as u32).collect(),
+            value,
         })
     }
 
