@@ -33,6 +33,7 @@ use burn::optim::{
     OptimizerRecord,
 };
 use burn::tensor::{DType, Device, Tensor, TensorData};
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Adam's hyperparameters, as Burn's [`AdamConfig`](burn::optim::AdamConfig) takes them. The
@@ -289,14 +290,8 @@ pub(crate) fn step_jobs(jobs: Vec<AdamJob>, settings: &AdamSettings, lr: f64, th
             Moments::step(state, settings, lr, param, &parts, &mut summed);
         }
     };
-    let mut runs = runs.into_iter();
-    let mine = runs.next().unwrap_or_default();
-    std::thread::scope(|scope| {
-        for run in runs {
-            scope.spawn(move || step(run));
-        }
-        step(mine);
-    });
+    // On Rayon's pool (a pooled thread joins in a fraction of a spawned one's time).
+    runs.into_par_iter().for_each(step);
 }
 
 /// The Adam state of every parameter of a pass, by [`HostLinear`] slot: weight, then bias.

@@ -367,3 +367,35 @@ fn a_second_host_call_reuses_the_buffers_and_gives_the_same_rows() {
     assert_eq!(first.len(), 5 * host.d_out());
     assert!(host.predicts_states());
 }
+
+#[test]
+fn two_thread_host_inference_gives_the_one_thread_rows() {
+    // History 64 gives the CNN a first fully connected layer of 128 x 16 x 2048 = 2^22 weights,
+    // large enough to run on the whole batch with both threads; the ECNN's stays on shares.
+    for (kind, history) in [
+        (ModelKind::Cnn, 64),
+        (ModelKind::Ecnn, 8),
+        (ModelKind::Mlp, 1),
+    ] {
+        let robot = if kind == ModelKind::Mlp {
+            "solo"
+        } else {
+            "mini_cheetah"
+        };
+        let mut s = spec(kind, robot, "k4");
+        s.history = history;
+        let net = Network::new(&s, &shipped_robot(robot)).unwrap();
+        let device = mshgnn_model::backend::ndarray();
+        let model = net.init_any(&device).unwrap().map(&mut Redraw::new(8));
+        let raw = random_windows(&net, 7, 8);
+        let refs: Vec<&[f32]> = raw.iter().map(Vec::as_slice).collect();
+        let x = normalize_host(&net.encoder, &refs).data;
+        let mut one = model.host_baseline(&net).unwrap().unwrap();
+        let mut two = model.host_baseline(&net).unwrap().unwrap().with_threads(2);
+        let a = one.forward(&x, 7).to_vec();
+        let b = two.forward(&x, 7).to_vec();
+        assert!(rel_err(&a, &b, 1e-3) < 1e-6, "{kind:?}");
+        // And a batch of one runs on one thread.
+        assert_eq!(two.forward(&x, 1).len(), one.d_out());
+    }
+}

@@ -180,7 +180,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
     // The host path: the frozen graph network, or a baseline's host plan (`HostBaseline`,
     // what `predict` runs for them).
-    let dense = inference.host_baseline(&net)?;
+    let dense = inference
+        .host_baseline(&net)?
+        .map(|h| h.with_threads(args.infer_threads));
     let host_path = if inference.graph().is_some() {
         "frozen"
     } else {
@@ -201,7 +203,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             Some((rate, lat))
         }
         (None, Some(mut dense)) => {
-            // Normalisation included, as `predict` runs it; one thread.
+            // Normalisation included, as `predict` runs it; `--infer-threads` shares.
             let rate = batch_rate(rounds, batch, || {
                 let x = normalize_host(&net.encoder, &refs);
                 let _ = dense.forward(&x.data, refs.len());
@@ -255,7 +257,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             Some((rate, _)) => {
                 outln!(
                 "  inference, {host_path:<9} {rate:8.0} samples/s (batch {batch}, {} thread(s))",
-                if host_path == "host" { 1 } else { args.infer_threads }
+                args.infer_threads
             )
             }
             None => outln!("  inference, host      -        (no host path for this kind)"),

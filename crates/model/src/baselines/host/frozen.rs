@@ -2,22 +2,42 @@
 //! without dropout (Burn's `Dropout` is the identity outside autodiff), for `predict`, `bench`,
 //! the C API and Python.
 
-use super::pass::{self, Cache};
-use super::plan::{Output, Plan};
+use super::pass::{self, Cache, Span};
+use super::plan::{Op, Output, Plan};
+use rayon::prelude::*;
+
+/// Weights of at least this many values (16 MB: the CNNs' first fully connected layer, 4736 x
+/// 2048) are read once per batch by every thread splitting the product's columns, not once per
+/// thread's share of the batch: two shares would stream the weight from memory twice, and the
+/// product of few rows is bound by that (measured 2026-12-21: 1,937 windows/s with shares
+/// throughout, batch 30).
+const BIG_WEIGHT: usize = 1 << 22;
 
 /// A baseline read out of Burn once, run on host buffers.
 #[derive(Debug, Clone)]
 pub struct HostBaseline {
     plan: Plan,
-    cache: Cache,
+    /// One per thread.
+    caches: Vec<Cache>,
+    /// The shares' rows joined where the whole batch goes on (two threads).
+    joined: Vec<f32>,
 }
 
 impl HostBaseline {
     pub(crate) fn new(plan: Plan) -> Self {
         Self {
             plan,
-            cache: Cache::default(),
+            caches: vec![Cache::default()],
+            joined: Vec::new(),
         }
+    }
+
+    /// This path on `threads` threads (1 or more): a batch of at least two windows is cut into
+    /// that many shares, one per thread, up to the first layer of [`BIG_WEIGHT`] values, whose
+    /// products and the rest then run on the whole batch with every thread.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.caches.resize_with(threads.max(1), Cache::default);
+        self
     }
 
     /// Values per window, `history * width`.
@@ -42,9 +62,63 @@ impl HostBaseline {
     /// # Panics
     /// If `x` holds fewer than `rows * d_in` values (a bug of the caller in this crate).
     pub fn forward(&mut self, x: &[f32], rows: usize) -> &[f32] {
-        let n = rows * self.d_in();
-        assert!(x.len() >= n, "fewer windows than rows");
-        pass::forward(&self.plan, &mut self.cache, &x[..n], rows, None);
-        self.cache.output()
+        let per = self.d_in();
+        assert!(x.len() >= rows * per, "fewer windows than rows");
+        let threads = self.caches.len();
+        let shares = threads.min(rows).max(1);
+        let plan = &self.plan;
+        let n = plan.ops.len();
+        if shares == 1 {
+            pass::forward(plan, &mut self.caches[0], &x[..rows * per], rows, None);
+            return self.caches[0].output();
+        }
+        // The ops before the first large layer run on shares of the batch; from there on the
+        // whole batch runs on the first cache, each product on every thread (`BIG_WEIGHT`).
+        let split = plan
+            .ops
+            .iter()
+            .position(|op| matches!(*op, Op::Linear { layer, .. } if plan.weight(layer).len() >= BIG_WEIGHT))
+            .unwrap_or(n);
+        let bounds: Vec<(usize, usize)> = (0..shares)
+            .map(|i| (i * rows / shares, (i + 1) * rows / shares))
+            .collect();
+        self.joined.clear();
+        if split == 0 {
+            self.joined.extend_from_slice(&x[..rows * per]);
+        } else {
+            let run = |cache: &mut Cache, (start, end): (usize, usize)| {
+                let span = Span {
+                    first: 0,
+                    end: split,
+                    threads: 1,
+                };
+                pass::forward_span(
+                    plan,
+                    cache,
+                    &x[start * per..end * per],
+                    end - start,
+                    None,
+                    span,
+                );
+            };
+            self.caches[..shares]
+                .par_iter_mut()
+                .zip(&bounds)
+                .for_each(|(cache, &b)| run(cache, b));
+            for cache in &self.caches[..shares] {
+                self.joined
+                    .extend_from_slice(pass::output_of(cache, split - 1));
+            }
+        }
+        if split == n {
+            return &self.joined;
+        }
+        let span = Span {
+            first: split,
+            end: n,
+            threads,
+        };
+        pass::forward_span(plan, &mut self.caches[0], &self.joined, rows, None, span);
+        self.caches[0].output()
     }
 }

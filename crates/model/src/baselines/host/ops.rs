@@ -14,7 +14,7 @@
 //! to zero. Backward: `dW = im2col^T dY` is the same view transposed, and `dX` is `dY W^T`
 //! added back onto the overlapping rows.
 
-use crate::engine::gemm::{matmul, MatRef};
+use crate::engine::gemm::{matmul, matmul_on, MatRef};
 use rand::RngCore;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -137,7 +137,7 @@ pub(crate) fn column_sums(acc: &mut [f32], m: &[f32], width: usize) {
     }
 }
 
-/// `y = x w + b` over `rows` rows, `w` `[d_in, d_out]`.
+/// `y = x w + b` over `rows` rows, `w` `[d_in, d_out]`, the product on `threads` threads.
 pub(crate) fn linear_forward(
     x: &[f32],
     rows: usize,
@@ -145,21 +145,29 @@ pub(crate) fn linear_forward(
     b: &[f32],
     d_out: usize,
     y: &mut Vec<f32>,
+    threads: usize,
 ) {
     let d_in = w.len() / d_out.max(1);
     y.clear();
     y.resize(rows * d_out, 0.0);
     fill_rows_slice(y, b);
-    matmul(
+    matmul_on(
         y,
         MatRef::new(x, rows, d_in),
         MatRef::new(w, d_in, d_out),
         true,
+        threads,
     );
 }
 
+/// Below this many rows, `dx = dpre w^T` is computed as `dx^T = w dpre^T` and transposed: with a
+/// row-major output of few rows `gemm` packs all of `w` for every call (measured on the CNN's
+/// first fully connected layer, 15 rows x 2048 x 4736: 31 ms against 5 ms, 2026-12-21).
+const FEW_ROWS: usize = 64;
+
 /// The backward of [`linear_forward`] given `dpre` (the gradient of its output before any
-/// activation): `gw = x^T dpre`, `gb = sum dpre`, and `dx = dpre w^T` when given.
+/// activation): `gw = x^T dpre`, `gb = sum dpre`, and `dx = dpre w^T` when given (`scratch`
+/// holds `dx^T` on the way for a batch of few rows).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn linear_backward(
     x: &[f32],
@@ -169,7 +177,7 @@ pub(crate) fn linear_backward(
     d_out: usize,
     gw: &mut [f32],
     gb: &mut [f32],
-    dx: Option<&mut Vec<f32>>,
+    dx: Option<(&mut Vec<f32>, &mut Vec<f32>)>,
 ) {
     let d_in = w.len() / d_out.max(1);
     matmul(
@@ -180,9 +188,26 @@ pub(crate) fn linear_backward(
     );
     gb.fill(0.0);
     column_sums(gb, dpre, d_out);
-    if let Some(dx) = dx {
-        dx.clear();
-        dx.resize(rows * d_in, 0.0);
+    let Some((dx, scratch)) = dx else {
+        return;
+    };
+    dx.clear();
+    dx.resize(rows * d_in, 0.0);
+    if rows < FEW_ROWS && d_in >= FEW_ROWS {
+        scratch.clear();
+        scratch.resize(d_in * rows, 0.0);
+        matmul(
+            scratch,
+            MatRef::new(w, d_in, d_out),
+            MatRef::new(dpre, rows, d_out).t(),
+            false,
+        );
+        for (i, col) in scratch.chunks_exact(rows).enumerate() {
+            for (r, &v) in col.iter().enumerate() {
+                dx[r * d_in + i] = v;
+            }
+        }
+    } else {
         matmul(
             dx,
             MatRef::new(dpre, rows, d_out),

@@ -65,6 +65,18 @@ fn input_of<'a>(
     }
 }
 
+/// Where a forward pass starts and how it runs.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Span {
+    /// The first op to run: 0 for the whole plan (`x` the windows), else `x` is the output of
+    /// op `first - 1` for these rows.
+    pub(crate) first: usize,
+    /// One past the last op to run.
+    pub(crate) end: usize,
+    /// Threads of each product (1: this thread only).
+    pub(crate) threads: usize,
+}
+
 /// Runs `plan` on `rows` windows `x` (`[rows, history, width]` row-major); with `train`, dropout
 /// draws its masks. The output is [`Cache::output`].
 pub(crate) fn forward(
@@ -74,17 +86,38 @@ pub(crate) fn forward(
     rows: usize,
     train: Option<Training>,
 ) {
+    let span = Span {
+        first: 0,
+        end: plan.ops.len(),
+        threads: 1,
+    };
+    forward_span(plan, cache, x, rows, train, span);
+}
+
+/// Runs ops `span.first .. span.end` of `plan` (see [`Span`]).
+pub(crate) fn forward_span(
+    plan: &Plan,
+    cache: &mut Cache,
+    x: &[f32],
+    rows: usize,
+    train: Option<Training>,
+    span: Span,
+) {
     let n = plan.ops.len();
     cache.outs.resize_with(n, Vec::new);
     cache.masks.resize_with(n, Vec::new);
     cache.args.resize_with(n, Vec::new);
-    if matches!(plan.ops.first(), Some(Op::Conv { .. })) {
+    if span.first == 0 && matches!(plan.ops.first(), Some(Op::Conv { .. })) {
         ops::pad_input(x, rows, plan.history, plan.width, &mut cache.input);
     }
-    for i in 0..n {
+    for i in span.first..span.end {
         let (done, rest) = cache.outs.split_at_mut(i);
         let out = &mut rest[0];
-        let input = input_of(plan, i, train.is_some(), x, &cache.input, done);
+        let input = if i == span.first && i > 0 {
+            x
+        } else {
+            input_of(plan, i, train.is_some(), x, &cache.input, done)
+        };
         match plan.ops[i] {
             Op::Conv { layer, steps } => {
                 let Shape::Conv { c_in, c_out } = plan.layers[layer].shape else {
@@ -120,7 +153,13 @@ pub(crate) fn forward(
                     cache.masks[i].clear();
                     cache.masks[i].resize(input.len(), 1.0);
                 }
-                None => {}
+                None => {
+                    // Skipped: the next op reads this op's input. At a span's end, pass it on.
+                    if i + 1 == span.end {
+                        out.clear();
+                        out.extend_from_slice(input);
+                    }
+                }
             },
             Op::Pool {
                 steps,
@@ -149,6 +188,7 @@ pub(crate) fn forward(
                     plan.bias(layer),
                     d_out,
                     out,
+                    span.threads,
                 );
                 match act {
                     Act::None => {}
@@ -158,6 +198,11 @@ pub(crate) fn forward(
             }
         }
     }
+}
+
+/// The output of op `i` of the last forward (what a span ending at `i + 1` leaves).
+pub(crate) fn output_of(cache: &Cache, i: usize) -> &[f32] {
+    &cache.outs[i]
 }
 
 /// The backward of the last training [`forward`] from the output's gradient (what
@@ -227,7 +272,7 @@ pub(crate) fn backward(
                 let g = &mut grads[layer];
                 g.w.resize(d_in * d_out, 0.0);
                 g.b.resize(d_out, 0.0);
-                let dx = (i > 0).then_some(&mut *scratch);
+                let dx = (i > 0).then_some((&mut *scratch, &mut *dcol));
                 ops::linear_backward(
                     input,
                     grad,

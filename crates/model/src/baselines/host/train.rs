@@ -13,6 +13,7 @@ use crate::spec::Task;
 use burn::module::Module;
 use burn::optim::OptimizerRecord;
 use burn::tensor::Device;
+use rayon::prelude::*;
 
 /// One worker's buffers.
 #[derive(Debug, Clone, Default)]
@@ -142,20 +143,12 @@ impl BaselinePass {
             pass::backward(plan, &mut worker.cache, &mut worker.grads, x, rows);
             Ok(loss)
         };
-        let (first, rest) = self.workers.split_at_mut(1);
-        let losses: Vec<Result<f32, ModelError>> = std::thread::scope(|scope| {
-            let helpers: Vec<_> = rest
-                .iter_mut()
-                .zip(bounds.iter().skip(1))
-                .map(|(w, &b)| scope.spawn(move || run(w, b)))
-                .collect();
-            let mut losses = vec![run(&mut first[0], bounds[0])];
-            for h in helpers {
-                // A worker only panics on a bug of this crate; pass the panic on.
-                losses.push(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
-            }
-            losses
-        });
+        // On Rayon's pool: a worker's panic (a bug of this crate) passes on to this thread.
+        let losses: Vec<Result<f32, ModelError>> = self.workers[..shares]
+            .par_iter_mut()
+            .zip(&bounds)
+            .map(|(w, &b)| run(w, b))
+            .collect();
         let weight = |(start, end): (usize, usize)| (end - start) as f32 / batch as f32;
         let mut loss = 0.0;
         for (l, &b) in losses.into_iter().zip(&bounds) {
