@@ -5,10 +5,12 @@
 # widths 64, 128, 256 and 512 and the EMLP at 128, 256 and 512 (one seed, as the appendix's table),
 # and a report of every size sweep for the model-efficiency figure; with `longer`, every model of
 # the main table (graph models included) at seed 0 for LONGER_EPOCHS (default 100) epochs, to see
-# how much of the gap to the paper's figures is training length. Resumable like the other scripts.
-# Wall times on 2 cores are in docs/results.md.
+# how much of the gap to the paper's figures is training length; with `protocol`, the five baselines
+# at the reference's protocol: up to PROTOCOL_EPOCHS (default 600) epochs with early stopping,
+# patience max(10, 0.2 x epochs), four seeds, on the fused engine (their host pass). Resumable like
+# the other scripts. Wall times on 2 cores are in docs/results.md.
 #
-#   bash scripts/solo-baselines.sh [main] [sizes] [longer]   (default: main)
+#   bash scripts/solo-baselines.sh [main] [sizes] [longer] [protocol]   (default: main)
 # MSHGNN=path/to/mshgnn skips the release build; SIZE_EPOCHS (default 10) for the sizes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -59,8 +61,18 @@ for step in "${steps[@]}"; do
         done
         "$bin" report "${all[@]/#/runs/longer-com-solo-}" --out runs/report-solo-longer
         ;;
+    protocol)
+        epochs=${PROTOCOL_EPOCHS:-600}
+        patience=$((epochs / 5 > 10 ? epochs / 5 : 10))
+        for m in "${models[@]}"; do
+            timed "protocol-$m" "$bin" sweep --config "configs/experiments/com-solo-$m.toml" \
+                --out "runs/protocol-com-solo-$m" --seeds "${PROTOCOL_SEEDS:-0,5,42,3407}" \
+                --epochs "$epochs" --patience "$patience"
+        done
+        "$bin" report "${models[@]/#/runs/protocol-com-solo-}" --out runs/report-solo-protocol
+        ;;
     *)
-        echo "solo-baselines: unknown step $step (main sizes longer)" >&2
+        echo "solo-baselines: unknown step $step (main sizes longer protocol)" >&2
         exit 2
         ;;
     esac

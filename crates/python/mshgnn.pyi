@@ -84,6 +84,7 @@ def train(
     force: bool = False,
     quiet: bool = False,
     threads: int | None = None,
+    patience: int | None = None,
 ) -> str:
     """Trains an experiment file as `mshgnn train --config` does; returns the run folder."""
 

@@ -15,7 +15,8 @@ use std::path::PathBuf;
 /// The GIL is released while it trains; the progress bar is on stderr unless `quiet`.
 #[pyfunction]
 #[pyo3(signature = (config, *, out = None, epochs = None, seed = None, train_fraction = None,
-                    resume = false, force = false, quiet = false, threads = None))]
+                    resume = false, force = false, quiet = false, threads = None,
+                    patience = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn train(
     py: Python<'_>,
@@ -28,7 +29,13 @@ pub fn train(
     force: bool,
     quiet: bool,
     threads: Option<usize>,
+    patience: Option<usize>,
 ) -> PyResult<PathBuf> {
+    if patience == Some(0) {
+        return Err(PyValueError::new_err(
+            "patience=0: would stop after the first epoch; give at least 1",
+        ));
+    }
     let compute = ComputeArgs::default();
     let threads = match threads {
         None => compute.threads,
@@ -42,6 +49,7 @@ pub fn train(
     let opts = TrainOptions {
         out,
         epochs,
+        patience,
         train_fraction,
         seed,
         resume,

@@ -7,7 +7,7 @@ use crate::metrics::{
 };
 use burn::tensor::{Device, Tensor, TensorData};
 use mshgnn_model::baselines::Augmenter;
-use mshgnn_model::{task_loss, AnyModel, HostInputs, ModelInputs, Network, Task};
+use mshgnn_model::{task_loss, AnyModel, HostBaseline, HostInputs, ModelInputs, Network, Task};
 use rand_chacha::ChaCha8Rng;
 
 /// Predictions and targets of a set of windows, with the mean loss.
@@ -100,7 +100,8 @@ pub fn batch_tensors(
     batch_host(net, data, windows, buf).into_tensors(device)
 }
 
-/// Runs an inference model over `windows` in batches.
+/// Runs an inference model over `windows` in batches: a baseline on its host path (the same
+/// function as Burn's to 1e-5, in a fraction of the time), a graph network on Burn.
 pub fn predict(
     net: &Network,
     model: &AnyModel,
@@ -109,6 +110,11 @@ pub fn predict(
     batch: usize,
     device: &Device,
 ) -> Predictions {
+    if let Ok(Some(host)) = model.host_baseline(net) {
+        if let Some(p) = predict_host(net, host.with_threads(2), data, windows, batch) {
+            return p;
+        }
+    }
     let mut pred = Vec::with_capacity(windows.len() * net.decoder.n_out);
     let mut truth = Vec::with_capacity(windows.len() * data.target_width());
     let mut loss = 0.0;
@@ -134,6 +140,45 @@ pub fn predict(
         loss: loss / windows.len().max(1) as f64,
         instances: (instances, nodes),
     }
+}
+
+/// [`predict`] on a baseline's host path; `None` where a batch's targets do not fit its loss (then
+/// Burn's path reports what it reports).
+fn predict_host(
+    net: &Network,
+    mut host: HostBaseline,
+    data: &Dataset,
+    windows: &[WindowRef],
+    batch: usize,
+) -> Option<Predictions> {
+    let mut pred = Vec::with_capacity(windows.len() * net.decoder.n_out);
+    let mut truth = Vec::with_capacity(windows.len() * data.target_width());
+    let mut loss = 0.0;
+    let mut buf = Vec::new();
+    for chunk in windows.chunks(batch.max(1)) {
+        let host_data = batch_host(net, data, chunk, &mut buf);
+        let HostInputs::Windows(w) = &host_data.inputs else {
+            return None;
+        };
+        let (l, p) = host
+            .evaluate(&w.data, chunk.len(), net.spec.task, &host_data.targets)
+            .ok()?;
+        loss += f64::from(l) * chunk.len() as f64;
+        pred.extend_from_slice(&p);
+        truth.extend_from_slice(&host_data.targets);
+    }
+    // A baseline's instances are its predictions, one base node's worth.
+    let instances = if net.spec.task == Task::Com {
+        (pred.clone(), 1)
+    } else {
+        (Vec::new(), 1)
+    };
+    Some(Predictions {
+        pred,
+        truth,
+        loss: loss / windows.len().max(1) as f64,
+        instances,
+    })
 }
 
 /// The paper's metrics of a task on `windows` with predictions `p`.

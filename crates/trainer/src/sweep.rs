@@ -303,12 +303,15 @@ pub fn run_sweep(
     Ok(done)
 }
 
-/// The settings that identify a sweep: its base experiment with the `--epochs` override applied,
-/// as JSON (a value TOML can hold is one JSON can).
+/// The settings that identify a sweep: its base experiment with the `--epochs` and `--patience`
+/// overrides applied, as JSON (a value TOML can hold is one JSON can).
 pub fn sweep_settings(base: &Experiment, opts: &TrainOptions) -> Result<serde_json::Value> {
     let mut e = base.clone();
     if let Some(epochs) = opts.epochs {
         e.train.epochs = epochs;
+    }
+    if let Some(p) = opts.patience {
+        e.train.patience = Some(p);
     }
     Ok(serde_json::to_value(&e)?)
 }

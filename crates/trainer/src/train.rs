@@ -37,6 +37,8 @@ pub struct TrainOptions {
     pub out: Option<PathBuf>,
     /// Maximum epochs.
     pub epochs: Option<usize>,
+    /// Early-stopping patience in epochs.
+    pub patience: Option<usize>,
     /// Fraction of training windows kept.
     pub train_fraction: Option<f64>,
     /// Seed.
@@ -205,6 +207,9 @@ fn resolve_experiment(config: &Path, opts: &TrainOptions) -> Result<Experiment> 
     let mut experiment = Experiment::from_file(config)?;
     if let Some(e) = opts.epochs {
         experiment.train.epochs = e;
+    }
+    if let Some(p) = opts.patience {
+        experiment.train.patience = Some(p);
     }
     if let Some(f) = opts.train_fraction {
         experiment.train.train_fraction = f;

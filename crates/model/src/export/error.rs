@@ -9,17 +9,9 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ExportError {
-    /// The run is a baseline: the export lowers the graph networks' plan.
-    #[error(
-        "{}: an {kind} model; export covers the graph networks (ms-hgnn, mi-hgnn)",
-        path.display()
-    )]
-    NotGraph {
-        /// The weights file.
-        path: PathBuf,
-        /// The model kind's name.
-        kind: &'static str,
-    },
+    /// [`super::baseline_to_onnx`] was given a graph network (export it with [`super::to_onnx`]).
+    #[error("a graph network is exported by to_onnx, not baseline_to_onnx")]
+    NotBaseline,
     /// The frozen network could not be built from the model.
     #[error("{}: cannot freeze the network: {source}", path.display())]
     Freeze {

@@ -1,5 +1,6 @@
-//! The frozen graph network as an ONNX file, for runtimes other than this crate (onnxruntime,
-//! tract, TensorRT): `mshgnn export` writes what [`to_onnx`] returns.
+//! A trained network as an ONNX file, for runtimes other than this crate (onnxruntime, tract,
+//! TensorRT): `mshgnn export` writes what [`to_onnx`] (a frozen graph network) or
+//! [`baseline_to_onnx`] (a baseline's host plan, `onnx/baseline.rs`) returns.
 //!
 //! The graph is built from the network's [`Plan`](crate::Plan) and the frozen path's folded
 //! weights, as one more executor of the plan (`onnx/lower.rs`), not by tracing Burn. It holds the
@@ -23,6 +24,9 @@ pub use onnx::ir::Dim;
 
 use crate::checkpoint::{manifest, Checkpoint, RunManifest};
 use crate::frozen::FrozenNet;
+use crate::hgnn::encoder::InputEncoder;
+use crate::hgnn::network::Network;
+use crate::kinds::any_model::AnyModel;
 use crate::spec::ModelSpec;
 use crate::standardize::SavedStandardization;
 use mshgnn_morphology::Robot;
@@ -105,12 +109,96 @@ fn check_width(
 pub fn to_onnx(src: &ExportSource<'_>) -> Result<OnnxExport, ExportError> {
     let net = src.frozen.folded();
     let enc = net.input_encoder();
-    let (history, width, n_out) = (enc.history, enc.layout.width, src.frozen.n_out());
+    let n_out = src.frozen.n_out();
     let std = src.standardization;
-    check_width("input", std.inputs.as_ref(), width)?;
+    check_width("input", std.inputs.as_ref(), enc.layout.width)?;
     check_width("target", std.targets.as_ref(), n_out)?;
     let mut b = Builder::default();
     onnx::lower::lower(&mut b, net, std.inputs.as_ref(), std.targets.as_ref());
+    let about = About {
+        spec: src.spec,
+        robot: src.robot,
+        enc,
+        n_out,
+        weights_sha256: src.weights_sha256,
+    };
+    Ok(finish(b, &about))
+}
+
+/// What to export of a baseline: the model with its network, and what the file says about it.
+#[derive(Debug, Clone, Copy)]
+pub struct BaselineSource<'a> {
+    /// The baseline (MLP, MLP-Aug, EMLP, CNN, CNN-Aug, ECNN).
+    pub model: &'a AnyModel,
+    /// Its network (the encoder's layout and normalisation).
+    pub net: &'a Network,
+    /// The robot it was built on.
+    pub robot: &'a Robot,
+    /// The run's standardisation, built into the graph.
+    pub standardization: &'a SavedStandardization,
+    /// The SHA-256 (hex) of the weights file.
+    pub weights_sha256: &'a str,
+}
+
+/// Builds the ONNX model of a baseline (`onnx/baseline.rs`): the host path's function, a CNN's
+/// contact states as per-foot log-marginal pairs.
+///
+/// # Errors
+///
+/// [`ExportError::NotBaseline`] for a graph network (export it with [`to_onnx`]);
+/// [`ExportError::Freeze`] when its weights cannot be read;
+/// [`ExportError::StandardizationWidth`] when a saved standardisation does not fit.
+pub fn baseline_to_onnx(src: &BaselineSource<'_>) -> Result<OnnxExport, ExportError> {
+    let host = match src.model.host_baseline(src.net) {
+        Ok(Some(host)) => host,
+        Ok(None) => return Err(ExportError::NotBaseline),
+        Err(source) => {
+            return Err(ExportError::Freeze {
+                path: std::path::PathBuf::from(src.weights_sha256),
+                source,
+            })
+        }
+    };
+    let plan = host.plan();
+    let enc = &src.net.encoder;
+    let n_out = match plan.output {
+        crate::baselines::host::plan::Output::States { feet } => 2 * feet,
+        crate::baselines::host::plan::Output::Values => plan.n_out,
+    };
+    let std = src.standardization;
+    check_width("input", std.inputs.as_ref(), enc.layout.width)?;
+    check_width("target", std.targets.as_ref(), n_out)?;
+    let mut b = Builder::default();
+    onnx::baseline::lower_baseline(&mut b, plan, enc, std.inputs.as_ref(), std.targets.as_ref());
+    let about = About {
+        spec: &src.net.spec,
+        robot: src.robot,
+        enc,
+        n_out,
+        weights_sha256: src.weights_sha256,
+    };
+    Ok(finish(b, &about))
+}
+
+/// What the file says about the network it holds.
+struct About<'a> {
+    spec: &'a ModelSpec,
+    robot: &'a Robot,
+    enc: &'a InputEncoder,
+    n_out: usize,
+    weights_sha256: &'a str,
+}
+
+/// The graph's input, output and metadata around the lowered nodes, encoded.
+fn finish(mut b: Builder, about: &About<'_>) -> OnnxExport {
+    let About {
+        spec,
+        robot,
+        enc,
+        n_out,
+        weights_sha256,
+    } = *about;
+    let (history, width) = (enc.history, enc.layout.width);
     let input = TensorSpec {
         name: onnx::lower::INPUT.into(),
         shape: vec![
@@ -127,17 +215,17 @@ pub fn to_onnx(src: &ExportSource<'_>) -> Result<OnnxExport, ExportError> {
         name: t.name.clone(),
         dims: t.shape.clone(),
     };
-    b.graph.name = format!("{}_{}", src.spec.kind.name(), src.spec.task.name());
+    b.graph.name = format!("{}_{}", spec.kind.name(), spec.task.name());
     b.graph.inputs = vec![value(&input)];
     b.graph.outputs = vec![value(&output)];
-    let tree = &src.robot.tree;
-    let outputs = names::outputs(src.spec, tree);
+    let tree = &robot.tree;
+    let outputs = names::outputs(spec, tree);
     let json = |v: Vec<&str>| serde_json::Value::from(v).to_string();
     let metadata: Vec<(String, String)> = [
-        ("robot", src.robot.name().to_string()),
-        ("group", src.spec.group.clone().unwrap_or_default()),
-        ("task", src.spec.task.name().to_string()),
-        ("model", src.spec.kind.name().to_string()),
+        ("robot", robot.name().to_string()),
+        ("group", spec.group.clone().unwrap_or_default()),
+        ("task", spec.task.name().to_string()),
+        ("model", spec.kind.name().to_string()),
         ("history", history.to_string()),
         ("width", width.to_string()),
         (
@@ -157,7 +245,7 @@ pub fn to_onnx(src: &ExportSource<'_>) -> Result<OnnxExport, ExportError> {
             "output_units",
             json(outputs.iter().map(|(_, u)| *u).collect()),
         ),
-        ("weights_sha256", src.weights_sha256.to_string()),
+        ("weights_sha256", weights_sha256.to_string()),
         ("mshgnn_version", env!("CARGO_PKG_VERSION").to_string()),
     ]
     .into_iter()
@@ -168,18 +256,18 @@ pub fn to_onnx(src: &ExportSource<'_>) -> Result<OnnxExport, ExportError> {
         producer_version: env!("CARGO_PKG_VERSION").into(),
         doc: format!(
             "MS-HGNN project: {} {} network of {} (docs/export.md)",
-            src.spec.kind.name(),
-            src.spec.task.name(),
-            src.robot.name()
+            spec.kind.name(),
+            spec.task.name(),
+            robot.name()
         ),
         metadata: metadata.clone(),
     };
-    Ok(OnnxExport {
+    OnnxExport {
         bytes: model.encode(),
         input,
         output,
         metadata,
-    })
+    }
 }
 
 /// Builds the ONNX model of a loaded run: its frozen network, standardisation and robot, with
@@ -187,19 +275,10 @@ pub fn to_onnx(src: &ExportSource<'_>) -> Result<OnnxExport, ExportError> {
 ///
 /// # Errors
 ///
-/// [`ExportError::NotGraph`] for a baseline; [`ExportError::Freeze`] when the network cannot be
-/// frozen; as [`to_onnx`]; [`ExportError::Checkpoint`] when the manifest or weights cannot be read.
+/// [`ExportError::Freeze`] when the network cannot be frozen (or a baseline's weights read); as
+/// [`to_onnx`] and [`baseline_to_onnx`]; [`ExportError::Checkpoint`] when the manifest or weights
+/// cannot be read.
 pub fn checkpoint_to_onnx(c: &Checkpoint) -> Result<OnnxExport, ExportError> {
-    if !c.spec.kind.is_graph() {
-        return Err(ExportError::NotGraph {
-            path: c.weights.clone(),
-            kind: c.spec.kind.name(),
-        });
-    }
-    let frozen = c.frozen().map_err(|source| ExportError::Freeze {
-        path: c.weights.clone(),
-        source,
-    })?;
     let listed = RunManifest::read(&c.run_dir)?.and_then(|m| {
         let name = c
             .weights
@@ -213,6 +292,26 @@ pub fn checkpoint_to_onnx(c: &Checkpoint) -> Result<OnnxExport, ExportError> {
         Some(sha) => sha,
         None => manifest::sha256_hex(&crate::checkpoint::read_limited(&c.weights)?),
     };
+    if !c.spec.kind.is_graph() {
+        return baseline_to_onnx(&BaselineSource {
+            model: &c.model,
+            net: &c.net,
+            robot: &c.robot,
+            standardization: &c.standardization,
+            weights_sha256: &sha,
+        })
+        .map_err(|e| match e {
+            ExportError::Freeze { source, .. } => ExportError::Freeze {
+                path: c.weights.clone(),
+                source,
+            },
+            other => other,
+        });
+    }
+    let frozen = c.frozen().map_err(|source| ExportError::Freeze {
+        path: c.weights.clone(),
+        source,
+    })?;
     to_onnx(&ExportSource {
         frozen: &frozen,
         spec: &c.spec,

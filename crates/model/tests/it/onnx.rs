@@ -2,12 +2,13 @@
 //! on random weights and windows, MS-HGNN on every shipped robot and group and MI-HGNN on every
 //! shipped robot, every head, batch sizes 1 and 5, to 1e-5 max abs (with the run's
 //! standardisation built in); the exported graph is equivariant by itself, C3 included; its
-//! batch is dynamic and its metadata says what it holds; a baseline is refused.
+//! batch is dynamic and its metadata says what it holds; every baseline kind exports too, and
+//! tract computes its host path's outputs (a CNN's as per-foot log-marginals).
 
 use crate::common::{self, HEADS};
 
 use mshgnn_model::checkpoint::Checkpoint;
-use mshgnn_model::export::{checkpoint_to_onnx, to_onnx, Dim, ExportError, ExportSource};
+use mshgnn_model::export::{to_onnx, Dim, ExportError, ExportSource};
 use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::standardize::{SavedStandardization, Standardizer};
 use mshgnn_model::{
@@ -330,28 +331,126 @@ fn a_standardisation_of_the_wrong_width_is_refused() {
     );
 }
 
-#[test]
-fn a_baseline_run_is_refused_with_a_message_naming_the_graph_networks() {
-    let robot = common::shipped_robot("mini_cheetah");
-    let mut s = spec("mini_cheetah", "k4", (Task::Com, 3), ModelKind::Mlp);
-    s.group = Some("k4".into());
-    let net = Network::new(&s, &robot).unwrap();
+/// A baseline checkpoint of `kind` (random weights) with the run's standardisation.
+fn baseline_checkpoint(kind: ModelKind, robot: &str, group: &str, seed: u64) -> Checkpoint {
+    let r = common::shipped_robot(robot);
+    let s = if matches!(kind, ModelKind::Cnn | ModelKind::Ecnn) {
+        let mut s = common::small_spec(robot, group, (Task::Contact, 3), 128, 8);
+        s.layers = 8;
+        s.inputs = common::contact_inputs();
+        s.kind = kind;
+        s
+    } else {
+        let mut s = common::small_spec(robot, group, (Task::Com, 3), 48, 1);
+        s.kind = kind;
+        s
+    };
+    let net = Network::new(&s, &r).unwrap();
     let device = mshgnn_model::backend::ndarray();
+    device.seed(seed);
     let model = net.init_any(&device).unwrap();
-    let c = Checkpoint {
-        run_dir: "runs/mlp".into(),
-        weights: "runs/mlp/best.bpk".into(),
+    let standardization = standardization(&net, seed);
+    Checkpoint {
+        run_dir: "runs/baseline".into(),
+        weights: "runs/baseline/best.bpk".into(),
         spec: s,
-        robot,
+        robot: r,
         net,
         model,
-        standardization: SavedStandardization::default(),
+        standardization,
         changed: Vec::new(),
-    };
-    let e = checkpoint_to_onnx(&c).unwrap_err();
-    assert!(
-        matches!(e, ExportError::NotGraph { kind: "mlp", .. }),
-        "{e}"
-    );
-    assert!(e.to_string().contains("graph networks"), "{e}");
+    }
+}
+
+/// What the exported baseline must compute: the host path with the run's standardisation
+/// around it, a CNN's contact states as per-foot log-marginals.
+fn baseline_expected(c: &Checkpoint, windows: &[Vec<f32>]) -> Vec<f32> {
+    let mut owned = windows.to_vec();
+    if let Some(s) = &c.standardization.inputs {
+        owned.iter_mut().for_each(|w| s.apply(w));
+    }
+    let refs: Vec<&[f32]> = owned.iter().map(|w| w.as_slice()).collect();
+    let x = mshgnn_model::normalize_host(&c.net.encoder, &refs).data;
+    let mut host = c.model.host_baseline(&c.net).unwrap().unwrap();
+    let raw = host.forward(&x, windows.len()).to_vec();
+    if host.predicts_states() {
+        let feet = c.net.encoder.layout.n_feet;
+        let mut out = Vec::new();
+        for z in raw.chunks(1 << feet) {
+            let m = z.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            let e: Vec<f64> = z.iter().map(|&v| f64::from(v - m).exp()).collect();
+            let total: f64 = e.iter().sum();
+            for f in 0..feet {
+                let on: f64 = (0..z.len()).filter(|s| s >> f & 1 == 1).map(|s| e[s]).sum();
+                out.push(((total - on) / total).max(1e-30).ln() as f32);
+                out.push((on / total).max(1e-30).ln() as f32);
+            }
+        }
+        return out;
+    }
+    let mut out = raw;
+    if let Some(s) = &c.standardization.targets {
+        s.invert(&mut out);
+    }
+    out
+}
+
+#[test]
+fn every_baseline_exports_and_tract_computes_its_host_path() {
+    for (kind, robot, group) in [
+        (ModelKind::Mlp, "solo", "k4"),
+        (ModelKind::Emlp, "solo", "k4"),
+        (ModelKind::Emlp, "tripod", "c3"),
+        (ModelKind::Cnn, "mini_cheetah", "k4"),
+        (ModelKind::Ecnn, "mini_cheetah", "c2"),
+        (ModelKind::Ecnn, "tripod", "c3"),
+    ] {
+        let c = baseline_checkpoint(kind, robot, group, 3);
+        let e = mshgnn_model::export::baseline_to_onnx(&mshgnn_model::export::BaselineSource {
+            model: &c.model,
+            net: &c.net,
+            robot: &c.robot,
+            standardization: &c.standardization,
+            weights_sha256: "0123",
+        })
+        .unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+        assert_eq!(e.meta("model"), Some(kind.name()));
+        let (history, width) = (c.net.spec.history, c.net.encoder.layout.width);
+        let n_out = match e.output.shape[1] {
+            Dim::Fixed(n) => n,
+            ref d => panic!("{d:?}"),
+        };
+        let model = load(&e.bytes);
+        for batch in [1, 5] {
+            let windows = random_windows(&c.net, batch, 7);
+            let got = run(&model, &windows, history, width);
+            let want = baseline_expected(&c, &windows);
+            assert_eq!(got.len(), batch * n_out, "{kind:?}");
+            let err = got
+                .iter()
+                .zip(&want)
+                .fold(0f32, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                err < 1e-4,
+                "{kind:?} {robot} {group} batch {batch}: {err:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_graph_network_given_to_the_baseline_export_is_refused() {
+    let robot = common::shipped_robot("solo");
+    let s = spec("solo", "k4", (Task::Com, 3), ModelKind::MsHgnn);
+    let net = Network::new(&s, &robot).unwrap();
+    let model = net.init_any(&mshgnn_model::backend::ndarray()).unwrap();
+    let e = mshgnn_model::export::baseline_to_onnx(&mshgnn_model::export::BaselineSource {
+        model: &model,
+        net: &net,
+        robot: &robot,
+        standardization: &SavedStandardization::default(),
+        weights_sha256: "0",
+    })
+    .unwrap_err();
+    assert!(matches!(e, ExportError::NotBaseline), "{e}");
 }

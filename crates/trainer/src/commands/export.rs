@@ -1,5 +1,6 @@
-//! `mshgnn export`: a trained graph network as an ONNX file (docs/export.md), built by
-//! [`mshgnn_model::export`] from the run's frozen network, standardisation and robot.
+//! `mshgnn export`: a trained network as an ONNX file (docs/export.md), built by
+//! [`mshgnn_model::export`] from the run's frozen network (or a baseline's host plan),
+//! standardisation and robot.
 
 use crate::checkpoint::load_checkpoint;
 use crate::evaluation::Weights;

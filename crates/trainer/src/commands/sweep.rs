@@ -38,6 +38,9 @@ pub struct SweepArgs {
     /// Maximum epochs of every point (overrides the config).
     #[arg(long)]
     pub epochs: Option<usize>,
+    /// Early-stopping patience of every point, in epochs (overrides the config).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub patience: Option<usize>,
     /// Backend, engine and threads of every point.
     #[command(flatten)]
     pub compute: ComputeArgs,
@@ -55,6 +58,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     };
     let opts = TrainOptions {
         epochs: args.epochs,
+        patience: args.patience,
         quiet: true,
         backend: args.compute.backend,
         engine: args.compute.engine,

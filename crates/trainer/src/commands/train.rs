@@ -18,6 +18,9 @@ pub struct TrainArgs {
     /// Maximum epochs (overrides the config).
     #[arg(long)]
     pub epochs: Option<usize>,
+    /// Early-stopping patience in epochs (overrides the config).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub patience: Option<usize>,
     /// Keep this fraction of the training windows.
     #[arg(long)]
     pub train_fraction: Option<f64>,
@@ -46,6 +49,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         &TrainOptions {
             out: args.out.clone(),
             epochs: args.epochs,
+            patience: args.patience,
             train_fraction: args.train_fraction,
             seed: args.seed,
             resume: args.resume,

@@ -286,3 +286,24 @@ fn a_trained_ecnn_predicts_contact_states_and_passes_the_equivariance_check() {
     assert!(ok, "a trained ECNN failed the equivariance check: {check}");
     assert_eq!(check["kind"], "ecnn");
 }
+
+#[test]
+fn patience_on_the_command_line_overrides_the_config_and_zero_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = tiny_mlp(dir.path(), 1);
+    let run = dir.path().join("run");
+    train(&config, &run, &["--patience", "3"]);
+    let saved = std::fs::read_to_string(run.join("config.toml")).unwrap();
+    assert!(saved.contains("patience = 3"), "{saved}");
+    let o = mshgnn()
+        .args(["train", "--patience", "0", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -1,6 +1,6 @@
 //! `mshgnn export` on a tiny trained run: the file it writes loads in tract and predicts what the
 //! run's frozen path does (standardisation included); an existing file is refused without
-//! `--force`, a missing folder and a baseline run with a clear message.
+//! `--force` and a missing folder with a clear message; a baseline run's file runs like `predict`.
 
 use crate::train_eval::{mshgnn, tiny_config, train};
 use mshgnn_model::checkpoint::{load_checkpoint, RobotSource};
@@ -100,16 +100,43 @@ fn export_writes_an_onnx_file_tract_runs_like_the_run_and_refuses_to_overwrite_i
 }
 
 #[test]
-fn export_of_a_baseline_run_says_it_covers_the_graph_networks() {
+fn export_of_a_baseline_run_writes_a_file_tract_runs_like_predict() {
     let dir = tempfile::tempdir().unwrap();
     let config = tiny_config(dir.path(), "mlp", "k4", 1);
     let run = dir.path().join("run");
     train(&config, &run, &[]);
     let out = dir.path().join("model.onnx");
-    let o = export(&run, &out, &[]);
-    assert_eq!(o.status.code(), Some(1));
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("graph networks") && e.contains("mlp"), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    assert!(!out.exists());
+    let o = export(&run, &out, &["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outputs"][0]["shape"][1], 6);
+    // What `predict` gives (the host path, standardisation around it) against tract on the file.
+    let mut predictor = mshgnn_model::Predictor::load(&run).unwrap();
+    let c = load_checkpoint(
+        &run,
+        RobotSource::RunFolder,
+        &mshgnn_model::backend::ndarray(),
+    )
+    .unwrap();
+    let windows = random_windows(&c.net, 4, 3);
+    let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+    let want = predictor.predict(&refs).unwrap().to_vec();
+    let model = tract_onnx::onnx()
+        .model_for_path(&out)
+        .and_then(|m| m.into_optimized())
+        .and_then(|m| m.into_runnable())
+        .unwrap();
+    let (h, w) = (c.net.spec.history, c.net.encoder.layout.width);
+    let x = Tensor::from_shape(&[4, h, w], &windows.concat()).unwrap();
+    let got: Vec<f32> = model.run(tvec!(x.into())).unwrap()[0]
+        .to_plain_array_view::<f32>()
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    assert_eq!(got.len(), want.len());
+    let scale = want.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
+    for (a, b) in got.iter().zip(&want) {
+        assert!((a - b).abs() <= 1e-4 * scale, "{a} vs {b}");
+    }
 }

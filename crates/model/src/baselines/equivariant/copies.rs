@@ -119,21 +119,20 @@ impl CopiesLinear {
     pub(crate) fn host_terms(&self) -> Result<Terms, ModelError> {
         let [m, n, a, b, d] = self.shape;
         let k = block_terms(&self.basis, d, a, b)?;
-        let mut lists = vec![Vec::new(); n * b * m * a];
+        let mut terms = Terms::zeros(n * b * m * a, k.iter().map(Vec::len).max().unwrap_or(0));
         for j in 0..n {
             for beta in 0..b {
                 for i in 0..m {
                     for alpha in 0..a {
                         let e = (j * b + beta) * (m * a) + i * a + alpha;
-                        lists[e] = k[alpha * b + beta]
-                            .iter()
-                            .map(|&(kk, v)| ((j * d + kk) * m + i, v))
-                            .collect();
+                        for (t, &(kk, v)) in k[alpha * b + beta].iter().enumerate() {
+                            terms.set(e, t, (j * d + kk) * m + i, v);
+                        }
                     }
                 }
             }
         }
-        Ok(Terms::from_lists(&lists))
+        Ok(terms)
     }
 
     /// `W^T`, `[n b, m a]`, assembled (for inspection and tests; the forward does without).
@@ -211,23 +210,23 @@ impl CopiesMap {
     pub(crate) fn host_terms(&self) -> Result<Terms, ModelError> {
         let [m, n, a, b, taps, d] = self.shape;
         let k = block_terms(&self.basis, d, a, b)?;
-        let mut lists = vec![Vec::new(); m * a * n * b * taps];
+        let entries = m * a * n * b * taps;
+        let mut terms = Terms::zeros(entries, k.iter().map(Vec::len).max().unwrap_or(0));
         for i in 0..m {
             for alpha in 0..a {
                 for j in 0..n {
                     for beta in 0..b {
                         for t in 0..taps {
                             let e = ((i * a + alpha) * (n * b) + j * b + beta) * taps + t;
-                            lists[e] = k[alpha * b + beta]
-                                .iter()
-                                .map(|&(kk, v)| (((t * m + i) * n + j) * d + kk, v))
-                                .collect();
+                            for (s, &(kk, v)) in k[alpha * b + beta].iter().enumerate() {
+                                terms.set(e, s, ((t * m + i) * n + j) * d + kk, v);
+                            }
                         }
                     }
                 }
             }
         }
-        Ok(Terms::from_lists(&lists))
+        Ok(terms)
     }
 
     /// `[taps, m, n, a, b]`: block `(i, j)` of tap `t`.

@@ -4,6 +4,8 @@
 
 use super::pass::{self, Cache, Span};
 use super::plan::{Op, Output, Plan};
+use crate::error::ModelError;
+use crate::spec::Task;
 use rayon::prelude::*;
 
 /// Weights of at least this many values (16 MB: the CNNs' first fully connected layer, 4736 x
@@ -40,6 +42,11 @@ impl HostBaseline {
         self
     }
 
+    /// The plan this path runs (what the ONNX export lowers).
+    pub(crate) fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
     /// Values per window, `history * width`.
     pub fn d_in(&self) -> usize {
         self.plan.history * self.plan.width
@@ -49,6 +56,53 @@ impl HostBaseline {
     /// of a CNN.
     pub fn d_out(&self) -> usize {
         self.plan.n_out
+    }
+
+    /// The loss of `task` on `rows` windows `x` against `targets` (`[rows, target width]`), as
+    /// [`crate::task_loss`] gives it, and the predictions as [`crate::AnyModel::forward`]'s
+    /// `prediction`: a CNN's are the per-foot `(not in contact, in contact)` pairs of its argmax
+    /// state (1 for the predicted class, 0 for the other), as the reference reads them; for
+    /// `eval` and validation.
+    ///
+    /// # Errors
+    /// [`ModelError::TargetLength`] for targets that do not fit; [`ModelError::Spec`] for a
+    /// contact label that names no state.
+    pub fn evaluate(
+        &mut self,
+        x: &[f32],
+        rows: usize,
+        task: Task,
+        targets: &[f32],
+    ) -> Result<(f32, Vec<f32>), ModelError> {
+        let width = pass::target_width(&self.plan, task);
+        if targets.len() != rows * width {
+            return Err(ModelError::TargetLength {
+                expected: rows * width,
+                actual: targets.len(),
+            });
+        }
+        let mut grad = Vec::new();
+        let n = self.plan.n_out;
+        let out = self.forward(x, rows).to_vec();
+        let loss = pass::loss_of(&self.plan, &out, task, targets, rows, &mut grad)?;
+        let prediction = match self.plan.output {
+            Output::States { feet } => out
+                .chunks_exact(n)
+                .flat_map(|z| {
+                    // The first largest logit, as Burn's argmax.
+                    let best = z
+                        .iter()
+                        .enumerate()
+                        .fold(0, |b, (i, &v)| if v > z[b] { i } else { b });
+                    (0..feet).flat_map(move |f| {
+                        let on = (best >> f & 1) as f32;
+                        [1.0 - on, on]
+                    })
+                })
+                .collect(),
+            Output::Values => out,
+        };
+        Ok((loss, prediction))
     }
 
     /// Whether the outputs are contact-state logits (the CNNs).

@@ -316,9 +316,20 @@ pub(crate) fn loss_and_grad(
     targets: &[f32],
     rows: usize,
 ) -> Result<f32, ModelError> {
-    let n = plan.n_out;
     let pred = cache.outs.last().map_or(&[][..], Vec::as_slice);
-    let grad = &mut cache.grad;
+    loss_of(plan, pred, task, targets, rows, &mut cache.grad)
+}
+
+/// [`loss_and_grad`] of the predictions `pred` (`[rows, n_out]`), the gradient into `grad`.
+pub(crate) fn loss_of(
+    plan: &Plan,
+    pred: &[f32],
+    task: Task,
+    targets: &[f32],
+    rows: usize,
+    grad: &mut Vec<f32>,
+) -> Result<f32, ModelError> {
+    let n = plan.n_out;
     grad.clear();
     grad.resize(rows * n, 0.0);
     match (plan.output, task) {

@@ -68,24 +68,33 @@ impl Terms {
         }
     }
 
-    /// From a list of `(param index, value)` terms per entry, padded to the longest list.
-    pub(crate) fn from_lists(lists: &[Vec<(usize, f32)>]) -> Self {
-        let entries = lists.len();
-        let terms = lists.iter().map(Vec::len).max().unwrap_or(0).max(1);
-        let mut index = vec![0u32; terms * entries];
-        let mut value = vec![0f32; terms * entries];
-        for (e, list) in lists.iter().enumerate() {
-            for (t, &(k, v)) in list.iter().enumerate() {
-                index[t * entries + e] = k as u32;
-                value[t * entries + e] = v;
-            }
-        }
+    /// `entries` entries of `terms` (at least one) padding terms, to [`set`](Self::set).
+    pub(crate) fn zeros(entries: usize, terms: usize) -> Self {
+        let terms = terms.max(1);
         Self {
             entries,
             terms,
-            index,
-            value,
+            index: vec![0; terms * entries],
+            value: vec![0.0; terms * entries],
         }
+    }
+
+    /// Term `t` of entry `e` is `v * param[k]`.
+    pub(crate) fn set(&mut self, e: usize, t: usize, k: usize, v: f32) {
+        self.index[t * self.entries + e] = k as u32;
+        self.value[t * self.entries + e] = v;
+    }
+
+    /// From a list of `(param index, value)` terms per entry, padded to the longest list.
+    #[cfg(test)]
+    pub(crate) fn from_lists(lists: &[Vec<(usize, f32)>]) -> Self {
+        let mut terms = Self::zeros(lists.len(), lists.iter().map(Vec::len).max().unwrap_or(0));
+        for (e, list) in lists.iter().enumerate() {
+            for (t, &(k, v)) in list.iter().enumerate() {
+                terms.set(e, t, k, v);
+            }
+        }
+        terms
     }
 
     /// The same map read through a permutation of its entries: entry `e` of the result is

@@ -26,6 +26,7 @@ use super::builder::Builder;
 use super::ir::AttrValue;
 use crate::channels::ChannelKind;
 use crate::frozen::Folded;
+use crate::hgnn::encoder::InputEncoder;
 use crate::hgnn::plan::{Activation, ProductSide};
 use crate::spec::WindowNorm;
 use crate::standardize::Standardizer;
@@ -51,7 +52,7 @@ pub(crate) fn lower(
         x = standardize(b, &x, s);
     }
     if enc.window_norm != WindowNorm::None && history > 0 && width > 0 {
-        x = window_norm(b, &x, net);
+        x = window_norm(b, &x, enc);
     }
     // [batch, width, history]: a time step's columns on the axis the encoder matrices contract.
     let xt = b.op(
@@ -186,7 +187,7 @@ fn f32s(v: &[f64]) -> Vec<f32> {
 }
 
 /// `(x - mean) / scale` per column.
-fn standardize(b: &mut Builder, x: &str, s: &Standardizer) -> String {
+pub(crate) fn standardize(b: &mut Builder, x: &str, s: &Standardizer) -> String {
     let n = s.mean.len();
     let mean = b.constant("input_mean", &[n], f32s(&s.mean));
     let scale = b.constant("input_scale", &[n], f32s(&s.scale));
@@ -195,7 +196,7 @@ fn standardize(b: &mut Builder, x: &str, s: &Standardizer) -> String {
 }
 
 /// `x * scale + mean` per column: back to physical units.
-fn unstandardize(b: &mut Builder, y: &str, s: &Standardizer) -> String {
+pub(crate) fn unstandardize(b: &mut Builder, y: &str, s: &Standardizer) -> String {
     let n = s.mean.len();
     let mean = b.constant("target_mean", &[n], f32s(&s.mean));
     let scale = b.constant("target_scale", &[n], f32s(&s.scale));
@@ -209,8 +210,7 @@ fn unstandardize(b: &mut Builder, y: &str, s: &Standardizer) -> String {
 /// shares one factor by a constant `[width, width]` matrix `S` (`S[c', c] = 1` when columns `c'`
 /// and `c` share a factor; the identity on joint scalars, and on everything under per-channel
 /// normalisation), so `std = sqrt(sum / (history - 1))` (at least 1 in the denominator).
-fn window_norm(b: &mut Builder, x: &str, net: &Folded) -> String {
-    let enc = net.input_encoder();
+pub(crate) fn window_norm(b: &mut Builder, x: &str, enc: &InputEncoder) -> String {
     let (layout, history, mode) = (&enc.layout, enc.history, enc.window_norm);
     let w = layout.width;
     let mut share = vec![0.0f32; w * w];
