@@ -6,13 +6,15 @@
 # and finished points are skipped, a killed run resumes. Wall times on 2 cores are in docs/results.md.
 #
 #   bash scripts/sim-experiments.sh [STEP...]   steps: contact grf ratios baselines
-#                                                baseline-ratios full (default: contact grf
-#                                                ratios full)
+#                                                baseline-ratios baseline-protocol full
+#                                                (default: contact grf ratios full)
 # MSHGNN=path/to/mshgnn skips the release build. The baselines step trains the CNN, CNN-Aug and
 # ECNN on the contact set with seeds $BASELINE_SEEDS (default 0,5,42,3407) and at most
 # $BASELINE_EPOCHS epochs (default: the configs'), on Burn's Flex backend (its convolutions are
 # far faster than NdArray's; docs/performance.md); baseline-ratios sweeps their training ratios
-# with the same epochs.
+# with the same epochs. baseline-protocol runs the reference's protocol for them on the fused
+# engine: up to $PROTOCOL_EPOCHS (default 60) epochs, patience max(10, 0.2 x epochs), four seeds,
+# and their sample-efficiency rows at the same settings (seed 3407).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ -z "${MSHGNN:-}" ]]; then
@@ -66,6 +68,27 @@ for step in "${steps[@]}"; do
         done
         "$bin" report "${contact[@]/#/runs/sim-contact-}" "${cnns[@]/#/runs/sim-contact-}" \
             --out runs/report-sim-contact-baselines
+        ;;
+    baseline-protocol)
+        cnns=(cnn cnn-aug-c2 ecnn-c2)
+        epochs=${PROTOCOL_EPOCHS:-60}
+        patience=$((epochs / 5 > 10 ? epochs / 5 : 10))
+        for m in "${cnns[@]}"; do
+            timed "protocol-$m" "$bin" sweep --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/protocol-sim-contact-$m" --seeds 0,5,42,3407 \
+                --epochs "$epochs" --patience "$patience"
+        done
+        for m in "${cnns[@]}"; do
+            timed "protocol-ratios-$m" "$bin" sweep \
+                --config "configs/experiments/sim-contact-mini_cheetah-$m.toml" \
+                --out "runs/protocol-sim-ratios-$m" --seeds 3407 --train-ratios "$train_ratios" \
+                --epochs "$epochs" --patience "$patience"
+        done
+        # The best validation epoch's weights, as the reference tests them.
+        "$bin" report "${cnns[@]/#/runs/protocol-sim-contact-}" --weights best \
+            --out runs/report-sim-contact-protocol
+        "$bin" report "${cnns[@]/#/runs/protocol-sim-ratios-}" --weights best \
+            --out runs/report-sim-ratios-protocol
         ;;
     baseline-ratios)
         # The baselines' sample-efficiency sweep (seed 3407, as the graph models' `ratios`).

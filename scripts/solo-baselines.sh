@@ -70,6 +70,8 @@ for step in "${steps[@]}"; do
                 --epochs "$epochs" --patience "$patience"
         done
         "$bin" report "${models[@]/#/runs/protocol-com-solo-}" --out runs/report-solo-protocol
+        "$bin" report "${models[@]/#/runs/protocol-com-solo-}" --weights best \
+            --out runs/report-solo-protocol-best
         ;;
     *)
         echo "solo-baselines: unknown step $step (main sizes longer protocol)" >&2

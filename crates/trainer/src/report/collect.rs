@@ -1,6 +1,6 @@
 //! Finding the finished runs under the folders a report is given, and what each run was.
 
-use crate::evaluation::RunResults;
+use crate::evaluation::{EvalReport, RunResults, Weights};
 use crate::experiment::Experiment;
 use crate::metrics::Metrics;
 use crate::run_dir::RunDir;
@@ -20,12 +20,24 @@ pub struct RunEntry {
     pub params: usize,
     /// Its test results.
     pub results: RunResults,
+    /// Which weights' results the report shows.
+    pub weights: Weights,
 }
 
 impl RunEntry {
-    /// The metrics the report shows: the last epoch's weights, as the paper reports.
+    /// The metrics the report shows: the last epoch's weights, as the paper reports its graph
+    /// networks, or the best validation epoch's (`report --weights best`), as the reference
+    /// tests its baselines.
     pub fn metrics(&self) -> &Metrics {
-        &self.results.last.metrics
+        &self.report().metrics
+    }
+
+    /// The test report of the weights the report shows (see [`RunEntry::metrics`]).
+    pub fn report(&self) -> &EvalReport {
+        match self.weights {
+            Weights::Last => &self.results.last,
+            Weights::Best => &self.results.best,
+        }
     }
 
     /// The task.
@@ -54,7 +66,7 @@ impl RunEntry {
 /// Every finished run under `dirs`: a run folder itself, a sweep folder's points, or the run and
 /// sweep folders directly inside a folder; sorted by path so the same folders give the same
 /// report. A run without results (unfinished) is left out and named in the returned list.
-pub fn collect(dirs: &[PathBuf]) -> Result<(Vec<RunEntry>, Vec<PathBuf>)> {
+pub fn collect(dirs: &[PathBuf], weights: Weights) -> Result<(Vec<RunEntry>, Vec<PathBuf>)> {
     let mut folders = Vec::new();
     for dir in dirs {
         if !dir.is_dir() {
@@ -94,6 +106,7 @@ pub fn collect(dirs: &[PathBuf]) -> Result<(Vec<RunEntry>, Vec<PathBuf>)> {
             experiment,
             params,
             results,
+            weights,
         });
     }
     Ok((runs, unfinished))

@@ -7,6 +7,7 @@ pub mod figures;
 pub mod stats;
 pub mod tables;
 
+use crate::evaluation::Weights;
 use anyhow::{bail, Context, Result};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -25,8 +26,8 @@ pub struct ReportSummary {
 }
 
 /// Writes `report.md` and the figures for the runs under `dirs` into `out`.
-pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
-    let (runs, unfinished) = collect::collect(dirs)?;
+pub fn write_report(dirs: &[PathBuf], out: &Path, weights: Weights) -> Result<ReportSummary> {
+    let (runs, unfinished) = collect::collect(dirs, weights)?;
     if runs.is_empty() {
         bail!(
             "no finished run under {} (a finished run has a results.json)",
@@ -47,10 +48,16 @@ pub fn write_report(dirs: &[PathBuf], out: &Path) -> Result<ReportSummary> {
         );
     }
     let mut md = String::from("# Results\n\n");
+    let which = match weights {
+        Weights::Last => "the last epoch's weights (as the paper reports)",
+        Weights::Best => {
+            "the best validation epoch's weights (as the reference tests its baselines)"
+        }
+    };
     let _ = writeln!(
         md,
-        "{} finished runs; every figure is of the last epoch's weights (as the paper reports), \
-         mean ± sample standard deviation over the runs of a row (its seeds).\n",
+        "{} finished runs; every figure is of {which}, mean ± sample standard deviation over the \
+         runs of a row (its seeds).\n",
         runs.len()
     );
     md.push_str(&tables::tables(&runs));

@@ -162,7 +162,7 @@ fn grf(out: &mut String, rows: &[Row]) {
     let mut groups: Vec<String> = rows
         .iter()
         .flat_map(|r| r.runs.iter())
-        .flat_map(|run| run.results.last.rmse_per_group.keys().cloned())
+        .flat_map(|run| run.report().rmse_per_group.keys().cloned())
         .collect();
     groups.sort();
     groups.dedup();
@@ -180,7 +180,7 @@ fn grf(out: &mut String, rows: &[Row]) {
             let v: Vec<f64> = r
                 .runs
                 .iter()
-                .filter_map(|run| run.results.last.rmse_per_group.get(g).copied())
+                .filter_map(|run| run.report().rmse_per_group.get(g).copied())
                 .collect();
             c.push(if v.is_empty() {
                 "-".into()

@@ -294,4 +294,31 @@ fn the_report_tables_are_the_runs_own_results_and_its_bytes_repeat() {
         .unwrap_or_else(|| panic!("no 8 x 1 row in\n{md}"));
     assert!(row.contains(&format!("{mean:.4} ± {std:.4}")), "{row}");
     assert!(row.ends_with("| 2 |"), "{row}");
+
+    // `--weights best`: the same row from the best validation epoch's results.
+    let best_dir = dir.path().join("best");
+    let o = mshgnn()
+        .args(["report", "--weights", "best", "--out"])
+        .arg(&best_dir)
+        .arg(&sweep)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lin: Vec<f64> = ["h8-l1_s1", "h8-l1_s2"]
+        .iter()
+        .map(|p| {
+            let r: Value =
+                serde_json::from_slice(&std::fs::read(sweep.join(p).join("results.json")).unwrap())
+                    .unwrap();
+            r["best"]["lin_cos"].as_f64().unwrap()
+        })
+        .collect();
+    let mean = (lin[0] + lin[1]) / 2.0;
+    let md = std::fs::read_to_string(best_dir.join("report.md")).unwrap();
+    assert!(md.contains("best validation epoch"), "{md}");
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| MS-HGNN C2 | 8 x 1 |"))
+        .unwrap_or_else(|| panic!("no 8 x 1 row in\n{md}"));
+    assert!(row.contains(&format!("{mean:.4} ±")), "{row}");
 }
