@@ -33,7 +33,6 @@ use burn::optim::{
     OptimizerRecord,
 };
 use burn::tensor::{DType, Device, Tensor, TensorData};
-use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Adam's hyperparameters, as Burn's [`AdamConfig`](burn::optim::AdamConfig) takes them. The
@@ -290,8 +289,17 @@ pub(crate) fn step_jobs(jobs: Vec<AdamJob>, settings: &AdamSettings, lr: f64, th
             Moments::step(state, settings, lr, param, &parts, &mut summed);
         }
     };
-    // On Rayon's pool (a pooled thread joins in a fraction of a spawned one's time).
-    runs.into_par_iter().for_each(step);
+    // The first run on this thread, the others on Rayon's pool (a pooled thread joins in a
+    // fraction of a spawned one's time).
+    let step = &step;
+    let mut runs = runs.into_iter();
+    let mine = runs.next().unwrap_or_default();
+    rayon::in_place_scope(|s| {
+        for run in runs {
+            s.spawn(move |_| step(run));
+        }
+        step(mine);
+    });
 }
 
 /// The Adam state of every parameter of a pass, by [`HostLinear`] slot: weight, then bias.

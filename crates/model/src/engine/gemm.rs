@@ -70,13 +70,6 @@ impl<'a> MatRef<'a> {
 ///
 /// On mismatched shapes (a bug of this crate, not user input).
 pub(crate) fn matmul(c: &mut [f32], a: MatRef, b: MatRef, accumulate: bool) {
-    matmul_on(c, a, b, accumulate, 1);
-}
-
-/// [`matmul`] on `threads` threads of `gemm`'s own (Rayon's pool) when more than one: for a
-/// product whose weight is too large to be read once per thread (the CNN's first fully connected
-/// layer at inference, `crate::baselines::host`), where splitting the batch would not.
-pub(crate) fn matmul_on(c: &mut [f32], a: MatRef, b: MatRef, accumulate: bool, threads: usize) {
     assert_eq!(a.cols, b.rows, "inner dimensions differ");
     assert_eq!(c.len(), a.rows * b.cols, "output has the wrong size");
     if c.is_empty() {
@@ -111,11 +104,7 @@ pub(crate) fn matmul_on(c: &mut [f32], a: MatRef, b: MatRef, accumulate: bool, t
             false,
             false,
             false,
-            if threads > 1 {
-                Parallelism::Rayon(threads)
-            } else {
-                Parallelism::None
-            },
+            Parallelism::None,
         );
     }
 }

@@ -20,12 +20,18 @@ use mshgnn_model::{
     Task,
 };
 
-/// The kinds and groups checked: each baseline under each group of its robot.
-const CASES: [(ModelKind, &str, &str); 9] = [
+/// The kinds and groups checked: each baseline under each shipped group (the hexapod's four and
+/// A1's for the EMLP, whose layers are the ECNN's fully connected ones).
+const CASES: [(ModelKind, &str, &str); 14] = [
     (ModelKind::Mlp, "solo", "k4"),
     (ModelKind::Emlp, "solo", "c2"),
     (ModelKind::Emlp, "solo", "k4"),
     (ModelKind::Emlp, "tripod", "c3"),
+    (ModelKind::Emlp, "a1", "c2"),
+    (ModelKind::Emlp, "hexapod", "c2"),
+    (ModelKind::Emlp, "hexapod", "c2-gt"),
+    (ModelKind::Emlp, "hexapod", "c2-r2z"),
+    (ModelKind::Emlp, "hexapod", "k4"),
     (ModelKind::Cnn, "mini_cheetah", "k4"),
     (ModelKind::Ecnn, "mini_cheetah", "c2"),
     (ModelKind::Ecnn, "mini_cheetah", "k4"),

@@ -276,15 +276,19 @@ fn the_report_tables_are_the_runs_own_results_and_its_bytes_repeat() {
         }
     }
     // The momentum row of the 8 x 1 model: the mean and deviation of its two seeds' own results.
-    let lin: Vec<f64> = ["h8-l1_s1", "h8-l1_s2"]
-        .iter()
-        .map(|p| {
-            let r: Value =
-                serde_json::from_slice(&std::fs::read(sweep.join(p).join("results.json")).unwrap())
-                    .unwrap();
-            r["last"]["lin_cos"].as_f64().unwrap()
-        })
-        .collect();
+    let lin_of = |weights: &str| -> Vec<f64> {
+        ["h8-l1_s1", "h8-l1_s2"]
+            .iter()
+            .map(|p| {
+                let r: Value = serde_json::from_slice(
+                    &std::fs::read(sweep.join(p).join("results.json")).unwrap(),
+                )
+                .unwrap();
+                r[weights]["lin_cos"].as_f64().unwrap()
+            })
+            .collect()
+    };
+    let lin = lin_of("last");
     let mean = (lin[0] + lin[1]) / 2.0;
     let std = ((lin[0] - mean).powi(2) + (lin[1] - mean).powi(2)).sqrt();
     let md = std::fs::read_to_string(a.join("report.md")).unwrap();
@@ -304,15 +308,7 @@ fn the_report_tables_are_the_runs_own_results_and_its_bytes_repeat() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let lin: Vec<f64> = ["h8-l1_s1", "h8-l1_s2"]
-        .iter()
-        .map(|p| {
-            let r: Value =
-                serde_json::from_slice(&std::fs::read(sweep.join(p).join("results.json")).unwrap())
-                    .unwrap();
-            r["best"]["lin_cos"].as_f64().unwrap()
-        })
-        .collect();
+    let lin = lin_of("best");
     let mean = (lin[0] + lin[1]) / 2.0;
     let md = std::fs::read_to_string(best_dir.join("report.md")).unwrap();
     assert!(md.contains("best validation epoch"), "{md}");

@@ -6,7 +6,6 @@ use super::pass::{self, Cache, Span};
 use super::plan::{Op, Output, Plan};
 use crate::error::ModelError;
 use crate::spec::Task;
-use rayon::prelude::*;
 
 /// Weights of at least this many values (16 MB: the CNNs' first fully connected layer, 4736 x
 /// 2048) are read once per batch by every thread splitting the product's columns, not once per
@@ -155,10 +154,15 @@ impl HostBaseline {
                     span,
                 );
             };
-            self.caches[..shares]
-                .par_iter_mut()
-                .zip(&bounds)
-                .for_each(|(cache, &b)| run(cache, b));
+            // This thread runs the first share while Rayon's pool runs the others.
+            let run = &run;
+            let (first, rest) = self.caches[..shares].split_at_mut(1);
+            rayon::in_place_scope(|s| {
+                for (cache, &b) in rest.iter_mut().zip(&bounds[1..]) {
+                    s.spawn(move |_| run(cache, b));
+                }
+                run(&mut first[0], bounds[0]);
+            });
             for cache in &self.caches[..shares] {
                 self.joined
                     .extend_from_slice(pass::output_of(cache, split - 1));

@@ -14,7 +14,7 @@
 //! to zero. Backward: `dW = im2col^T dY` is the same view transposed, and `dX` is `dY W^T`
 //! added back onto the overlapping rows.
 
-use crate::engine::gemm::{matmul, matmul_on, MatRef};
+use crate::engine::gemm::{matmul, MatRef};
 use rand::RngCore;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -137,7 +137,7 @@ pub(crate) fn column_sums(acc: &mut [f32], m: &[f32], width: usize) {
     }
 }
 
-/// `y = x w + b` over `rows` rows, `w` `[d_in, d_out]`, the product on `threads` threads.
+/// `y = x w + b` over `rows` rows, `w` `[d_in, d_out]`.
 pub(crate) fn linear_forward(
     x: &[f32],
     rows: usize,
@@ -145,19 +145,72 @@ pub(crate) fn linear_forward(
     b: &[f32],
     d_out: usize,
     y: &mut Vec<f32>,
-    threads: usize,
 ) {
     let d_in = w.len() / d_out.max(1);
     y.clear();
     y.resize(rows * d_out, 0.0);
     fill_rows_slice(y, b);
-    matmul_on(
+    matmul(
         y,
         MatRef::new(x, rows, d_in),
         MatRef::new(w, d_in, d_out),
         true,
-        threads,
     );
+}
+
+/// A dense layer's weight `[d_in, d_out]` and bias.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dense<'a> {
+    pub(crate) w: &'a [f32],
+    pub(crate) b: &'a [f32],
+    pub(crate) d_out: usize,
+}
+
+/// [`linear_forward`] on two threads, each the product of one half of the weight's columns (a
+/// strided view) into its own buffer of `halves`, then interleaved into `y`. For a weight too
+/// large to be read once per thread (`frozen.rs`'s `BIG_WEIGHT`): each thread streams half of it.
+/// Measured on the CNN's 4736 x 2048 layer at 30 rows: 4.7-5.3 ms, against 5.6-6.4 ms with
+/// `gemm`'s own two threads (2026-12-21).
+pub(crate) fn linear_forward_halves(
+    x: &[f32],
+    rows: usize,
+    dense: Dense<'_>,
+    y: &mut Vec<f32>,
+    halves: &mut [Vec<f32>; 2],
+) {
+    let Dense { w, b, d_out } = dense;
+    let d_in = w.len() / d_out.max(1);
+    // A split on a 16-column boundary (a vector's width).
+    let split = (d_out / 2).div_ceil(16) * 16;
+    if split == 0 || split >= d_out {
+        return linear_forward(x, rows, w, b, d_out, y);
+    }
+    let half = |out: &mut Vec<f32>, c0: usize, c1: usize| {
+        let n = c1 - c0;
+        out.clear();
+        out.resize(rows * n, 0.0);
+        fill_rows_slice(out, &b[c0..c1]);
+        matmul(
+            out,
+            MatRef::new(x, rows, d_in),
+            MatRef::strided(&w[c0..], d_in, n, d_out),
+            true,
+        );
+    };
+    let [left, right] = halves;
+    rayon::in_place_scope(|s| {
+        s.spawn(|_| half(right, split, d_out));
+        half(left, 0, split);
+    });
+    y.clear();
+    y.reserve(rows * d_out);
+    for (l, r) in left
+        .chunks_exact(split)
+        .zip(right.chunks_exact(d_out - split))
+    {
+        y.extend_from_slice(l);
+        y.extend_from_slice(r);
+    }
 }
 
 /// Below this many rows, `dx = dpre w^T` is computed as `dx^T = w dpre^T` and transposed: with a

@@ -18,6 +18,8 @@ pub(crate) struct Cache {
     grad: Vec<f32>,
     scratch: Vec<f32>,
     dcol: Vec<f32>,
+    /// The two column halves of a product split over two threads.
+    halves: [Vec<f32>; 2],
 }
 
 /// The gradients of one layer's dense weight and bias.
@@ -181,15 +183,16 @@ pub(crate) fn forward_span(
             }
             Op::Linear { layer, act } => {
                 let d_out = plan.layers[layer].shape.d_out();
-                ops::linear_forward(
-                    input,
-                    rows,
-                    plan.weight(layer),
-                    plan.bias(layer),
+                let dense = ops::Dense {
+                    w: plan.weight(layer),
+                    b: plan.bias(layer),
                     d_out,
-                    out,
-                    span.threads,
-                );
+                };
+                if span.threads > 1 {
+                    ops::linear_forward_halves(input, rows, dense, out, &mut cache.halves);
+                } else {
+                    ops::linear_forward(input, rows, dense.w, dense.b, d_out, out);
+                }
                 match act {
                     Act::None => {}
                     Act::Relu => ops::relu_inplace(out),
@@ -222,6 +225,7 @@ pub(crate) fn backward(
         grad,
         scratch,
         dcol,
+        ..
     } = cache;
     for i in (0..plan.ops.len()).rev() {
         let input = input_of(plan, i, true, x, padded, outs);

@@ -13,13 +13,30 @@ use crate::spec::Task;
 use burn::module::Module;
 use burn::optim::OptimizerRecord;
 use burn::tensor::Device;
-use rayon::prelude::*;
 
 /// One worker's buffers.
 #[derive(Debug, Clone, Default)]
 struct Worker {
     cache: Cache,
     grads: Vec<LayerGrad>,
+}
+
+/// The last batch's gradients of layer `l`'s weight (`part` 0) or bias (1): each share's weight
+/// (share size over batch size) and that worker's gradient.
+fn shares<'a>(
+    workers: &'a [Worker],
+    weights: &[f32],
+    l: usize,
+    part: usize,
+) -> Vec<(f32, &'a [f32])> {
+    workers
+        .iter()
+        .zip(weights)
+        .map(|(w, &s)| {
+            let g = &w.grads[l];
+            (s, if part == 0 { &g.w[..] } else { &g.b[..] })
+        })
+        .collect()
 }
 
 /// Forward and backward of a baseline with its task loss, and Burn's Adam, on the host.
@@ -143,12 +160,18 @@ impl BaselinePass {
             pass::backward(plan, &mut worker.cache, &mut worker.grads, x, rows);
             Ok(loss)
         };
-        // On Rayon's pool: a worker's panic (a bug of this crate) passes on to this thread.
-        let losses: Vec<Result<f32, ModelError>> = self.workers[..shares]
-            .par_iter_mut()
-            .zip(&bounds)
-            .map(|(w, &b)| run(w, b))
-            .collect();
+        // This thread runs the first share while Rayon's pool runs the others; a worker's panic
+        // (a bug of this crate) passes on to this thread.
+        let mut losses: Vec<Result<f32, ModelError>> = (0..shares).map(|_| Ok(0.0)).collect();
+        let run = &run;
+        let (w0, w_rest) = self.workers[..shares].split_at_mut(1);
+        let (l0, l_rest) = losses.split_at_mut(1);
+        rayon::in_place_scope(|s| {
+            for ((w, l), &b) in w_rest.iter_mut().zip(l_rest.iter_mut()).zip(&bounds[1..]) {
+                s.spawn(move |_| *l = run(w, b));
+            }
+            l0[0] = run(&mut w0[0], bounds[0]);
+        });
         let weight = |(start, end): (usize, usize)| (end - start) as f32 / batch as f32;
         let mut loss = 0.0;
         for (l, &b) in losses.into_iter().zip(&bounds) {
@@ -172,20 +195,7 @@ impl BaselinePass {
                 let Source::Sparse(p, terms) = source else {
                     continue;
                 };
-                let parts: Vec<(f32, &[f32])> = workers
-                    .iter()
-                    .zip(weights)
-                    .map(|(w, &s)| {
-                        (
-                            s,
-                            if part == 0 {
-                                &w.grads[l].w[..]
-                            } else {
-                                &w.grads[l].b[..]
-                            },
-                        )
-                    })
-                    .collect();
+                let parts = shares(workers, weights, l, part);
                 combine_into(&parts, &mut self.dense);
                 let g = &mut self.param_grads[*p];
                 g.clear();
@@ -212,20 +222,7 @@ impl BaselinePass {
             .enumerate()
             .map(|(p, (param, state))| {
                 let parts = match direct[p] {
-                    Some((l, part)) => workers
-                        .iter()
-                        .zip(weights)
-                        .map(|(w, &s)| {
-                            (
-                                s,
-                                if part == 0 {
-                                    &w.grads[l].w[..]
-                                } else {
-                                    &w.grads[l].b[..]
-                                },
-                            )
-                        })
-                        .collect(),
+                    Some((l, part)) => shares(workers, weights, l, part),
                     None => vec![(1.0, &param_grads[p][..])],
                 };
                 (state, param.value.as_mut_slice(), parts)
@@ -289,20 +286,7 @@ impl BaselinePass {
                 let Some(p) = source.param() else {
                     continue;
                 };
-                let parts: Vec<(f32, &[f32])> = workers
-                    .iter()
-                    .zip(weights)
-                    .map(|(w, &s)| {
-                        (
-                            s,
-                            if part == 0 {
-                                &w.grads[l].w[..]
-                            } else {
-                                &w.grads[l].b[..]
-                            },
-                        )
-                    })
-                    .collect();
+                let parts = shares(workers, weights, l, part);
                 let mut dense = Vec::new();
                 combine_into(&parts, &mut dense);
                 let g = match source {
