@@ -8,7 +8,9 @@
 //!   two;
 //! - with dropout on, the same seed gives the same loss and gradients whatever the threads,
 //!   another seed other masks;
-//! - a run exported and resumed mid-way ends with the bytes of a run that never stopped.
+//! - a run exported and resumed mid-way ends with the bytes of a run that never stopped;
+//! - the EMLP's and ECNN's host path is equivariant under every element of every group, and the
+//!   MLP's and CNN's is not.
 
 use crate::common::{contact_inputs, shipped_robot, small_spec, Redraw, Rng};
 use burn::module::{Module, ModuleVisitor, Param, ParamId};
@@ -403,5 +405,48 @@ fn two_thread_host_inference_gives_the_one_thread_rows() {
         assert!(rel_err(&a, &b, 1e-3) < 1e-6, "{kind:?}");
         // And a batch of one runs on one thread.
         assert_eq!(two.forward(&x, 1).len(), one.d_out());
+    }
+}
+
+/// The equivariant baselines' host path is equivariant by itself: `f(g x) = g f(x)` for every
+/// group element on random windows and weights, the ECNN on its contact-state logits; the plain
+/// MLP and CNN fail the same check.
+#[test]
+fn the_host_path_of_the_emlp_and_ecnn_is_equivariant_under_every_group_element() {
+    use mshgnn_model::kinds::equivariance::{check_equivariance_with, check_outputs, state_action};
+    for (kind, robot, group) in CASES {
+        let c = case(kind, robot, group, 2, 13, 0.5);
+        let mut host = c.model.valid().host_baseline(&c.net).unwrap().unwrap();
+        let net = &c.net;
+        let run = |windows: &[Vec<f32>]| {
+            let refs: Vec<&[f32]> = windows.iter().map(Vec::as_slice).collect();
+            let x = normalize_host(&net.encoder, &refs).data;
+            host.forward(&x, windows.len()).to_vec()
+        };
+        let report = if matches!(kind, ModelKind::Ecnn | ModelKind::Cnn) {
+            let n = 1usize << net.encoder.layout.n_feet;
+            check_outputs(net, 4, 21, n, state_action, run)
+        } else {
+            check_equivariance_with(net, 4, 21, run)
+        };
+        assert_eq!(
+            report.per_element.len(),
+            net.symmetries.len(),
+            "{kind:?} {group}"
+        );
+        if matches!(kind, ModelKind::Emlp | ModelKind::Ecnn) {
+            assert!(
+                report.max_rel_error < 1e-4,
+                "{kind:?} {robot} {group}: {:?}",
+                report.per_element
+            );
+        } else {
+            // The plain MLP and CNN are not equivariant, and the check says so.
+            assert!(
+                report.max_rel_error > 1e-2,
+                "{kind:?} {group}: {}",
+                report.max_rel_error
+            );
+        }
     }
 }
