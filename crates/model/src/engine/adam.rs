@@ -289,17 +289,7 @@ pub(crate) fn step_jobs(jobs: Vec<AdamJob>, settings: &AdamSettings, lr: f64, th
             Moments::step(state, settings, lr, param, &parts, &mut summed);
         }
     };
-    // The first run on this thread, the others on Rayon's pool (a pooled thread joins in a
-    // fraction of a spawned one's time).
-    let step = &step;
-    let mut runs = runs.into_iter();
-    let mine = runs.next().unwrap_or_default();
-    rayon::in_place_scope(|s| {
-        for run in runs {
-            s.spawn(move |_| step(run));
-        }
-        step(mine);
-    });
+    super::shares::run_each(&mut runs, |_, run| step(std::mem::take(run)));
 }
 
 /// The Adam state of every parameter of a pass, by [`HostLinear`] slot: weight, then bias.

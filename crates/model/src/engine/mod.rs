@@ -45,6 +45,7 @@ pub(crate) mod gemm;
 pub(crate) mod linear;
 mod loss;
 mod net;
+pub(crate) mod shares;
 
 use self::adam::AdamStates;
 pub use self::adam::{AdamSettings, HostAdam};
@@ -182,9 +183,7 @@ impl Backprop {
         }
         // Shares of the batch: [start, end) per worker, empty ones dropped.
         let shares = self.workers.len().min(batch);
-        let bounds: Vec<(usize, usize)> = (0..shares)
-            .map(|i| (i * batch / shares, (i + 1) * batch / shares))
-            .collect();
+        let bounds = self::shares::bounds(batch, shares);
         let run = |worker: &mut Worker, (start, end): (usize, usize)| -> f32 {
             let rows = end - start;
             let x = NodeType::ALL.map(|t| {

@@ -4,6 +4,7 @@
 
 use super::pass::{self, Cache, Span};
 use super::plan::{Op, Output, Plan};
+use crate::engine::shares;
 use crate::error::ModelError;
 use crate::spec::Task;
 
@@ -132,9 +133,7 @@ impl HostBaseline {
             .iter()
             .position(|op| matches!(*op, Op::Linear { layer, .. } if plan.weight(layer).len() >= BIG_WEIGHT))
             .unwrap_or(n);
-        let bounds: Vec<(usize, usize)> = (0..shares)
-            .map(|i| (i * rows / shares, (i + 1) * rows / shares))
-            .collect();
+        let bounds = shares::bounds(rows, shares);
         self.joined.clear();
         if split == 0 {
             self.joined.extend_from_slice(&x[..rows * per]);
@@ -154,15 +153,7 @@ impl HostBaseline {
                     span,
                 );
             };
-            // This thread runs the first share while Rayon's pool runs the others.
-            let run = &run;
-            let (first, rest) = self.caches[..shares].split_at_mut(1);
-            rayon::in_place_scope(|s| {
-                for (cache, &b) in rest.iter_mut().zip(&bounds[1..]) {
-                    s.spawn(move |_| run(cache, b));
-                }
-                run(&mut first[0], bounds[0]);
-            });
+            shares::run_each(&mut self.caches[..shares], |i, cache| run(cache, bounds[i]));
             for cache in &self.caches[..shares] {
                 self.joined
                     .extend_from_slice(pass::output_of(cache, split - 1));

@@ -15,6 +15,7 @@
 //! added back onto the overlapping rows.
 
 use crate::engine::gemm::{matmul, MatRef};
+use crate::engine::linear::add_column_sums;
 use rand::RngCore;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -71,9 +72,7 @@ pub(crate) fn conv_relu_forward(
         MatRef::new(w, 3 * c_in, c_out),
         true,
     );
-    for v in y.iter_mut() {
-        *v = v.max(0.0);
-    }
+    crate::kernel::relu_inplace(y);
     zero_pads(y, steps, c_out);
 }
 
@@ -107,7 +106,7 @@ pub(crate) fn conv_relu_backward(
         false,
     );
     gb.fill(0.0);
-    column_sums(gb, dpre, c_out);
+    add_column_sums(gb, dpre, c_out);
     if let Some((dx, dcol)) = dx {
         dcol.clear();
         dcol.resize(m * 3 * c_in, 0.0);
@@ -125,15 +124,6 @@ pub(crate) fn conv_relu_backward(
             }
         }
         zero_pads(dx, steps, c_in);
-    }
-}
-
-/// `acc[c] += sum_r m[r * width + c]`.
-pub(crate) fn column_sums(acc: &mut [f32], m: &[f32], width: usize) {
-    for row in m.chunks_exact(width) {
-        for (a, v) in acc.iter_mut().zip(row) {
-            *a += v;
-        }
     }
 }
 
@@ -240,7 +230,7 @@ pub(crate) fn linear_backward(
         false,
     );
     gb.fill(0.0);
-    column_sums(gb, dpre, d_out);
+    add_column_sums(gb, dpre, d_out);
     let Some((dx, scratch)) = dx else {
         return;
     };
@@ -267,13 +257,6 @@ pub(crate) fn linear_backward(
             MatRef::new(w, d_in, d_out).t(),
             false,
         );
-    }
-}
-
-/// `x = max(x, 0)`.
-pub(crate) fn relu_inplace(x: &mut [f32]) {
-    for v in x {
-        *v = v.max(0.0);
     }
 }
 

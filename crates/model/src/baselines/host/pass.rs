@@ -195,7 +195,7 @@ pub(crate) fn forward_span(
                 }
                 match act {
                     Act::None => {}
-                    Act::Relu => ops::relu_inplace(out),
+                    Act::Relu => crate::kernel::relu_inplace(out),
                     Act::Elu => ops::elu_inplace(out),
                 }
             }

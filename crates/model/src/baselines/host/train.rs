@@ -8,6 +8,7 @@ use super::plan::Plan;
 use super::source::Source;
 use crate::engine::adam::{self, AdamJob, AdamSettings, Moments};
 use crate::engine::linear::combine_into;
+use crate::engine::shares;
 use crate::error::ModelError;
 use crate::spec::Task;
 use burn::module::Module;
@@ -135,9 +136,7 @@ impl BaselinePass {
             });
         }
         let shares = self.workers.len().min(batch);
-        let bounds: Vec<(usize, usize)> = (0..shares)
-            .map(|i| (i * batch / shares, (i + 1) * batch / shares))
-            .collect();
+        let bounds = shares::bounds(batch, shares);
         let key = MaskKey {
             seed: self.seed,
             step: self.steps,
@@ -160,18 +159,7 @@ impl BaselinePass {
             pass::backward(plan, &mut worker.cache, &mut worker.grads, x, rows);
             Ok(loss)
         };
-        // This thread runs the first share while Rayon's pool runs the others; a worker's panic
-        // (a bug of this crate) passes on to this thread.
-        let mut losses: Vec<Result<f32, ModelError>> = (0..shares).map(|_| Ok(0.0)).collect();
-        let run = &run;
-        let (w0, w_rest) = self.workers[..shares].split_at_mut(1);
-        let (l0, l_rest) = losses.split_at_mut(1);
-        rayon::in_place_scope(|s| {
-            for ((w, l), &b) in w_rest.iter_mut().zip(l_rest.iter_mut()).zip(&bounds[1..]) {
-                s.spawn(move |_| *l = run(w, b));
-            }
-            l0[0] = run(&mut w0[0], bounds[0]);
-        });
+        let losses = shares::run_each(&mut self.workers[..shares], |i, w| run(w, bounds[i]));
         let weight = |(start, end): (usize, usize)| (end - start) as f32 / batch as f32;
         let mut loss = 0.0;
         for (l, &b) in losses.into_iter().zip(&bounds) {
