@@ -7,8 +7,10 @@ on random data, on the CPU with a fixed thread count.
 
     python3 scripts/bench-torch-baselines.py --threads 2 --json
 
-Needs `torch` (CPU build: pip install torch --index-url https://download.pytorch.org/whl/cpu).
-Prints one JSON object with --json."""
+Needs `torch`: `pip install torch` (PyPI's wheel runs on the CPU; its CUDA packages are only
+loaded, not used) or the CPU build (`--index-url https://download.pytorch.org/whl/cpu`).
+`scripts/bench-vs-torch.sh` alternates it with `mshgnn bench` in one sitting. Prints one JSON
+object with --json."""
 
 import argparse
 import json
@@ -88,7 +90,7 @@ def main():
     try:
         import torch
     except ImportError:
-        sys.exit("torch is not installed: pip install torch --index-url https://download.pytorch.org/whl/cpu")
+        sys.exit("torch is not installed: pip install torch")
     torch.manual_seed(0)
     torch.set_num_threads(args.threads)
     rows = []

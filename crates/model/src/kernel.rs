@@ -80,6 +80,9 @@ pub struct PackedWeight {
     k: usize,
     n: usize,
     isa: Isa,
+    /// Inner-dimension rows of a panel that one pass over a row block reads (`k`: the whole
+    /// panel; see [`PackedWeight::with_k_block`]).
+    k_block: usize,
     panels: Vec<Line>,
     tail: Vec<f32>,
 }
@@ -132,9 +135,21 @@ impl PackedWeight {
             k,
             n,
             isa,
+            k_block: k.max(1),
             panels,
             tail,
         }
+    }
+
+    /// The same weight, its products run over the inner dimension in blocks of `rows` (at least
+    /// 1): every row block of the output passes over one block of a panel before the next, so
+    /// the block stays in cache while the rows go by. For products of many row blocks by a
+    /// panel larger than L2 (the CNN's 4736 x 2048 layer: a 1.2 MB panel, read once per six
+    /// rows); the partial sums are added to the output one block at a time, so the result
+    /// differs from the unblocked one by rounding only.
+    pub fn with_k_block(mut self, rows: usize) -> Self {
+        self.k_block = rows.clamp(1, self.k.max(1));
+        self
     }
 
     fn full(&self) -> usize {
@@ -190,6 +205,26 @@ pub fn gemm_acc(x: &[f32], m: usize, w: &PackedWeight, y: &mut [f32]) {
     unsafe { gemm_acc_cols(x, m, w, 0, w.n, y.as_mut_ptr(), w.n) }
 }
 
+/// Columns `c0..c1` of `y += x w` into `y`, `[m, c1 - c0]` of its own: one thread's half of a
+/// product whose columns are split at [`split_point`].
+///
+/// # Panics
+///
+/// If `x` or `y` is shorter than its shape says, or `c0..c1` is not a range of `w`'s columns
+/// that starts at 0, [`split_point`] or a panel end (bugs of the caller).
+pub fn gemm_acc_range(x: &[f32], m: usize, w: &PackedWeight, c0: usize, c1: usize, y: &mut [f32]) {
+    assert!(
+        c0 <= c1 && c1 <= w.n && (c0 == 0 || c0 == split_point(w) || c0 == w.full()),
+        "columns {c0}..{c1} of a [{}, {}] weight",
+        w.k,
+        w.n
+    );
+    assert!(x.len() >= m * w.k && y.len() >= m * (c1 - c0));
+    // SAFETY: `y` is an exclusive borrow holding `m` rows of `c1 - c0` values; the range was
+    // checked above.
+    unsafe { gemm_acc_cols(x, m, w, c0, c1, y.as_mut_ptr(), c1 - c0) }
+}
+
 /// Where columns may be split between threads: the first panel boundary at or after `n / 2`
 /// (0 when there is only one panel and no tail to split).
 pub fn split_point(w: &PackedWeight) -> usize {
@@ -239,12 +274,32 @@ pub unsafe fn gemm_acc_cols(
             // (`PackedWeight::for_isa`); the caller guarantees the output rows.
             #[cfg(target_arch = "x86_64")]
             Isa::Avx512 => unsafe {
-                avx512::panels(x, m, k, w.panel_values(), c0, panel_end, y, y_stride)
+                avx512::panels(
+                    x,
+                    m,
+                    k,
+                    w.k_block,
+                    w.panel_values(),
+                    c0,
+                    panel_end,
+                    y,
+                    y_stride,
+                )
             },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2 => unsafe {
-                avx2::panels(x, m, k, w.panel_values(), c0, panel_end, y, y_stride)
+                avx2::panels(
+                    x,
+                    m,
+                    k,
+                    w.k_block,
+                    w.panel_values(),
+                    c0,
+                    panel_end,
+                    y,
+                    y_stride,
+                )
             },
             _ => {}
         }
@@ -276,30 +331,36 @@ pub unsafe fn gemm_acc_cols(
 #[cfg(target_arch = "x86_64")]
 const MB: usize = 6;
 
-/// Calls `block::<R>` for every row block of up to [`MB`] rows of every panel in `c0..c1`.
+/// Calls `block::<R>` for every row block of up to [`MB`] rows of every panel in `c0..c1`, one
+/// block of `kb` inner rows of the panel at a time.
 #[cfg(target_arch = "x86_64")]
 macro_rules! for_each_block {
-    ($block:ident, $x:expr, $m:expr, $k:expr, $panels:expr, $c0:expr, $c1:expr, $y:expr, $ys:expr, $p:expr) => {{
+    ($block:ident, $x:expr, $m:expr, $k:expr, $kb:expr, $panels:expr, $c0:expr, $c1:expr, $y:expr, $ys:expr, $p:expr) => {{
         let mut j = $c0;
         while j < $c1 {
             let panel = &$panels[j * $k..(j + $p) * $k];
-            let mut i = 0;
-            while i < $m {
-                let rows = ($m - i).min(MB);
-                let yb = $y.wrapping_add(i * $ys + j - $c0);
-                // SAFETY: rows i..i + rows and the panel's columns lie inside the output block
-                // the caller vouched for; the ISA is present (the caller's contract).
-                unsafe {
-                    match rows {
-                        6 => $block::<6>($x, i, $k, panel, yb, $ys),
-                        5 => $block::<5>($x, i, $k, panel, yb, $ys),
-                        4 => $block::<4>($x, i, $k, panel, yb, $ys),
-                        3 => $block::<3>($x, i, $k, panel, yb, $ys),
-                        2 => $block::<2>($x, i, $k, panel, yb, $ys),
-                        _ => $block::<1>($x, i, $k, panel, yb, $ys),
+            let mut k0 = 0;
+            while k0 < $k {
+                let k1 = ($k).min(k0 + $kb);
+                let mut i = 0;
+                while i < $m {
+                    let rows = ($m - i).min(MB);
+                    let yb = $y.wrapping_add(i * $ys + j - $c0);
+                    // SAFETY: rows i..i + rows and the panel's columns lie inside the output
+                    // block the caller vouched for; the ISA is present (the caller's contract).
+                    unsafe {
+                        match rows {
+                            6 => $block::<6>($x, i, $k, k0..k1, panel, yb, $ys),
+                            5 => $block::<5>($x, i, $k, k0..k1, panel, yb, $ys),
+                            4 => $block::<4>($x, i, $k, k0..k1, panel, yb, $ys),
+                            3 => $block::<3>($x, i, $k, k0..k1, panel, yb, $ys),
+                            2 => $block::<2>($x, i, $k, k0..k1, panel, yb, $ys),
+                            _ => $block::<1>($x, i, $k, k0..k1, panel, yb, $ys),
+                        }
                     }
+                    i += rows;
                 }
-                i += rows;
+                k0 = k1;
             }
             j += $p;
         }
@@ -331,26 +392,28 @@ mod avx512 {
         x: &[f32],
         m: usize,
         k: usize,
+        kb: usize,
         panels: &[f32],
         c0: usize,
         c1: usize,
         y: *mut f32,
         ys: usize,
     ) {
-        for_each_block!(block, x, m, k, panels, c0, c1, y, ys, P);
+        for_each_block!(block, x, m, k, kb, panels, c0, c1, y, ys, P);
     }
 
-    /// `y[i..i+R, j..j+64] += x[i..i+R, :] panel` with the block in registers.
+    /// `y[i..i+R, j..j+64] += x[i..i+R, ks] panel[ks]` with the block in registers.
     ///
     /// # Safety
     ///
-    /// AVX-512F; the block must lie inside the shapes.
+    /// AVX-512F; the block must lie inside the shapes, `ks` inside `0..k`.
     #[target_feature(enable = "avx512f")]
     #[inline]
     unsafe fn block<const R: usize>(
         x: &[f32],
         i: usize,
         k: usize,
+        ks: std::ops::Range<usize>,
         panel: &[f32],
         yp: *mut f32,
         ys: usize,
@@ -358,7 +421,7 @@ mod avx512 {
         let mut acc: [[__m512; 4]; R] = [[_mm512_setzero_ps(); 4]; R];
         let xp = x.as_ptr();
         let wp = panel.as_ptr();
-        for kk in 0..k {
+        for kk in ks {
             // SAFETY: kk < k, so the panel row kk * 64..+64 is inside and 64-byte aligned (panels
             // are whole `Line`s); rows i + r < m. A prefetch never faults, and its address is
             // formed with `wrapping_add`, so running past the panel is harmless.
@@ -416,26 +479,28 @@ mod avx2 {
         x: &[f32],
         m: usize,
         k: usize,
+        kb: usize,
         panels: &[f32],
         c0: usize,
         c1: usize,
         y: *mut f32,
         ys: usize,
     ) {
-        for_each_block!(block, x, m, k, panels, c0, c1, y, ys, P);
+        for_each_block!(block, x, m, k, kb, panels, c0, c1, y, ys, P);
     }
 
-    /// `y[i..i+R, j..j+16] += x[i..i+R, :] panel` with the block in registers.
+    /// `y[i..i+R, j..j+16] += x[i..i+R, ks] panel[ks]` with the block in registers.
     ///
     /// # Safety
     ///
-    /// AVX2 and FMA; the block must lie inside the shapes.
+    /// AVX2 and FMA; the block must lie inside the shapes, `ks` inside `0..k`.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     unsafe fn block<const R: usize>(
         x: &[f32],
         i: usize,
         k: usize,
+        ks: std::ops::Range<usize>,
         panel: &[f32],
         yp: *mut f32,
         ys: usize,
@@ -443,7 +508,7 @@ mod avx2 {
         let mut acc: [[__m256; 2]; R] = [[_mm256_setzero_ps(); 2]; R];
         let xp = x.as_ptr();
         let wp = panel.as_ptr();
-        for kk in 0..k {
+        for kk in ks {
             // SAFETY: kk < k, so the panel row kk * 16..+16 is inside; rows i + r < m.
             unsafe {
                 let w0 = _mm256_loadu_ps(wp.add(kk * P));
@@ -587,6 +652,51 @@ mod tests {
                 assert_eq!(whole, halves, "{isa:?} {m}x{k}x{n}");
             }
         }
+    }
+
+    #[test]
+    fn a_k_blocked_product_matches_the_naive_one_and_its_halves_add_up_to_it() {
+        // Many row blocks and inner lengths that the block does not divide, as the CNN's
+        // 4736-input layer at 30 rows.
+        for isa in [Isa::Avx512, Isa::Avx2, Isa::Portable] {
+            for &(m, k, n, kb) in &[(30, 700, 128, 256), (13, 65, 64, 16), (7, 9, 150, 1)] {
+                let x = values(m * k, 5);
+                let w = values(k * n, 6);
+                let y0 = values(m * n, 7);
+                let packed = PackedWeight::for_isa(&w, k, n, isa).with_k_block(kb);
+                let mut y = y0.clone();
+                gemm_acc(&x, m, &packed, &mut y);
+                let want = naive(&x, m, k, &w, n, &y0);
+                for (a, b) in y.iter().zip(&want) {
+                    assert!(
+                        (f64::from(*a) - b).abs() <= 1e-4 * (1.0 + b.abs()),
+                        "{isa:?} {m}x{k}x{n} / {kb}: {a} vs {b}"
+                    );
+                }
+                let mid = split_point(&packed);
+                let mut left = vec![0.0; m * mid];
+                let mut right = vec![0.0; m * (n - mid)];
+                gemm_acc_range(&x, m, &packed, 0, mid, &mut left);
+                gemm_acc_range(&x, m, &packed, mid, n, &mut right);
+                let mut joined = vec![0.0; m * n];
+                gemm_acc(&x, m, &packed, &mut joined);
+                for i in 0..m {
+                    assert_eq!(joined[i * n..i * n + mid], left[i * mid..(i + 1) * mid]);
+                    assert_eq!(
+                        joined[i * n + mid..(i + 1) * n],
+                        right[i * (n - mid)..(i + 1) * (n - mid)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "columns 3..64")]
+    fn a_column_range_off_the_panels_is_refused() {
+        let w = PackedWeight::for_isa(&values(8 * 64, 1), 8, 64, Isa::Portable);
+        let mut y = vec![0.0; 61];
+        gemm_acc_range(&values(8, 2), 1, &w, 3, 64, &mut y);
     }
 
     #[test]

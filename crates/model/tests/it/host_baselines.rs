@@ -150,8 +150,9 @@ fn rel_err(a: &[f32], b: &[f32], floor: f32) -> f32 {
 
 #[test]
 fn host_inference_computes_every_burn_baseline_under_every_group() {
-    for (kind, robot, group) in CASES {
-        let c = case(kind, robot, group, 7, 11, 0.5);
+    // 7 rows run every fully connected layer on its packed weight, 70 the small ones on `gemm`.
+    for ((kind, robot, group), batch) in CASES.into_iter().flat_map(|c| [(c, 7), (c, 70)]) {
+        let c = case(kind, robot, group, batch, 11, 0.5);
         let valid = c.model.valid();
         let out = valid.forward(
             HostInputs::Windows(mshgnn_model::HostWindows {
@@ -168,7 +169,10 @@ fn host_inference_computes_every_burn_baseline_under_every_group() {
         let mut host = valid.host_baseline(&c.net).unwrap().expect("a baseline");
         let ours = host.forward(&c.windows, c.batch).to_vec();
         let err = rel_err(&ours, &burn, 1e-3);
-        assert!(err < 1e-5, "{kind:?} {robot} {group}: {err:e}");
+        assert!(
+            err < 1e-5,
+            "{kind:?} {robot} {group}, {batch} rows: {err:e}"
+        );
     }
 }
 
@@ -379,7 +383,8 @@ fn a_second_host_call_reuses_the_buffers_and_gives_the_same_rows() {
 #[test]
 fn two_thread_host_inference_gives_the_one_thread_rows() {
     // History 64 gives the CNN a first fully connected layer of 128 x 16 x 2048 = 2^22 weights,
-    // large enough to run on the whole batch with both threads; the ECNN's stays on shares.
+    // large enough to run on the whole batch with both threads; the ECNN's stays on shares. The
+    // fully connected layers run on their packed weights here (fewer than 64 rows).
     for (kind, history) in [
         (ModelKind::Cnn, 64),
         (ModelKind::Ecnn, 8),
@@ -403,8 +408,11 @@ fn two_thread_host_inference_gives_the_one_thread_rows() {
         let a = one.forward(&x, 7).to_vec();
         let b = two.forward(&x, 7).to_vec();
         assert!(rel_err(&a, &b, 1e-3) < 1e-6, "{kind:?}");
-        // And a batch of one runs on one thread.
-        assert_eq!(two.forward(&x, 1).len(), one.d_out());
+        // A batch of one is one share, its large products still split over the two threads.
+        let a = one.forward(&x, 1).to_vec();
+        let b = two.forward(&x, 1).to_vec();
+        assert_eq!(b.len(), one.d_out());
+        assert!(rel_err(&a, &b, 1e-3) < 1e-6, "{kind:?}, one window");
     }
 }
 

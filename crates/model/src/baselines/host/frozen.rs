@@ -2,10 +2,11 @@
 //! without dropout (Burn's `Dropout` is the identity outside autodiff), for `predict`, `bench`,
 //! the C API and Python.
 
-use super::pass::{self, Cache, Span};
-use super::plan::{Op, Output, Plan};
+use super::pass::{self, Cache, PackedLayer, Span};
+use super::plan::{Op, Output, Plan, Shape};
 use crate::engine::shares;
 use crate::error::ModelError;
+use crate::kernel::{Isa, PackedWeight};
 use crate::spec::Task;
 
 /// Weights of at least this many values (16 MB: the CNNs' first fully connected layer, 4736 x
@@ -15,10 +16,25 @@ use crate::spec::Task;
 /// throughout, batch 30).
 const BIG_WEIGHT: usize = 1 << 22;
 
+/// Weights of at least this many values (1 MB: the CNNs' fully connected layers, not the MLPs'
+/// 128 x 128) have their products' columns split over two threads: smaller products take less
+/// than the Rayon join that splitting costs (about 30 us).
+const SPLIT_WEIGHT: usize = 1 << 18;
+
+/// Inner rows of a packed panel that one pass over six output rows reads
+/// ([`PackedWeight::with_k_block`]): 256 rows of a 64-column panel are 64 KB, which stay in L2
+/// while the batch's row blocks go by, instead of the CNN's whole 1.2 MB panel coming from L3
+/// or memory once per six rows.
+const K_BLOCK: usize = 256;
+
 /// A baseline read out of Burn once, run on host buffers.
 #[derive(Debug, Clone)]
 pub struct HostBaseline {
     plan: Plan,
+    /// The fully connected layers' weights packed once, by layer (`None`: convolutions, and
+    /// layers narrower than a panel, which run on `gemm`): the products of few rows stream a
+    /// packed weight front to back instead of `gemm` repacking it on every call.
+    packed: Vec<Option<PackedLayer>>,
     /// One per thread.
     caches: Vec<Cache>,
     /// The shares' rows joined where the whole batch goes on (two threads).
@@ -27,8 +43,20 @@ pub struct HostBaseline {
 
 impl HostBaseline {
     pub(crate) fn new(plan: Plan) -> Self {
+        // Without AVX2 a packed weight runs a scalar loop: `gemm` is faster there.
+        let simd = Isa::detect() != Isa::Portable;
+        let packed = (0..plan.layers.len())
+            .map(|l| match plan.layers[l].shape {
+                Shape::Linear { d_in, d_out } if simd && d_out >= 64 => Some(PackedLayer {
+                    w: PackedWeight::new(plan.weight(l), d_in, d_out).with_k_block(K_BLOCK),
+                    split: d_in * d_out >= SPLIT_WEIGHT,
+                }),
+                _ => None,
+            })
+            .collect();
         Self {
             plan,
+            packed,
             caches: vec![Cache::default()],
             joined: Vec::new(),
         }
@@ -121,9 +149,24 @@ impl HostBaseline {
         let threads = self.caches.len();
         let shares = threads.min(rows).max(1);
         let plan = &self.plan;
+        let packed = &self.packed[..];
         let n = plan.ops.len();
         if shares == 1 {
-            pass::forward(plan, &mut self.caches[0], &x[..rows * per], rows, None);
+            // One window: its large products still split their columns over the threads.
+            let span = Span {
+                first: 0,
+                end: n,
+                threads,
+                packed,
+            };
+            pass::forward_span(
+                plan,
+                &mut self.caches[0],
+                &x[..rows * per],
+                rows,
+                None,
+                span,
+            );
             return self.caches[0].output();
         }
         // The ops before the first large layer run on shares of the batch; from there on the
@@ -143,6 +186,7 @@ impl HostBaseline {
                     first: 0,
                     end: split,
                     threads: 1,
+                    packed,
                 };
                 pass::forward_span(
                     plan,
@@ -166,6 +210,7 @@ impl HostBaseline {
             first: split,
             end: n,
             threads,
+            packed,
         };
         pass::forward_span(plan, &mut self.caches[0], &self.joined, rows, None, span);
         self.caches[0].output()

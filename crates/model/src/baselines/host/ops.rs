@@ -16,6 +16,7 @@
 
 use crate::engine::gemm::{matmul, MatRef};
 use crate::engine::linear::add_column_sums;
+use crate::kernel::{gemm_acc_range, split_point, PackedWeight};
 use rand::RngCore;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -148,49 +149,38 @@ pub(crate) fn linear_forward(
     );
 }
 
-/// A dense layer's weight `[d_in, d_out]` and bias.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Dense<'a> {
-    pub(crate) w: &'a [f32],
-    pub(crate) b: &'a [f32],
-    pub(crate) d_out: usize,
-}
-
-/// [`linear_forward`] on two threads, each the product of one half of the weight's columns (a
-/// strided view) into its own buffer of `halves`, then interleaved into `y`. For a weight too
-/// large to be read once per thread (`frozen.rs`'s `BIG_WEIGHT`): each thread streams half of it.
-/// Measured on the CNN's 4736 x 2048 layer at 30 rows: 4.7-5.3 ms, against 5.6-6.4 ms with
-/// `gemm`'s own two threads (2026-12-21).
-pub(crate) fn linear_forward_halves(
+/// `y = x w + b` over `rows` rows with `w` packed once for inference ([`PackedWeight`]), on
+/// this thread or, with `two`, split at [`split_point`]: columns `0..split` on this thread and
+/// the rest on another of Rayon's pool, each into its own buffer of `halves`, their rows then
+/// interleaved into `y`. Split, each thread streams half of the weight: for a weight too large
+/// to be read once per thread's share of the batch (`frozen.rs`'s `BIG_WEIGHT`).
+///
+/// Measured 2026-12-21 on the CNN's 4736 x 2048 layer at 30 rows, two threads: 3.6-5.8 ms,
+/// against 4.7-7.5 ms for the same split on `gemm` (which packs the weight anew on every call).
+pub(crate) fn linear_forward_packed(
     x: &[f32],
     rows: usize,
-    dense: Dense<'_>,
+    w: &PackedWeight,
+    b: &[f32],
+    two: bool,
     y: &mut Vec<f32>,
     halves: &mut [Vec<f32>; 2],
 ) {
-    let Dense { w, b, d_out } = dense;
-    let d_in = w.len() / d_out.max(1);
-    // A split on a 16-column boundary (a vector's width).
-    let split = (d_out / 2).div_ceil(16) * 16;
-    if split == 0 || split >= d_out {
-        return linear_forward(x, rows, w, b, d_out, y);
-    }
-    let half = |out: &mut Vec<f32>, c0: usize, c1: usize| {
-        let n = c1 - c0;
+    let d_out = w.shape().1;
+    let product = |out: &mut Vec<f32>, c0: usize, c1: usize| {
         out.clear();
-        out.resize(rows * n, 0.0);
+        out.resize(rows * (c1 - c0), 0.0);
         fill_rows_slice(out, &b[c0..c1]);
-        matmul(
-            out,
-            MatRef::new(x, rows, d_in),
-            MatRef::strided(&w[c0..], d_in, n, d_out),
-            true,
-        );
+        gemm_acc_range(x, rows, w, c0, c1, out);
     };
+    let split = if two { split_point(w) } else { 0 };
+    if split == 0 {
+        return product(y, 0, d_out);
+    }
     let [left, right] = halves;
     rayon::in_place_scope(|s| {
-        s.spawn(|_| half(right, split, d_out));
-        half(left, 0, split);
+        s.spawn(|_| product(right, split, d_out));
+        product(left, 0, split);
     });
     y.clear();
     y.reserve(rows * d_out);
@@ -203,10 +193,12 @@ pub(crate) fn linear_forward_halves(
     }
 }
 
-/// Below this many rows, `dx = dpre w^T` is computed as `dx^T = w dpre^T` and transposed: with a
-/// row-major output of few rows `gemm` packs all of `w` for every call (measured on the CNN's
-/// first fully connected layer, 15 rows x 2048 x 4736: 31 ms against 5 ms, 2026-12-21).
-const FEW_ROWS: usize = 64;
+/// Below this many rows `gemm`'s packing of the whole weight on every call outweighs its
+/// products: `dx = dpre w^T` is then computed as `dx^T = w dpre^T` and transposed (measured on
+/// the CNN's first fully connected layer, 15 rows x 2048 x 4736: 31 ms against 5 ms,
+/// 2026-12-21), and inference runs a weight packed once ([`linear_forward_packed`]; the MLP's
+/// one-sample call: 3.1-5.0 us against 5.9-8.4 us).
+pub(crate) const FEW_ROWS: usize = 64;
 
 /// The backward of [`linear_forward`] given `dpre` (the gradient of its output before any
 /// activation): `gw = x^T dpre`, `gb = sum dpre`, and `dx = dpre w^T` when given (`scratch`

@@ -5,6 +5,7 @@
 use super::ops::{self, MaskKey};
 use super::plan::{Act, Op, Output, Plan, Shape};
 use crate::error::ModelError;
+use crate::kernel::PackedWeight;
 use crate::spec::Task;
 
 /// A worker's buffers: every op's output (kept for the backward), the dropout masks, the
@@ -69,14 +70,28 @@ fn input_of<'a>(
 
 /// Where a forward pass starts and how it runs.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Span {
+pub(crate) struct Span<'a> {
     /// The first op to run: 0 for the whole plan (`x` the windows), else `x` is the output of
     /// op `first - 1` for these rows.
     pub(crate) first: usize,
     /// One past the last op to run.
     pub(crate) end: usize,
-    /// Threads of each product (1: this thread only).
+    /// Threads a product may split its columns over (1: this thread only; see
+    /// [`PackedLayer::split`]).
     pub(crate) threads: usize,
+    /// Inference: the dense layers packed once ([`super::HostBaseline`]), by layer; `None`
+    /// where a layer runs on its plan weight through `gemm` (always in training, whose weights
+    /// change every step).
+    pub(crate) packed: &'a [Option<PackedLayer>],
+}
+
+/// A fully connected layer's weight packed for inference.
+#[derive(Debug, Clone)]
+pub(crate) struct PackedLayer {
+    pub(crate) w: PackedWeight,
+    /// Whether its columns are split over two threads where the span has them: worth it only
+    /// for a weight whose product outlasts a Rayon join (about 30 us here).
+    pub(crate) split: bool,
 }
 
 /// Runs `plan` on `rows` windows `x` (`[rows, history, width]` row-major); with `train`, dropout
@@ -92,6 +107,7 @@ pub(crate) fn forward(
         first: 0,
         end: plan.ops.len(),
         threads: 1,
+        packed: &[],
     };
     forward_span(plan, cache, x, rows, train, span);
 }
@@ -103,7 +119,7 @@ pub(crate) fn forward_span(
     x: &[f32],
     rows: usize,
     train: Option<Training>,
-    span: Span,
+    span: Span<'_>,
 ) {
     let n = plan.ops.len();
     cache.outs.resize_with(n, Vec::new);
@@ -183,15 +199,20 @@ pub(crate) fn forward_span(
             }
             Op::Linear { layer, act } => {
                 let d_out = plan.layers[layer].shape.d_out();
-                let dense = ops::Dense {
-                    w: plan.weight(layer),
-                    b: plan.bias(layer),
-                    d_out,
-                };
-                if span.threads > 1 {
-                    ops::linear_forward_halves(input, rows, dense, out, &mut cache.halves);
-                } else {
-                    ops::linear_forward(input, rows, dense.w, dense.b, d_out, out);
+                let (w, b) = (plan.weight(layer), plan.bias(layer));
+                // Many rows of a small weight: `gemm`'s own packing pays off again.
+                let packed = span.packed.get(layer).and_then(Option::as_ref);
+                match packed.filter(|p| p.split || rows < ops::FEW_ROWS) {
+                    Some(p) => ops::linear_forward_packed(
+                        input,
+                        rows,
+                        &p.w,
+                        b,
+                        p.split && span.threads > 1,
+                        out,
+                        &mut cache.halves,
+                    ),
+                    None => ops::linear_forward(input, rows, w, b, d_out, out),
                 }
                 match act {
                     Act::None => {}
