@@ -71,7 +71,7 @@ impl Mlp {
         }
     }
 
-    /// The `layers + 1` linear maps, input first (what [`super::dense::DenseMlp`] reads).
+    /// The `layers + 1` linear maps, input first (what the host plan reads, `host/plan.rs`).
     pub fn linears(&self) -> &[Linear] {
         &self.linears
     }
