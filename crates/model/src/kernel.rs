@@ -577,6 +577,16 @@ mod tests {
         y
     }
 
+    /// Every value of `y` within 1e-4 (relative) of the naive product's.
+    fn assert_near(y: &[f32], want: &[f64], what: &str) {
+        for (a, b) in y.iter().zip(want) {
+            assert!(
+                (f64::from(*a) - b).abs() <= 1e-4 * (1.0 + b.abs()),
+                "{what}: {a} vs {b}"
+            );
+        }
+    }
+
     fn values(len: usize, seed: u32) -> Vec<f32> {
         (0..len)
             .map(|i| {
@@ -622,12 +632,7 @@ mod tests {
                 let mut y = y0.clone();
                 gemm_acc(&x, m, &packed, &mut y);
                 let want = naive(&x, m, k, &w, n, &y0);
-                for (a, b) in y.iter().zip(&want) {
-                    assert!(
-                        (f64::from(*a) - b).abs() <= 1e-4 * (1.0 + b.abs()),
-                        "{isa:?} {m}x{k}x{n}: {a} vs {b}"
-                    );
-                }
+                assert_near(&y, &want, &format!("{isa:?} {m}x{k}x{n}"));
             }
         }
     }
@@ -667,12 +672,7 @@ mod tests {
                 let mut y = y0.clone();
                 gemm_acc(&x, m, &packed, &mut y);
                 let want = naive(&x, m, k, &w, n, &y0);
-                for (a, b) in y.iter().zip(&want) {
-                    assert!(
-                        (f64::from(*a) - b).abs() <= 1e-4 * (1.0 + b.abs()),
-                        "{isa:?} {m}x{k}x{n} / {kb}: {a} vs {b}"
-                    );
-                }
+                assert_near(&y, &want, &format!("{isa:?} {m}x{k}x{n} / {kb}"));
                 let mid = split_point(&packed);
                 let mut left = vec![0.0; m * mid];
                 let mut right = vec![0.0; m * (n - mid)];
