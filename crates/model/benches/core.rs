@@ -5,7 +5,10 @@
 //!   autodiff; `train_step/fused-{1,2}-thread(s)`: the fused pass and its own Adam step;
 //!   `train_step/fused-2-burn-adam`: the fused pass's gradients into Burn's Adam;
 //! - `infer_batch64/{ndarray,flex,frozen,frozen-2-threads}`: batched inference without autodiff, encoding included;
-//! - `latency/{ndarray,flex,frozen,frozen-2-threads}`: one window, as a control loop calls it.
+//! - `latency/{ndarray,flex,frozen,frozen-2-threads}`: one window, as a control loop calls it;
+//! - `baseline_infer/{cnn-30,mlp-256}-{1,2}-thread(s)`: the baselines' host inference
+//!   (`HostBaseline`) on the reference's contact CNN (10,855,440 parameters) at its batch of 30
+//!   and a Solo momentum MLP at 256, normalised windows in.
 //!
 //! `cargo bench -p mshgnn-model --bench core` (add `-- latency` to run one group).
 
@@ -20,7 +23,8 @@ use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mshgnn_model::kinds::equivariance::random_windows;
 use mshgnn_model::{
-    backend, encode_batch, encode_host, task_loss, Backprop, FrozenNet, Network, Task, Workspace,
+    backend, encode_batch, encode_host, normalize_host, task_loss, Backprop, FrozenNet, ModelKind,
+    ModelSpec, Network, Task, Workspace,
 };
 
 const BATCH: usize = 64;
@@ -140,5 +144,45 @@ fn latency(c: &mut Criterion) {
     inference(c, "latency", 1);
 }
 
-criterion_group!(benches, train_step, infer_batch64, latency);
+fn baseline_infer(c: &mut Criterion) {
+    let mut group = c.benchmark_group("baseline_infer");
+    for (name, kind, robot, batch) in [
+        ("cnn-30", ModelKind::Cnn, "mini_cheetah", 30),
+        ("mlp-256", ModelKind::Mlp, "solo", 256),
+    ] {
+        let spec = if kind == ModelKind::Cnn {
+            ModelSpec {
+                kind,
+                ..common::paper_contact_spec("k4")
+            }
+        } else {
+            let mut s = common::small_spec(robot, "k4", (Task::Com, 3), 128, 1);
+            s.kind = kind;
+            s
+        };
+        let net = Network::new(&spec, &common::shipped_robot(robot)).expect("paper spec is valid");
+        let model = net.init_any(&backend::ndarray()).expect("init");
+        let windows = random_windows(&net, batch, 3);
+        let refs: Vec<&[f32]> = windows.iter().map(|w| w.as_slice()).collect();
+        let x = normalize_host(&net.encoder, &refs).data;
+        group.throughput(Throughput::Elements(batch as u64));
+        for threads in [1, 2] {
+            let mut host = model
+                .host_baseline(&net)
+                .expect("readable")
+                .expect("a baseline")
+                .with_threads(threads);
+            let id = format!(
+                "{name}-{threads}-thread{}",
+                if threads > 1 { "s" } else { "" }
+            );
+            group.bench_function(BenchmarkId::from_parameter(id), |b| {
+                b.iter(|| host.forward(&x, batch).len())
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, train_step, infer_batch64, latency, baseline_infer);
 criterion_main!(benches);

@@ -2,8 +2,9 @@
 //! without dropout (Burn's `Dropout` is the identity outside autodiff), for `predict`, `bench`,
 //! the C API and Python.
 
-use super::pass::{self, Cache, PackedLayer, Span};
+use super::pass::{self, Cache, PackedLayer, Prepared, Span};
 use super::plan::{Op, Output, Plan, Shape};
+use super::winograd::WinogradConv;
 use crate::engine::shares;
 use crate::error::ModelError;
 use crate::kernel::{Isa, PackedWeight};
@@ -31,10 +32,11 @@ const K_BLOCK: usize = 256;
 #[derive(Debug, Clone)]
 pub struct HostBaseline {
     plan: Plan,
-    /// The fully connected layers' weights packed once, by layer (`None`: convolutions, and
-    /// layers narrower than a panel, which run on `gemm`): the products of few rows stream a
-    /// packed weight front to back instead of `gemm` repacking it on every call.
-    packed: Vec<Option<PackedLayer>>,
+    /// The layers' weights prepared once, by layer: fully connected layers packed (the
+    /// products of few rows stream a packed weight front to back instead of `gemm` repacking
+    /// it on every call), convolutions in the Winograd domain (half the multiplications;
+    /// [`WinogradConv`]). `None`: layers narrower than a panel, which run on `gemm`.
+    prepared: Vec<Option<Prepared>>,
     /// One per thread.
     caches: Vec<Cache>,
     /// The shares' rows joined where the whole batch goes on (two threads).
@@ -45,18 +47,24 @@ impl HostBaseline {
     pub(crate) fn new(plan: Plan) -> Self {
         // Without AVX2 a packed weight runs a scalar loop: `gemm` is faster there.
         let simd = Isa::detect() != Isa::Portable;
-        let packed = (0..plan.layers.len())
+        let prepared = (0..plan.layers.len())
             .map(|l| match plan.layers[l].shape {
-                Shape::Linear { d_in, d_out } if simd && d_out >= 64 => Some(PackedLayer {
-                    w: PackedWeight::new(plan.weight(l), d_in, d_out).with_k_block(K_BLOCK),
-                    split: d_in * d_out >= SPLIT_WEIGHT,
-                }),
+                _ if !simd => None,
+                Shape::Linear { d_in, d_out } if d_out >= 64 => {
+                    Some(Prepared::Linear(PackedLayer {
+                        w: PackedWeight::new(plan.weight(l), d_in, d_out).with_k_block(K_BLOCK),
+                        split: d_in * d_out >= SPLIT_WEIGHT,
+                    }))
+                }
+                Shape::Conv { c_in, c_out } if c_out % 64 == 0 => Some(Prepared::Conv(
+                    WinogradConv::new(plan.weight(l), c_in, c_out),
+                )),
                 _ => None,
             })
             .collect();
         Self {
             plan,
-            packed,
+            prepared,
             caches: vec![Cache::default()],
             joined: Vec::new(),
         }
@@ -149,7 +157,7 @@ impl HostBaseline {
         let threads = self.caches.len();
         let shares = threads.min(rows).max(1);
         let plan = &self.plan;
-        let packed = &self.packed[..];
+        let prepared = &self.prepared[..];
         let n = plan.ops.len();
         if shares == 1 {
             // One window: its large products still split their columns over the threads.
@@ -157,7 +165,7 @@ impl HostBaseline {
                 first: 0,
                 end: n,
                 threads,
-                packed,
+                prepared,
             };
             pass::forward_span(
                 plan,
@@ -186,7 +194,7 @@ impl HostBaseline {
                     first: 0,
                     end: split,
                     threads: 1,
-                    packed,
+                    prepared,
                 };
                 pass::forward_span(
                     plan,
@@ -210,7 +218,7 @@ impl HostBaseline {
             first: split,
             end: n,
             threads,
-            packed,
+            prepared,
         };
         pass::forward_span(plan, &mut self.caches[0], &self.joined, rows, None, span);
         self.caches[0].output()

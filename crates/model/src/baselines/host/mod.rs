@@ -8,7 +8,9 @@
 //! (the CNN's step: per-op allocations, the `swap_dims` copies of the convolutions, and Adam's
 //! ten tensor operations per parameter). Here every convolution is one product over a strided
 //! view of the padded input (no im2col copy; [`ops`]), every layer's backward is two products,
-//! and Adam is one loop per parameter.
+//! and Adam is one loop per parameter. At inference the weights are prepared once: fully
+//! connected layers packed into panels, convolutions transformed for Winograd's F(4, 3)
+//! ([`winograd`]), half the multiplications of the direct product.
 //!
 //! # Same function
 //!
@@ -31,6 +33,7 @@ pub(crate) mod pass;
 pub(crate) mod plan;
 pub(crate) mod source;
 pub(crate) mod train;
+pub(crate) mod winograd;
 
 pub use frozen::HostBaseline;
 pub use train::BaselinePass;

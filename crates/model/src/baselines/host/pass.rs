@@ -4,6 +4,7 @@
 
 use super::ops::{self, MaskKey};
 use super::plan::{Act, Op, Output, Plan, Shape};
+use super::winograd::WinogradConv;
 use crate::error::ModelError;
 use crate::kernel::PackedWeight;
 use crate::spec::Task;
@@ -21,6 +22,8 @@ pub(crate) struct Cache {
     dcol: Vec<f32>,
     /// The two column halves of a product split over two threads.
     halves: [Vec<f32>; 2],
+    /// A Winograd convolution's transformed tiles.
+    tiles: Vec<f32>,
 }
 
 /// The gradients of one layer's dense weight and bias.
@@ -79,10 +82,19 @@ pub(crate) struct Span<'a> {
     /// Threads a product may split its columns over (1: this thread only; see
     /// [`PackedLayer::split`]).
     pub(crate) threads: usize,
-    /// Inference: the dense layers packed once ([`super::HostBaseline`]), by layer; `None`
-    /// where a layer runs on its plan weight through `gemm` (always in training, whose weights
-    /// change every step).
-    pub(crate) packed: &'a [Option<PackedLayer>],
+    /// Inference: the layers' weights prepared once ([`super::HostBaseline`]), by layer;
+    /// `None` where a layer runs on its plan weight through `gemm` (always in training, whose
+    /// weights change every step).
+    pub(crate) prepared: &'a [Option<Prepared>],
+}
+
+/// A layer's weight prepared once for inference.
+#[derive(Debug, Clone)]
+pub(crate) enum Prepared {
+    /// A fully connected layer's, packed.
+    Linear(PackedLayer),
+    /// A convolution's, in the Winograd domain.
+    Conv(WinogradConv),
 }
 
 /// A fully connected layer's weight packed for inference.
@@ -107,7 +119,7 @@ pub(crate) fn forward(
         first: 0,
         end: plan.ops.len(),
         threads: 1,
-        packed: &[],
+        prepared: &[],
     };
     forward_span(plan, cache, x, rows, train, span);
 }
@@ -141,16 +153,21 @@ pub(crate) fn forward_span(
                 let Shape::Conv { c_in, c_out } = plan.layers[layer].shape else {
                     unreachable!("checked by Plan::chain")
                 };
-                ops::conv_relu_forward(
-                    input,
-                    rows,
-                    steps,
-                    c_in,
-                    plan.weight(layer),
-                    plan.bias(layer),
-                    c_out,
-                    out,
-                );
+                match span.prepared.get(layer) {
+                    Some(Some(Prepared::Conv(conv))) => {
+                        conv.forward(input, rows, steps, plan.bias(layer), out, &mut cache.tiles);
+                    }
+                    _ => ops::conv_relu_forward(
+                        input,
+                        rows,
+                        steps,
+                        c_in,
+                        plan.weight(layer),
+                        plan.bias(layer),
+                        c_out,
+                        out,
+                    ),
+                }
             }
             Op::Dropout { site } => match train {
                 Some(t) if plan.dropout > 0.0 => {
@@ -201,7 +218,10 @@ pub(crate) fn forward_span(
                 let d_out = plan.layers[layer].shape.d_out();
                 let (w, b) = (plan.weight(layer), plan.bias(layer));
                 // Many rows of a small weight: `gemm`'s own packing pays off again.
-                let packed = span.packed.get(layer).and_then(Option::as_ref);
+                let packed = match span.prepared.get(layer) {
+                    Some(Some(Prepared::Linear(p))) => Some(p),
+                    _ => None,
+                };
                 match packed.filter(|p| p.split || rows < ops::FEW_ROWS) {
                     Some(p) => ops::linear_forward_packed(
                         input,
