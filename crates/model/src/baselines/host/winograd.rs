@@ -92,6 +92,13 @@ impl WinogradConv {
     /// # Panics
     /// If `w` does not hold `TAPS c_in c_out` values (a bug of the caller).
     pub(crate) fn new(w: &[f32], c_in: usize, c_out: usize) -> Self {
+        Self::for_isa(w, c_in, c_out, Isa::detect())
+    }
+
+    /// [`WinogradConv::new`] for `isa`, falling back to [`Isa::Portable`] if the CPU lacks it
+    /// (as [`PackedWeight::for_isa`]).
+    pub(crate) fn for_isa(w: &[f32], c_in: usize, c_out: usize, isa: Isa) -> Self {
+        let isa = if isa.available() { isa } else { Isa::Portable };
         assert_eq!(w.len(), TAPS * c_in * c_out, "not a [3 c_in, c_out] weight");
         let tap = c_in * c_out;
         let u = G
@@ -105,11 +112,11 @@ impl WinogradConv {
                         }
                     }
                 }
-                PackedWeight::new(&u, c_in, c_out)
+                PackedWeight::for_isa(&u, c_in, c_out, isa)
             })
             .collect();
         Self {
-            isa: Isa::detect(),
+            isa,
             c_in,
             c_out,
             u,
@@ -311,25 +318,27 @@ mod tests {
             let b = random(c_out, &mut rng, 0.1);
             let mut direct = Vec::new();
             conv_relu_forward(&x, batch, steps, c_in, &w, &b, c_out, &mut direct);
-            let conv = WinogradConv::new(&w, c_in, c_out);
-            // A stale, longer buffer: every value must be written anew.
-            let mut ours = vec![f32::NAN; direct.len() + 5];
-            ours.truncate(direct.len());
-            let mut scratch = Vec::new();
-            conv.forward(&x, batch, steps, &b, &mut ours, &mut scratch);
-            assert!(ours.iter().all(|v| v.is_finite()), "a row left unwritten");
             let top = direct.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
-            let err = direct
-                .iter()
-                .zip(&ours)
-                .map(|(a, b)| (a - b).abs() / top)
-                .fold(0.0f32, f32::max);
-            // F(4, 3)'s transforms (coefficients up to 8) grow the rounding of f32 a few times
-            // over the direct product's; the host path's bound against Burn is 1e-5.
-            assert!(
-                err < 4e-6,
-                "batch {batch}, steps {steps}, {c_in} -> {c_out}: {err:e}"
-            );
+            // Every vector unit this CPU has (the others fall back to the portable loop).
+            for isa in [Isa::Avx512, Isa::Avx2, Isa::Portable] {
+                let conv = WinogradConv::for_isa(&w, c_in, c_out, isa);
+                // A stale buffer of the output's length: every value must be written anew.
+                let mut ours = vec![f32::NAN; direct.len()];
+                let mut scratch = Vec::new();
+                conv.forward(&x, batch, steps, &b, &mut ours, &mut scratch);
+                assert!(ours.iter().all(|v| v.is_finite()), "a row left unwritten");
+                let err = direct
+                    .iter()
+                    .zip(&ours)
+                    .map(|(a, b)| (a - b).abs() / top)
+                    .fold(0.0f32, f32::max);
+                // F(4, 3)'s transforms (coefficients up to 8) grow the rounding of f32 a few
+                // times over the direct product's; the host path's bound against Burn is 1e-5.
+                assert!(
+                    err < 4e-6,
+                    "{isa:?}, batch {batch}, steps {steps}, {c_in} -> {c_out}: {err:e}"
+                );
+            }
         }
     }
 }
