@@ -143,14 +143,17 @@ impl WinogradConv {
         let tiles = steps.div_ceil(TILE);
         let per_chunk = (CHUNK_TILES / tiles).max(1).min(batch.max(1));
         let chunk_tiles = per_chunk * tiles;
-        scratch.resize(POINTS * chunk_tiles * (c_in + c_out), 0.0);
-        let (v, m) = scratch.split_at_mut(POINTS * chunk_tiles * c_in);
-        let zeros = vec![0.0f32; c_in];
+        // The tiles' inputs and products, then one row of zeros (the rows past a window's end):
+        // all in `scratch`, so a call allocates nothing once it has grown.
+        scratch.resize(POINTS * chunk_tiles * (c_in + c_out) + c_in, 0.0);
+        let (v, rest) = scratch.split_at_mut(POINTS * chunk_tiles * c_in);
+        let (m, zeros) = rest.split_at_mut(POINTS * chunk_tiles * c_out);
+        zeros.fill(0.0);
+        let zeros: &[f32] = zeros;
         for w0 in (0..batch).step_by(per_chunk) {
             let windows = per_chunk.min(batch - w0);
             let n = windows * tiles;
             let xs = &x[w0 * rows * c_in..(w0 + windows) * rows * c_in];
-            let zeros = &zeros[..];
             for_isa!(
                 self.isa,
                 input_tiles(
@@ -163,7 +166,7 @@ impl WinogradConv {
                 )
             );
             // The six products.
-            m[..POINTS * chunk_tiles * c_out].fill(0.0);
+            m.fill(0.0);
             for (p, u) in self.u.iter().enumerate() {
                 let vp = &v[p * chunk_tiles * c_in..][..n * c_in];
                 let mp = &mut m[p * chunk_tiles * c_out..][..n * c_out];
